@@ -1,0 +1,34 @@
+#pragma once
+// Subcommands of the `qnav` tool. Each takes its arguments after the subcommand name and
+// returns the process exit code: 0 success, 1 failure (a clear message on stderr), 2 usage.
+#include <string>
+#include <vector>
+
+namespace qnav::cli {
+
+using Args = std::vector<std::string>;
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const Args& args);
+  void (*help)();
+};
+
+int run_plugins(const Args& args);
+void help_plugins();
+int run_config(const Args& args);
+void help_config();
+int run_pipeline(const Args& args);
+void help_pipeline();
+int run_docs(const Args& args);
+void help_docs();
+
+// Helpers shared by the subcommands.
+bool wants_help(const Args& args);
+// Splits "CONFIG key=value ..." into the config path and the overrides; false on bad usage.
+bool split_config_args(const Args& args, std::string& config, std::vector<std::string>& overrides, std::string& error);
+int fail(const std::string& message);  // prints "qnav: error: ..." and returns 1
+int usage_error(const std::string& message, void (*help)());  // prints the message and help, returns 2
+
+}  // namespace qnav::cli

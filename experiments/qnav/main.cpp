@@ -1,0 +1,69 @@
+// qnav: run the benchmark, inspect plugins and configs. Subcommands live in cmd_*.cpp and are
+// listed in one table, so later ones (dataset, eval, train, bench) are one entry each.
+#include <iostream>
+#include <string>
+
+#include "commands.hpp"
+#include "qnav/abi.hpp"
+
+namespace {
+
+using qnav::cli::Command;
+
+const Command kCommands[] = {
+    {"plugins", "list plugin types by stage, or describe one type's parameters", qnav::cli::run_plugins,
+     qnav::cli::help_plugins},
+    {"config", "show a composed config with overrides applied, after checking it", qnav::cli::run_config,
+     qnav::cli::help_config},
+    {"pipeline", "create every stage a config names and print the loaded pipeline", qnav::cli::run_pipeline,
+     qnav::cli::help_pipeline},
+    {"docs", "generate reference documentation from the parameter declarations", qnav::cli::run_docs,
+     qnav::cli::help_docs},
+};
+
+void help() {
+  std::cout << "usage: qnav <command> [arguments] [--help]\n\n"
+               "Quadrotor Instance-Specific Image-Goal Navigation framework, version "
+            << qnav::version_string() << " (plugin ABI " << qnav::abi_version()
+            << ").\n\n"
+               "commands:\n";
+  for (const auto& c : kCommands) std::cout << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
+  std::cout << "\nenvironment:\n"
+               "  QNAV_PLUGIN_PATH   colon-separated folders searched for plugin .so files first\n"
+               "  QNAV_CONFIG_PATH   colon-separated folders searched for configs and their defaults\n\n"
+               "Run 'qnav <command> --help' for a command's arguments.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    help();
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    help();
+    return 0;
+  }
+  if (name == "--version") {
+    std::cout << "qnav " << qnav::version_string() << " (plugin ABI " << qnav::abi_version() << ")\n";
+    return 0;
+  }
+  for (const auto& c : kCommands) {
+    if (name != c.name) continue;
+    const qnav::cli::Args args(argv + 2, argv + argc);
+    if (qnav::cli::wants_help(args)) {
+      c.help();
+      return 0;
+    }
+    try {
+      return c.run(args);
+    } catch (const std::exception& e) {
+      return qnav::cli::fail(e.what());
+    }
+  }
+  std::cerr << "qnav: unknown command '" << name << "'\n\n";
+  help();
+  return 2;
+}

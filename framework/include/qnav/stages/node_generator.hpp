@@ -1,0 +1,27 @@
+#pragma once
+#include <vector>
+
+#include "qnav/plugin/plugin.hpp"
+#include "qnav/types/action_node.hpp"
+#include "qnav/types/pose.hpp"
+
+namespace qnav {
+
+class OccupancyMap;
+
+// What a node generator sees at one decision.
+struct NodeGenerationInput {
+  const OccupancyMap* map = nullptr;
+  Pose pose;
+};
+
+// Produces action nodes: exploration viewpoints around frontier clusters (Eq. 3) or
+// inspection viewpoints around a matched object (Eq. 4).
+class NodeGenerator : public Plugin {
+ public:
+  static constexpr const char* kStageName = "node_generator";
+  ~NodeGenerator() override;
+  virtual std::vector<ActionNode> generate(const NodeGenerationInput& input) = 0;
+};
+
+}  // namespace qnav

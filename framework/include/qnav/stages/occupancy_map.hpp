@@ -1,0 +1,24 @@
+#pragma once
+#include <Eigen/Core>
+
+#include "qnav/plugin/plugin.hpp"
+#include "qnav/types/camera.hpp"
+#include "qnav/types/image.hpp"
+#include "qnav/types/pose.hpp"
+
+namespace qnav {
+
+enum class VoxelState { unknown, free, occupied };
+
+// The online 3D occupancy grid ("Action Node Set Update": frontier extraction and safe A*).
+class OccupancyMap : public Plugin {
+ public:
+  static constexpr const char* kStageName = "occupancy_map";
+  ~OccupancyMap() override;
+  // Integrates one depth frame taken by `camera` at `camera_pose` (camera looks along body x).
+  virtual void integrate(const DepthImage& depth, const Pose& camera_pose, const CameraModel& camera) = 0;
+  virtual VoxelState state(const Eigen::Vector3d& point) const = 0;
+  virtual double resolution() const = 0;
+};
+
+}  // namespace qnav

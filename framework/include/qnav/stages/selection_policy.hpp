@@ -1,0 +1,24 @@
+#pragma once
+#include <vector>
+
+#include "qnav/plugin/plugin.hpp"
+#include "qnav/types/action_node.hpp"
+#include "qnav/types/pose.hpp"
+
+namespace qnav {
+
+struct SelectionInput {
+  const std::vector<ActionNode>* nodes = nullptr;
+  Pose pose;
+};
+
+// Picks one action node per decision (paper: graph encoder + pointer network, PPO).
+class SelectionPolicy : public Plugin {
+ public:
+  static constexpr const char* kStageName = "selection_policy";
+  ~SelectionPolicy() override;
+  // Index into *input.nodes; -1 when there is nothing worth selecting.
+  virtual int select(const SelectionInput& input) = 0;
+};
+
+}  // namespace qnav

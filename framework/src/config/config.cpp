@@ -1,0 +1,366 @@
+// Config composition: defaults lists, deep merge, null removal, overrides, interpolation.
+#include "qnav/config/config.hpp"
+
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <regex>
+#include <sstream>
+
+#include "qnav/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace qnav {
+
+namespace {
+
+// One layer of the composition: a document and where it came from. A config is the ordered
+// list of layers of all its ancestors (parents first, depth first) followed by its own, and
+// applying the layers in order gives "later wins" and lets a `null` remove a key set by any
+// earlier layer, including a sibling parent.
+struct Layer {
+  YAML::Node doc;
+  std::string source;  // file path, or "override 'k=v'"
+  bool has_lines = true;
+};
+
+std::string join_path(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream is(s);
+  while (std::getline(is, cur, sep)) out.push_back(cur);
+  return out;
+}
+
+void erase_under(Origins& origins, const std::string& path) {
+  for (auto it = origins.lower_bound(path); it != origins.end();) {
+    const std::string& k = it->first;
+    if (k.compare(0, path.size(), path) != 0) break;
+    if (k.size() == path.size() || k[path.size()] == '.' || k[path.size()] == '[') it = origins.erase(it);
+    else ++it;
+  }
+}
+
+std::string label(const Layer& layer, const YAML::Node& node) {
+  if (!layer.has_lines) return layer.source;
+  return layer.source + ":" + std::to_string(node.Mark().line + 1);
+}
+
+void record_all(Origins& origins, const YAML::Node& node, const std::string& path, const Layer& layer) {
+  origins[path] = label(layer, node);
+  if (node.IsMap()) {
+    for (const auto& kv : node) record_all(origins, kv.second, join_path(path, kv.first.as<std::string>()), layer);
+  } else if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) record_all(origins, node[i], path + "[" + std::to_string(i) + "]", layer);
+  }
+}
+
+void merge(YAML::Node dst, const YAML::Node& src, const std::string& path, Origins& origins, const Layer& layer) {
+  for (const auto& kv : src) {
+    const std::string key = kv.first.as<std::string>();
+    const std::string p = join_path(path, key);
+    const YAML::Node& value = kv.second;
+    const YAML::Node& cdst = dst;
+    const YAML::Node existing = cdst[key];
+    if (value.IsNull()) {  // `key: null` removes the key (a parameter or a whole stage)
+      dst.remove(key);
+      erase_under(origins, p);
+      continue;
+    }
+    if (existing && existing.IsMap() && value.IsMap()) {
+      merge(dst[key], value, p, origins, layer);
+      continue;
+    }
+    erase_under(origins, p);
+    dst[key] = YAML::Clone(value);
+    record_all(origins, value, p, layer);
+  }
+}
+
+// Drops null values (removal markers) that no earlier layer had anything to remove from.
+void drop_nulls(YAML::Node node) {
+  if (!node.IsMap()) return;
+  std::vector<std::string> nulls;
+  for (const auto& kv : node) {
+    if (kv.second.IsNull()) nulls.push_back(kv.first.as<std::string>());
+    else drop_nulls(kv.second);
+  }
+  for (const auto& k : nulls) node.remove(k);
+}
+
+fs::path libqnav_dir() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&config_search_path), &info) && info.dli_fname)
+    return fs::path(info.dli_fname).parent_path();
+  return {};
+}
+
+YAML::Node read_yaml_file(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file.string() + ": cannot open config file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    YAML::Node doc = YAML::Load(ss.str());
+    return doc;
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                      ": YAML syntax error: " + e.msg);
+  }
+}
+
+class Composer {
+ public:
+  std::vector<Layer> layers;
+  std::vector<std::string> files;
+
+  void add_document(YAML::Node doc, const std::string& source, const fs::path& base_dir) {
+    if (!doc.IsDefined() || doc.IsNull()) doc = YAML::Node(YAML::NodeType::Map);
+    if (!doc.IsMap()) throw ConfigError(source + ": the top level of a config must be a map of keys");
+    if (const YAML::Node defaults = doc["defaults"]) {
+      std::vector<std::pair<std::string, YAML::Node>> parents;
+      if (defaults.IsScalar()) parents.emplace_back(defaults.Scalar(), defaults);
+      else if (defaults.IsSequence())
+        for (const auto& d : defaults) {
+          if (!d.IsScalar())
+            throw ConfigError(source + ":" + std::to_string(d.Mark().line + 1) +
+                              ": defaults: each entry must be a file name");
+          parents.emplace_back(d.Scalar(), d);
+        }
+      else if (!defaults.IsNull())
+        throw ConfigError(source + ":" + std::to_string(defaults.Mark().line + 1) +
+                          ": defaults: expected a list of parent config files");
+      for (const auto& [name, node] : parents)
+        add_file(resolve(name, base_dir, source + ":" + std::to_string(node.Mark().line + 1)));
+      doc.remove("defaults");
+    }
+    layers.push_back(Layer{doc, source, true});
+  }
+
+  void add_file(const fs::path& file) {
+    const fs::path canonical = fs::weakly_canonical(file);
+    for (const auto& open : stack_)
+      if (open == canonical) {
+        std::string cycle;
+        for (const auto& s : stack_) cycle += s.string() + " -> ";
+        throw ConfigError(file.string() + ": defaults form a cycle: " + cycle + canonical.string());
+      }
+    stack_.push_back(canonical);
+    files.push_back(file.lexically_normal().string());
+    add_document(read_yaml_file(file), file.lexically_normal().string(), file.parent_path());
+    stack_.pop_back();
+  }
+
+  static fs::path resolve(const std::string& name, const fs::path& base_dir, const std::string& where) {
+    std::vector<fs::path> tried;
+    const fs::path p(name);
+    if (p.is_absolute()) {
+      if (fs::is_regular_file(p)) return p;
+      tried.push_back(p);
+    } else {
+      std::vector<fs::path> dirs{base_dir};
+      for (const auto& d : config_search_path()) dirs.push_back(d);
+      for (const auto& d : dirs) {
+        const fs::path candidate = d / p;
+        if (fs::is_regular_file(candidate)) return candidate;
+        tried.push_back(candidate);
+      }
+    }
+    std::string list;
+    for (const auto& t : tried) list += "\n  " + t.string();
+    throw ConfigError(where + ": defaults: cannot find config '" + name + "'; looked in:" + list);
+  }
+
+ private:
+  std::vector<fs::path> stack_;
+};
+
+}  // namespace
+
+std::vector<fs::path> config_search_path() {
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("QNAV_CONFIG_PATH"))
+    for (const auto& d : split(env, ':'))
+      if (!d.empty()) dirs.emplace_back(d);
+#ifdef QNAV_SOURCE_CONFIG_DIR
+  if (fs::is_directory(QNAV_SOURCE_CONFIG_DIR)) dirs.emplace_back(QNAV_SOURCE_CONFIG_DIR);
+#endif
+  const fs::path lib = libqnav_dir();
+  if (!lib.empty()) {
+    const fs::path installed = lib.parent_path() / "share" / "qnav" / "configs";
+    if (fs::is_directory(installed)) dirs.push_back(installed);
+  }
+  return dirs;
+}
+
+Config::Config()
+    : root_(YAML::NodeType::Map), origins_(std::make_shared<Origins>()), origins_const_(origins_) {}
+
+namespace {
+void apply_layers(YAML::Node& root, Origins& origins, const std::vector<Layer>& layers) {
+  for (const auto& layer : layers) merge(root, layer.doc, "", origins, layer);
+  drop_nulls(root);
+}
+}  // namespace
+
+Config Config::load(const fs::path& file, const std::vector<std::string>& overrides) {
+  fs::path path = file;
+  if (!fs::is_regular_file(path) && path.is_relative()) {
+    for (const auto& d : config_search_path())
+      if (fs::is_regular_file(d / file)) {
+        path = d / file;
+        break;
+      }
+  }
+  if (!fs::is_regular_file(path)) throw ConfigError(file.string() + ": config file not found");
+  Composer composer;
+  composer.add_file(path);
+  Config c;
+  c.files_ = composer.files;
+  apply_layers(c.root_, *c.origins_, composer.layers);
+  for (const auto& o : overrides) c.apply_override(o);
+  c.resolve_interpolations();
+  return c;
+}
+
+Config Config::parse(const std::string& yaml_text, const std::string& source_name, const fs::path& base_dir,
+                     const std::vector<std::string>& overrides) {
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                      ": YAML syntax error: " + e.msg);
+  }
+  Composer composer;
+  composer.add_document(doc, source_name, base_dir);
+  Config c;
+  c.files_ = composer.files;
+  c.files_.push_back(source_name);
+  apply_layers(c.root_, *c.origins_, composer.layers);
+  for (const auto& o : overrides) c.apply_override(o);
+  c.resolve_interpolations();
+  return c;
+}
+
+void Config::apply_override(const std::string& assignment) {
+  const std::string where = "override '" + assignment + "'";
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(where + ": expected key.path=value (for example map.resolution=0.2)");
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  if (text.empty()) throw ConfigError(where + ": no value after '=' (write key=null to remove a key)");
+  const auto parts = split(key, '.');
+  for (const auto& p : parts)
+    if (p.empty()) throw ConfigError(where + ": empty component in key path '" + key + "'");
+  if (parts.front() == "defaults") throw ConfigError(where + ": 'defaults' cannot be overridden; edit the file");
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(where + ": cannot parse value '" + text + "' as YAML: " + e.msg);
+  }
+  // Build {a: {b: {c: value}}} and merge it as the last layer.
+  YAML::Node layer_doc(YAML::NodeType::Map);
+  YAML::Node cur = layer_doc;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    cur = cur[parts[i]];
+  }
+  cur[parts.back()] = value;
+  const Layer layer{layer_doc, where, false};
+  merge(root_, layer_doc, "", *origins_, layer);
+  drop_nulls(root_);
+}
+
+void Config::resolve_interpolations() {
+  static const std::regex whole(R"(^\$\{([A-Za-z0-9_.\-]+)\}$)");
+  static const std::regex embedded(R"(\$\{([A-Za-z0-9_.\-]+)\})");
+  std::function<void(YAML::Node, const std::string&, int)> walk;
+  auto lookup = [&](const std::string& ref, const std::string& at_path) {
+    const YAML::Node target = this->at(ref);
+    if (!target.IsDefined() || target.IsNull())
+      throw ConfigError(origin(at_path) + ": " + at_path + ": ${" + ref + "} refers to a key that is not set");
+    return target;
+  };
+  walk = [&](YAML::Node node, const std::string& path, int depth) {
+    if (depth > 16) throw ConfigError(origin(path) + ": " + path + ": interpolation nests too deeply (a cycle?)");
+    if (node.IsMap()) {
+      for (auto kv : node) walk(kv.second, join_path(path, kv.first.as<std::string>()), depth);
+    } else if (node.IsSequence()) {
+      for (size_t i = 0; i < node.size(); ++i) walk(node[i], path + "[" + std::to_string(i) + "]", depth);
+    } else if (node.IsScalar()) {
+      const std::string s = node.Scalar();
+      std::smatch m;
+      if (std::regex_match(s, m, whole)) {
+        const std::string ref = m[1];
+        if (ref == path || path.rfind(ref + ".", 0) == 0)
+          throw ConfigError(origin(path) + ": " + path + ": ${" + ref + "} refers to itself");
+        YAML::Node target = YAML::Clone(lookup(ref, path));
+        walk(target, ref, depth + 1);
+        node = target;
+      } else if (s.find("${") != std::string::npos) {
+        std::string out;
+        auto begin = std::sregex_iterator(s.begin(), s.end(), embedded);
+        size_t last = 0;
+        for (auto it = begin; it != std::sregex_iterator(); ++it) {
+          const YAML::Node target = lookup((*it)[1], path);
+          if (!target.IsScalar())
+            throw ConfigError(origin(path) + ": " + path + ": ${" + std::string((*it)[1]) +
+                              "} inside a string must name a scalar");
+          out += s.substr(last, it->position() - last) + target.Scalar();
+          last = it->position() + it->length();
+        }
+        out += s.substr(last);
+        node = out;
+      }
+    }
+  };
+  walk(root_, "", 0);
+}
+
+YAML::Node Config::at(const std::string& key_path) const {
+  if (key_path.empty()) return root_;
+  // Walk through const references so that looking up a missing key never creates it.
+  const YAML::Node& croot = root_;
+  YAML::Node node = croot;
+  for (const auto& part : split(key_path, '.')) {
+    if (!node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node& cnode = node;
+    const YAML::Node next = cnode[part];
+    if (!next.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+    node.reset(next);
+  }
+  return node;
+}
+
+bool Config::has(const std::string& key_path) const {
+  const YAML::Node n = at(key_path);
+  return n.IsDefined() && !n.IsNull();
+}
+
+std::string Config::origin(const std::string& key_path) const { return origin_of(origins_.get(), key_path); }
+
+StageConfig Config::stage(const std::string& key_path) const {
+  StageConfig s;
+  s.node = at(key_path);
+  s.key_path = key_path;
+  s.origins = origins_const_;
+  return s;
+}
+
+std::string Config::to_yaml() const {
+  YAML::Emitter e;
+  e << root_;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace qnav

@@ -1,0 +1,137 @@
+// The framework's top-level config sections, declared like plugin parameters.
+#include "qnav/config/settings.hpp"
+
+#include <algorithm>
+
+#include "qnav/config/config.hpp"
+#include "qnav/config/params.hpp"
+
+namespace qnav {
+
+const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
+  static const std::vector<std::pair<std::string, ParamList>> schema = {
+      {"camera",
+       {param<int>("width", 256, "image width in pixels").range(8, 4096),
+        param<int>("height", 256, "image height in pixels").range(8, 4096),
+        param<double>("hfov_deg", 90.0, "horizontal field of view, degrees").range(10, 170),
+        param<double>("vfov_deg", 90.0, "vertical field of view, degrees").range(10, 170),
+        param<double>("rate_hz", 10.0, "camera frames handed to the navigation loop per second of flight").range(0.5, 200),
+        param<double>("min_depth", 0.1, "nearest valid depth reading, metres").range(0.0, 10),
+        param<double>("max_depth", 10.0, "farthest valid depth reading, metres").range(0.5, 100),
+        param<double>("depth_noise_std", 0.0, "standard deviation of Gaussian depth noise, metres").range(0.0, 1.0)}},
+      {"task",
+       {param<int>("step_limit", 150, "maximum number of decisions per episode (paper: 150)").range(1, 100000),
+        param<double>("success_distance", 1.5, "success radius around the goal instance, metres (paper: 1.5)")
+            .range(0.1, 20)}},
+      {"agent",
+       {param<double>("body_radius", 0.2, "collision radius of the quadrotor, metres").range(0.01, 2),
+        param<double>("v_max", 2.0, "velocity limit, m/s (paper: 2)").range(0.05, 20),
+        param<double>("a_max", 2.0, "acceleration limit, m/s^2").range(0.05, 50),
+        param<double>("yaw_rate_max_deg", 90.0, "yaw rate limit, degrees/s").range(1, 1000)}},
+      {"map",
+       {param<double>("resolution", 0.1, "occupancy voxel size, metres (paper: 0.1)").range(0.01, 2),
+        param<double>("max_range", 4.5, "depth integration range, metres").range(0.1, 50)}},
+      {"viewpoints",
+       {param<double>("lambda_ig", 1.0, "weight of information gain IG in Eq. 3").at_least(0),
+        param<double>("lambda_cov", 1.0, "weight of box coverage Cov in Eq. 4").at_least(0),
+        param<double>("lambda_yaw", 0.3, "weight of the yaw change |dpsi| in Eq. 3 and 4"),
+        param<double>("lambda_path", 0.1, "weight of the path length D in Eq. 3 and 4").at_least(0),
+        param<double>("spacing", 0.5, "distance between viewpoints along a frontier cluster, metres").range(0.05, 10),
+        param<double>("yaw_step_deg", 30.0, "yaw step between candidate headings, degrees").range(1, 180)}},
+      {"reward",
+       {param<double>("omega_d", 1.0, "weight of the dense progress reward r^d (Eq. 2)"),
+        param<double>("omega_s", 0.01, "slack penalty per step r^s (Eq. 2)"),
+        param<double>("goal_reward", 10.0, "sparse goal reward r^g on success (value not given in the paper)")}},
+      {"policy",
+       {param<int>("hidden_size", 128, "hidden feature size of encoder and decoder (paper: 128)").range(1, 4096),
+        param<int>("layers", 2, "graph encoder layers L (paper: 2)").range(1, 16),
+        param<int>("heads", 4, "attention heads (paper: 4)").range(1, 64),
+        param<int>("decoder_layers", 2, "MLP layers of the pointer-network decoder (paper: 2)").range(1, 16)}},
+  };
+  return schema;
+}
+
+const std::vector<std::string>& reserved_top_level_keys() {
+  static const std::vector<std::string> keys = {"seed", "pipeline"};
+  return keys;
+}
+
+CameraModel CameraSettings::model() const {
+  CameraModel m = CameraModel::from_fov(width, height, hfov_deg, vfov_deg);
+  m.min_depth = min_depth;
+  m.max_depth = max_depth;
+  return m;
+}
+
+Settings Settings::from_config(const Config& config) {
+  const YAML::Node& root = config.root();
+  std::vector<std::string> known = reserved_top_level_keys();
+  for (const auto& [name, specs] : settings_schema()) known.push_back(name);
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    const std::string guess = closest_match(key, known);
+    std::string list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    throw ConfigError(config.origin(key) + ": " + key + ": unknown top-level key" +
+                      (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; valid keys: " + list);
+  }
+
+  Settings s;
+  if (const YAML::Node seed = root["seed"]) {
+    YAML::Node holder(YAML::NodeType::Map);
+    holder["seed"] = seed;
+    const Params p = validate_params(holder, {param<int>("seed", 0, "random seed")}, "", config.origins());
+    s.seed = p.get<std::int64_t>("seed");
+  }
+  auto section = [&](const std::string& name) {
+    for (const auto& [n, specs] : settings_schema())
+      if (n == name) return validate_params(config.at(name), specs, name, config.origins());
+    throw ConfigError("internal: no settings section " + name);
+  };
+  const Params cam = section("camera");
+  s.camera.width = cam.get_int("width");
+  s.camera.height = cam.get_int("height");
+  s.camera.hfov_deg = cam.get_double("hfov_deg");
+  s.camera.vfov_deg = cam.get_double("vfov_deg");
+  s.camera.rate_hz = cam.get_double("rate_hz");
+  s.camera.min_depth = cam.get_double("min_depth");
+  s.camera.max_depth = cam.get_double("max_depth");
+  s.camera.depth_noise_std = cam.get_double("depth_noise_std");
+  if (s.camera.min_depth >= s.camera.max_depth)
+    throw ConfigError(config.origin("camera.min_depth") + ": camera.min_depth: " + std::to_string(s.camera.min_depth) +
+                      " must be below camera.max_depth (" + std::to_string(s.camera.max_depth) + ")");
+  const Params task = section("task");
+  s.task.step_limit = task.get_int("step_limit");
+  s.task.success_distance = task.get_double("success_distance");
+  const Params agent = section("agent");
+  s.agent.body_radius = agent.get_double("body_radius");
+  s.agent.v_max = agent.get_double("v_max");
+  s.agent.a_max = agent.get_double("a_max");
+  s.agent.yaw_rate_max_deg = agent.get_double("yaw_rate_max_deg");
+  const Params map = section("map");
+  s.map.resolution = map.get_double("resolution");
+  s.map.max_range = map.get_double("max_range");
+  const Params vp = section("viewpoints");
+  s.viewpoints.lambda_ig = vp.get_double("lambda_ig");
+  s.viewpoints.lambda_cov = vp.get_double("lambda_cov");
+  s.viewpoints.lambda_yaw = vp.get_double("lambda_yaw");
+  s.viewpoints.lambda_path = vp.get_double("lambda_path");
+  s.viewpoints.spacing = vp.get_double("spacing");
+  s.viewpoints.yaw_step_deg = vp.get_double("yaw_step_deg");
+  const Params rw = section("reward");
+  s.reward.omega_d = rw.get_double("omega_d");
+  s.reward.omega_s = rw.get_double("omega_s");
+  s.reward.goal_reward = rw.get_double("goal_reward");
+  const Params pol = section("policy");
+  s.policy.hidden_size = pol.get_int("hidden_size");
+  s.policy.layers = pol.get_int("layers");
+  s.policy.heads = pol.get_int("heads");
+  s.policy.decoder_layers = pol.get_int("decoder_layers");
+  if (s.policy.hidden_size % s.policy.heads != 0)
+    throw ConfigError(config.origin("policy.heads") + ": policy.heads: " + std::to_string(s.policy.heads) +
+                      " must divide policy.hidden_size (" + std::to_string(s.policy.hidden_size) + ")");
+  return s;
+}
+
+}  // namespace qnav

@@ -1,0 +1,1 @@
+qnav_add_plugin(NAME feature_match_stop SOURCES feature_match_stop.cpp)
