@@ -268,12 +268,31 @@ void Config::apply_override(const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(where + ": cannot parse value '" + text + "' as YAML: " + e.msg);
   }
+  // An override that reaches into an interpolated map (`matcher: ${pipeline.feature_matcher}`,
+  // then `pipeline.stop_criterion.matcher.ratio=0.7`) first copies the referenced map in, so the
+  // override edits that copy instead of replacing the reference with a one-key map.
+  {
+    static const std::regex whole(R"(^\$\{([A-Za-z0-9_.\-]+)\}$)");
+    std::string prefix;
+    for (size_t i = 0; i + 1 < parts.size(); ++i) {
+      prefix = join_path(prefix, parts[i]);
+      YAML::Node node = at(prefix);
+      std::smatch m;
+      if (!node.IsDefined()) break;
+      const std::string scalar = node.IsScalar() ? node.Scalar() : std::string();
+      if (!node.IsScalar() || !std::regex_match(scalar, m, whole)) continue;
+      const YAML::Node target = at(m[1]);
+      if (!target.IsDefined() || !target.IsMap()) break;
+      node = YAML::Clone(target);
+      record_all(*origins_, target, prefix, Layer{target, "${" + std::string(m[1]) + "} at " + origin(prefix), false});
+    }
+  }
   // Build {a: {b: {c: value}}} and merge it as the last layer.
   YAML::Node layer_doc(YAML::NodeType::Map);
   YAML::Node cur = layer_doc;
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
     cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
-    cur = cur[parts[i]];
+    cur.reset(cur[parts[i]]);  // re-point `cur`; plain assignment would overwrite the node
   }
   cur[parts.back()] = value;
   const Layer layer{layer_doc, where, false};

@@ -44,6 +44,23 @@ ParamSpec ParamSpec::one_of(std::vector<std::string> allowed) const {
 }
 
 namespace {
+void set_flow(YAML::Node n) {
+  if (n.IsMap() || n.IsSequence()) {
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    if (n.IsMap())
+      for (auto kv : n) set_flow(kv.second);
+    else
+      for (auto child : n) set_flow(child);
+  }
+}
+// A node as one line of flow YAML, whatever style it was written in.
+std::string flow_text(const YAML::Node& n) {
+  YAML::Node copy = YAML::Clone(n);
+  set_flow(copy);
+  YAML::Emitter e;
+  e << copy;
+  return e.c_str();
+}
 std::string number_text(double v) {
   std::ostringstream os;
   os << v;
@@ -132,9 +149,7 @@ namespace {
 std::string scalar_text(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "null";
   if (n.IsScalar()) return "\"" + n.Scalar() + "\"";
-  YAML::Emitter e;
-  e << YAML::Flow << n;
-  return e.c_str();
+  return flow_text(n);
 }
 
 [[noreturn]] void fail(const std::shared_ptr<const Origins>& origins, const std::string& path, const std::string& what) {
@@ -300,11 +315,7 @@ std::string to_yaml_text(const ParamValue& value) {
       for (const auto& s : v) p.push_back("\"" + s + "\"");
       return "[" + join(p, ", ") + "]";
     }
-    std::string operator()(const StageConfig& c) const {
-      YAML::Emitter e;
-      e << YAML::Flow << c.node;
-      return e.c_str();
-    }
+    std::string operator()(const StageConfig& c) const { return flow_text(c.node); }
   };
   return std::visit(Visitor{}, value);
 }

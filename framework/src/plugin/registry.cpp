@@ -280,7 +280,13 @@ Params PluginRegistry::validate(const std::string& stage, const StageConfig& con
     throw ConfigError(config.origin("type") + ": " + config.key_path + ": type '" + type +
                       "' reads simulator ground truth; declare it with 'oracle: true' on this stage");
   if (out_info) *out_info = info;
-  return validate_params(config.node, info->parameters(), config.key_path, config.origins, {"type", "oracle"});
+  const ParamList specs = info->parameters();
+  Params params = validate_params(config.node, specs, config.key_path, config.origins, {"type", "oracle"});
+  // Nested plugins (e.g. a stop criterion's matcher) are checked now too, so a config that
+  // passes `qnav config show` cannot fail later on a nested key.
+  for (const auto& spec : specs)
+    if (spec.type == ParamType::plugin) validate(spec.stage, params.get<StageConfig>(spec.name));
+  return params;
 }
 
 Plugin* PluginRegistry::create_plugin(const std::string& stage, const StageConfig& config, const Settings& settings) const {
