@@ -1,1 +1,39 @@
+# GoogleTest suites through ctest. Labels: `fast` (seconds) and `slow` (builds, installs or
+# flies episodes). `ctest -L fast` for the quick loop; the README command runs everything.
+include(GoogleTest)
 
+# Test-double plugins live in their own folders, never in the product's plugin folder.
+set(QNAV_TEST_PLUGIN_ROOT "${CMAKE_CURRENT_BINARY_DIR}/test_plugins")
+qnav_add_plugin(NAME test_stop SOURCES plugins/test_stop.cpp OUTPUT_DIRECTORY "${QNAV_TEST_PLUGIN_ROOT}/good" NO_INSTALL)
+qnav_add_plugin(NAME test_oracle SOURCES plugins/test_oracle.cpp OUTPUT_DIRECTORY "${QNAV_TEST_PLUGIN_ROOT}/good" NO_INSTALL)
+qnav_add_plugin(NAME test_stop_copy SOURCES plugins/test_stop.cpp OUTPUT_DIRECTORY "${QNAV_TEST_PLUGIN_ROOT}/shadow" NO_INSTALL)
+qnav_add_plugin(NAME abi_mismatch SOURCES plugins/abi_mismatch.cpp OUTPUT_DIRECTORY "${QNAV_TEST_PLUGIN_ROOT}/abi" NO_INSTALL)
+qnav_add_plugin(NAME undefined_symbol SOURCES plugins/undefined_symbol.cpp OUTPUT_DIRECTORY "${QNAV_TEST_PLUGIN_ROOT}/undefined" NO_INSTALL)
+set(QNAV_TEST_PLUGINS qnav_plugin_test_stop qnav_plugin_test_oracle qnav_plugin_test_stop_copy
+    qnav_plugin_abi_mismatch qnav_plugin_undefined_symbol)
+
+add_executable(qnav_tests
+  test_util.cpp
+  config_test.cpp
+  params_test.cpp
+  settings_test.cpp
+  registry_test.cpp
+  pipeline_test.cpp
+  cli_test.cpp
+  docs_test.cpp
+  orb_matcher_test.cpp)
+target_link_libraries(qnav_tests PRIVATE qnav qnav_warnings GTest::gtest_main)
+target_compile_definitions(qnav_tests PRIVATE
+  QNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  QNAV_TEST_PLUGIN_ROOT="${QNAV_TEST_PLUGIN_ROOT}"
+  QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}"
+  QNAV_CLI="$<TARGET_FILE:qnav_cli>")
+add_dependencies(qnav_tests ${QNAV_TEST_PLUGINS} qnav_cli qnav_plugin_orb_matcher qnav_plugin_feature_match_stop)
+gtest_discover_tests(qnav_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+
+# The out-of-tree plugin: install qnav into a scratch prefix, build examples/step_budget_stop
+# against the installed package, and load it by `type:` through QNAV_PLUGIN_PATH.
+add_test(NAME out_of_tree_plugin
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh"
+          "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/out_of_tree")
+set_tests_properties(out_of_tree_plugin PROPERTIES LABELS slow TIMEOUT 600)

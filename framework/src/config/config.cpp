@@ -62,6 +62,13 @@ void record_all(Origins& origins, const YAML::Node& node, const std::string& pat
   }
 }
 
+// A plugin map whose `type:` changes is replaced whole: the old type's parameters mean nothing
+// to the new type (swapping the stop criterion must not inherit the old one's keys).
+bool changes_type(const YAML::Node& existing, const YAML::Node& value) {
+  const YAML::Node old_type = existing["type"], new_type = value["type"];
+  return old_type && new_type && old_type.IsScalar() && new_type.IsScalar() && old_type.Scalar() != new_type.Scalar();
+}
+
 void merge(YAML::Node dst, const YAML::Node& src, const std::string& path, Origins& origins, const Layer& layer) {
   for (const auto& kv : src) {
     const std::string key = kv.first.as<std::string>();
@@ -74,7 +81,7 @@ void merge(YAML::Node dst, const YAML::Node& src, const std::string& path, Origi
       erase_under(origins, p);
       continue;
     }
-    if (existing && existing.IsMap() && value.IsMap()) {
+    if (existing && existing.IsMap() && value.IsMap() && !changes_type(existing, value)) {
       merge(dst[key], value, p, origins, layer);
       continue;
     }
@@ -153,8 +160,8 @@ class Composer {
         throw ConfigError(file.string() + ": defaults form a cycle: " + cycle + canonical.string());
       }
     stack_.push_back(canonical);
-    files.push_back(file.lexically_normal().string());
     add_document(read_yaml_file(file), file.lexically_normal().string(), file.parent_path());
+    files.push_back(file.lexically_normal().string());  // after its parents: merge order
     stack_.pop_back();
   }
 

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Sets up (packages, configure, build) and runs the whole test suite.
+#   usage: scripts/test.sh [PRESET] [ctest args...]   e.g. scripts/test.sh release -L fast
+set -euo pipefail
+cd "$(dirname "$0")/.."
+preset=${1:-release}
+shift || true
+bash scripts/setup.sh "$preset"
+ctest --preset "$preset" --output-on-failure "$@"
