@@ -12,6 +12,13 @@ find_package(Torch REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
+# Not on the design card: JSON for episode datasets and results (nlohmann-json3-dev), and
+# reading the Sweet Home 3D .sh3f zip archives in place (libzip-dev).
+find_package(nlohmann_json 3 REQUIRED)
+# libzip's CMake config names its command-line tools, which Debian packages separately: use
+# pkg-config instead. Target: PkgConfig::LIBZIP.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 if(QNAV_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()

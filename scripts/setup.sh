@@ -10,6 +10,7 @@ packages=(
   cmake ninja-build g++ pkg-config ccache
   libeigen3-dev liboctomap-dev libopencv-dev libyaml-cpp-dev libceres-dev libpcl-dev
   libtorch-dev libbenchmark-dev libgtest-dev libembree-dev libassimp-dev
+  nlohmann-json3-dev libzip-dev sweethome3d-furniture sweethome3d
 )
 
 missing=()
@@ -24,9 +25,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# Configure once; later runs only rebuild what changed.
-if [ ! -f "build/$preset/build.ninja" ]; then
-  cmake --preset "$preset" >"build-$preset-configure.log" 2>&1 || { cat "build-$preset-configure.log"; exit 1; }
-  mkdir -p "build/$preset" && mv "build-$preset-configure.log" "build/$preset/configure.log"
-fi
+# Configure (quietly; the log stays in build/), then build what changed.
+mkdir -p build
+cmake --preset "$preset" >"build/configure-$preset.log" 2>&1 || { cat "build/configure-$preset.log"; exit 1; }
 cmake --build --preset "$preset"

@@ -3,7 +3,7 @@
 #   usage: scripts/test.sh [PRESET] [ctest args...]   e.g. scripts/test.sh release -L fast
 set -euo pipefail
 cd "$(dirname "$0")/.."
-preset=${1:-release}
-shift || true
+preset=release
+if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then preset=$1; shift; fi
 bash scripts/setup.sh "$preset"
 ctest --preset "$preset" --output-on-failure "$@"

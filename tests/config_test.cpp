@@ -183,11 +183,51 @@ TEST(Config, InterpolationErrors) {
 }
 
 TEST(Config, LookupsDoNotCreateKeys) {
-  const Config cfg = Config::parse("a: {b: 1}\n", "inline.yaml");
+  const Config cfg = Config::parse("a: {b: 1}\nn: null_marker\n", "inline.yaml");
   EXPECT_FALSE(cfg.has("a.c"));
   EXPECT_FALSE(cfg.has("x.y.z"));
-  EXPECT_EQ(cfg.root().size(), 1u);
-  EXPECT_EQ(cfg.root()["a"].size(), 1u);
+  EXPECT_FALSE(cfg.has("a.b.c"));  // through a scalar: no throw, no key
+  EXPECT_EQ(cfg.to_yaml(), "a: {b: 1}\nn: null_marker\n");
+}
+
+TEST(Config, OverridesIntoInterpolatedMapsDoNotDependOnOrder) {
+  TempDir d;
+  const auto f = d.write("a.yaml", "m: {type: orb, ratio: 0.8, features: 1000}\nstop: {matcher: '${m}'}\n");
+  const Config one = Config::load(f, {"stop.matcher.ratio=0.6", "m.features=500"});
+  const Config two = Config::load(f, {"m.features=500", "stop.matcher.ratio=0.6"});
+  for (const Config* c : {&one, &two}) {
+    EXPECT_EQ(c->at("stop.matcher.features").as<int>(), 500);
+    EXPECT_DOUBLE_EQ(c->at("stop.matcher.ratio").as<double>(), 0.6);
+  }
+}
+
+TEST(Config, RemovingUnderAnAbsentKeyLeavesNothing) {
+  TempDir d;
+  const auto f = d.write("a.yaml", "pipeline: {stop: {type: x, matcher: {type: y}}}\n");
+  const Config c = Config::load(f, {"pipeline.stop=null", "pipeline.stop.matcher=null"});
+  EXPECT_FALSE(c.has("pipeline.stop"));
+}
+
+TEST(Config, EmbeddedInterpolationResolvesChains) {
+  TempDir d;
+  const auto f = d.write("a.yaml", "out: 'run_${seed}'\nseed: '${base}'\nbase: 7\n");
+  EXPECT_EQ(Config::load(f).at("out").as<std::string>(), "run_7");
+}
+
+TEST(Config, OnlyExplicitNullRemovesInOverrides) {
+  TempDir d;
+  const auto f = d.write("a.yaml", "colour: red\n");
+  EXPECT_EQ(Config::load(f, {"colour=#fff"}).at("colour").as<std::string>(), "#fff");
+  EXPECT_FALSE(Config::load(f, {"colour=~"}).has("colour"));
+  EXPECT_NE(config_error([&] { Config::load(f, {"colour= "}); }).find("no value after '='"), std::string::npos);
+}
+
+TEST(Config, NonStringKeysAreErrors) {
+  TempDir d;
+  const auto f = d.write("a.yaml", "a: 1\n? [x, y]\n: 2\n");
+  const std::string msg = config_error([&] { Config::load(f); });
+  EXPECT_NE(msg.find("map keys must be strings"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("a.yaml"), std::string::npos) << msg;
 }
 
 }  // namespace

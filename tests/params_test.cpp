@@ -86,6 +86,19 @@ TEST(Params, OutOfRangeAndChoices) {
             std::string::npos);
 }
 
+TEST(Params, IntsMustFitThirtyTwoBits) {
+  EXPECT_NE(error_of("stage: {needed: 1, count: 3000000000}\n").find("out of range"), std::string::npos);
+  const ParamList wide = {param<int>("n", 0, "an int").at_least(0)};
+  const Config cfg = Config::parse("s: {n: 3000000000}\n", "t.yaml");
+  try {
+    validate_params(cfg.at("s"), wide, "s", cfg.origins());
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.n: value \"3000000000\" does not fit a 32-bit integer"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Params, RequiredKeyMissing) {
   const std::string msg = error_of("stage: {count: 2}\n");
   EXPECT_NE(msg.find("stage.needed: required key is missing (double: must be set)"), std::string::npos) << msg;

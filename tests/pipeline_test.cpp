@@ -15,7 +15,8 @@ PluginRegistry& product_registry() {
 }
 
 TEST(Pipeline, BaseConfigBuildsWithRealPlugins) {
-  const Pipeline p = Pipeline::build(Config::load(kBase), product_registry());
+  const auto owned = Pipeline::build(Config::load(kBase), product_registry());
+  const Pipeline& p = *owned;
   ASSERT_TRUE(p.feature_matcher);
   ASSERT_TRUE(p.stop_criterion);
   EXPECT_FALSE(p.environment);
@@ -30,7 +31,8 @@ TEST(Pipeline, BaseConfigBuildsWithRealPlugins) {
 }
 
 TEST(Pipeline, NullRemovesAStage) {
-  const Pipeline p = Pipeline::build(Config::load(kBase, {"pipeline.stop_criterion=null"}), product_registry());
+  const auto owned = Pipeline::build(Config::load(kBase, {"pipeline.stop_criterion=null"}), product_registry());
+  const Pipeline& p = *owned;
   EXPECT_TRUE(p.feature_matcher);
   EXPECT_FALSE(p.stop_criterion);
   EXPECT_EQ(p.entries.size(), 1u);

@@ -97,6 +97,21 @@ TEST(Registry, TypeOfAnotherStageIsPointedOut) {
   EXPECT_NE(msg.find("'constant' is a feature_matcher plugin, not a stop_criterion plugin"), std::string::npos) << msg;
 }
 
+TEST(Registry, TypeMustBeAName) {
+  PluginRegistry reg({kGood});
+  Inline c("pipeline:\n  stop: {type: [counting]}\n");
+  const std::string msg = error_of([&] { reg.validate("stop_criterion", c.stage()); });
+  EXPECT_NE(msg.find("pipeline.stop.type: must be a plugin type name, got [counting]"), std::string::npos) << msg;
+}
+
+TEST(Registry, OnlyQnavLibrariesAreLoaded) {
+  test::TempDir d;
+  d.write("libsomething_else.so", "not ours, not even an ELF file");
+  PluginRegistry reg({d.path()});
+  EXPECT_TRUE(reg.failures().empty());
+  EXPECT_TRUE(reg.libraries().empty());
+}
+
 TEST(Registry, MissingTypeKey) {
   PluginRegistry reg({kGood});
   Inline c("pipeline:\n  stop: {threshold: 3}\n");

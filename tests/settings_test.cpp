@@ -32,6 +32,11 @@ TEST(Settings, BaseYamlHoldsThePapersSettings) {
   EXPECT_EQ(s.policy.hidden_size, 128);
   EXPECT_EQ(s.policy.layers, 2);
   EXPECT_EQ(s.policy.heads, 4);
+  // The values come from base.yaml itself, not only from the schema defaults.
+  const Config c = Config::load(kBase);
+  for (const char* key : {"camera.width", "map.resolution", "task.step_limit", "task.success_distance",
+                          "viewpoints.lambda_yaw", "reward.omega_s", "agent.v_max", "policy.heads"})
+    EXPECT_NE(c.origin(key).find("base.yaml:"), std::string::npos) << key;
 }
 
 TEST(Settings, CameraModelFromFov) {

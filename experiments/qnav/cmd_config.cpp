@@ -56,7 +56,8 @@ int run_pipeline(const Args& args) {
   std::vector<std::string> overrides;
   if (!split_config_args(args, file, overrides, error)) return usage_error("pipeline: " + error, help_pipeline);
   const Config config = Config::load(file, overrides);
-  const Pipeline pipeline = Pipeline::build(config, PluginRegistry::global());
+  const auto owned = Pipeline::build(config, PluginRegistry::global());
+  const Pipeline& pipeline = *owned;
   std::cout << "config: " << file << "\n";
   std::cout << "camera: " << pipeline.settings.camera.width << "x" << pipeline.settings.camera.height << ", "
             << pipeline.settings.camera.hfov_deg << "x" << pipeline.settings.camera.vfov_deg << " deg FOV; map "

@@ -22,6 +22,10 @@ void help_config();
 int run_pipeline(const Args& args);
 void help_pipeline();
 int run_docs(const Args& args);
+void help_dataset();
+int run_dataset(const Args& args);
+void help_eval();
+int run_eval(const Args& args);
 void help_docs();
 
 // Helpers shared by the subcommands.

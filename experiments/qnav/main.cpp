@@ -17,6 +17,10 @@ const Command kCommands[] = {
      qnav::cli::help_config},
     {"pipeline", "create every stage a config names and print the loaded pipeline", qnav::cli::run_pipeline,
      qnav::cli::help_pipeline},
+    {"dataset", "generate a benchmark split of episodes with the config's environment", qnav::cli::run_dataset,
+     qnav::cli::help_dataset},
+    {"eval", "run the pipeline on a dataset: SR / SPL / CFR per difficulty, pictures", qnav::cli::run_eval,
+     qnav::cli::help_eval},
     {"docs", "generate reference documentation from the parameter declarations", qnav::cli::run_docs,
      qnav::cli::help_docs},
 };
@@ -27,7 +31,10 @@ void help() {
             << qnav::version_string() << " (plugin ABI " << qnav::abi_version()
             << ").\n\n"
                "commands:\n";
-  for (const auto& c : kCommands) std::cout << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
+  for (const auto& c : kCommands) {
+    const std::string name = c.name;
+    std::cout << "  " << name << std::string(name.size() < 10 ? 10 - name.size() : 1, ' ') << c.summary << "\n";
+  }
   std::cout << "\nenvironment:\n"
                "  QNAV_PLUGIN_PATH   colon-separated folders searched for plugin .so files first\n"
                "  QNAV_CONFIG_PATH   colon-separated folders searched for configs and their defaults\n\n"

@@ -4,6 +4,8 @@
 
 #include "qnav/abi.hpp"
 #include "qnav/error.hpp"
+#include "qnav/ground_truth.hpp"
+#include "qnav/image_io.hpp"
 #include "qnav/pipeline.hpp"
 #include "qnav/types/camera.hpp"
 #include "qnav/types/pose.hpp"
@@ -34,6 +36,51 @@ NodeGenerator::~NodeGenerator() = default;
 SelectionPolicy::~SelectionPolicy() = default;
 TrajectoryPlanner::~TrajectoryPlanner() = default;
 StopCriterion::~StopCriterion() = default;
+
+GroundTruth::~GroundTruth() = default;
+
+const ObjectInstance* GroundTruth::instance(int id) const {
+  for (const auto& i : instances())
+    if (i.id == id) return &i;
+  return nullptr;
+}
+
+double GroundTruth::distance_to_instance(int id, const Eigen::Vector3d& p) const {
+  const ObjectInstance* inst = instance(id);
+  if (!inst) throw Error("ground truth: no object instance " + std::to_string(id));
+  return inst->box.exteriorDistance(p);
+}
+
+ImageRGB Environment::goal_image(const Episode& episode, const std::filesystem::path& dataset_dir) {
+  return read_image_rgb(dataset_dir / episode.goal_image);
+}
+
+std::vector<Episode> Environment::generate_episodes(const DatasetRequest&) {
+  throw Error("environment '" + dataset_name() + "' cannot generate episodes");
+}
+
+const char* to_string(Difficulty d) {
+  switch (d) {
+    case Difficulty::easy: return "easy";
+    case Difficulty::medium: return "medium";
+    case Difficulty::hard: return "hard";
+  }
+  return "?";
+}
+
+Difficulty difficulty_from_string(const std::string& s) {
+  if (s == "easy") return Difficulty::easy;
+  if (s == "medium") return Difficulty::medium;
+  if (s == "hard") return Difficulty::hard;
+  throw Error("unknown difficulty '" + s + "' (expected easy, medium or hard)");
+}
+
+bool difficulty_of(double d, Difficulty& out) {
+  // Paper, "Episode Settings": Easy 1.5-4.5 m, Medium 4.5-7 m, Hard > 7 m (Euclidean).
+  if (d < 1.5) return false;
+  out = d < 4.5 ? Difficulty::easy : d < 7.0 ? Difficulty::medium : Difficulty::hard;
+  return true;
+}
 
 double Pose::yaw() const {
   const Eigen::Vector3d x = orientation * Eigen::Vector3d::UnitX();

@@ -80,38 +80,46 @@ std::vector<PipelineEntry> Pipeline::check(const Config& config, const PluginReg
   return entries;
 }
 
-Pipeline Pipeline::build(const Config& config, const PluginRegistry& registry) {
-  Pipeline p;
+std::unique_ptr<Pipeline> Pipeline::build(const Config& config, const PluginRegistry& registry) {
+  auto owned = std::make_unique<Pipeline>();
+  Pipeline& p = *owned;
   p.settings = Settings::from_config(config);
   p.entries = check(config, registry);
+  // The environment comes first: oracle plugins created after it receive its ground truth.
+  const GroundTruth* truth = nullptr;
+  for (const auto& e : p.entries)
+    if (e.stage == Environment::kStageName) {
+      p.environment = registry.create<Environment>(config.stage(e.key_path), p.settings);
+      truth = p.environment->ground_truth();
+    }
   for (const auto& e : p.entries) {
     const StageConfig sc = config.stage(e.key_path);
     const std::string slot = e.key_path.substr(std::string("pipeline.").size());
+    if (e.stage == Environment::kStageName) continue;
     if (e.stage == NodeGenerator::kStageName) {
-      p.node_generators.emplace_back(slot.substr(slot.find('.') + 1), registry.create<NodeGenerator>(sc, p.settings));
-    } else if (slot == "environment") {
-      p.environment = registry.create<Environment>(sc, p.settings);
+      p.node_generators.emplace_back(slot.substr(slot.find('.') + 1),
+                                     registry.create<NodeGenerator>(sc, p.settings, truth));
     } else if (slot == "occupancy_map") {
-      p.occupancy_map = registry.create<OccupancyMap>(sc, p.settings);
+      p.occupancy_map = registry.create<OccupancyMap>(sc, p.settings, truth);
     } else if (slot == "detector") {
-      p.detector = registry.create<Detector>(sc, p.settings);
+      p.detector = registry.create<Detector>(sc, p.settings, truth);
     } else if (slot == "observation_encoder") {
-      p.observation_encoder = registry.create<ObservationEncoder>(sc, p.settings);
+      p.observation_encoder = registry.create<ObservationEncoder>(sc, p.settings, truth);
     } else if (slot == "object_encoder") {
-      p.object_encoder = registry.create<ObjectEncoder>(sc, p.settings);
+      p.object_encoder = registry.create<ObjectEncoder>(sc, p.settings, truth);
     } else if (slot == "label_encoder") {
-      p.label_encoder = registry.create<LabelEncoder>(sc, p.settings);
+      p.label_encoder = registry.create<LabelEncoder>(sc, p.settings, truth);
     } else if (slot == "feature_matcher") {
-      p.feature_matcher = registry.create<FeatureMatcher>(sc, p.settings);
+      p.feature_matcher = registry.create<FeatureMatcher>(sc, p.settings, truth);
     } else if (slot == "selection_policy") {
-      p.selection_policy = registry.create<SelectionPolicy>(sc, p.settings);
+      p.selection_policy = registry.create<SelectionPolicy>(sc, p.settings, truth);
     } else if (slot == "trajectory_planner") {
-      p.trajectory_planner = registry.create<TrajectoryPlanner>(sc, p.settings);
+      p.trajectory_planner = registry.create<TrajectoryPlanner>(sc, p.settings, truth);
     } else if (slot == "stop_criterion") {
-      p.stop_criterion = registry.create<StopCriterion>(sc, p.settings);
+      p.stop_criterion = registry.create<StopCriterion>(sc, p.settings, truth);
     }
   }
-  return p;
+  return owned;
 }
 
 std::string describe_pipeline(const std::vector<PipelineEntry>& entries) {

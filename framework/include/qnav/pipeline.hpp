@@ -43,8 +43,13 @@ class Pipeline {
  public:
   // Validates the settings and every stage's parameters without creating anything.
   static std::vector<PipelineEntry> check(const Config& config, const PluginRegistry& registry);
-  // Validates and creates every configured stage.
-  static Pipeline build(const Config& config, const PluginRegistry& registry);
+  // Validates and creates every configured stage. The pipeline stays where it is built
+  // (plugins keep a pointer to its settings); `registry` must outlive it.
+  static std::unique_ptr<Pipeline> build(const Config& config, const PluginRegistry& registry);
+
+  Pipeline() = default;
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
 
   Settings settings;
   std::vector<PipelineEntry> entries;

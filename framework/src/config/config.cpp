@@ -27,6 +27,13 @@ struct Layer {
   bool has_lines = true;
 };
 
+// Map keys must be strings; anything else (`? [a]: 1`, `~: 1`) is an error naming the line.
+std::string key_string(const YAML::Node& key, const std::string& where) {
+  if (!key.IsScalar())
+    throw ConfigError(where + ":" + std::to_string(key.Mark().line + 1) + ": map keys must be strings");
+  return key.Scalar();
+}
+
 std::string join_path(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
@@ -56,10 +63,21 @@ std::string label(const Layer& layer, const YAML::Node& node) {
 void record_all(Origins& origins, const YAML::Node& node, const std::string& path, const Layer& layer) {
   origins[path] = label(layer, node);
   if (node.IsMap()) {
-    for (const auto& kv : node) record_all(origins, kv.second, join_path(path, kv.first.as<std::string>()), layer);
+    for (const auto& kv : node) record_all(origins, kv.second, join_path(path, key_string(kv.first, layer.source)), layer);
   } else if (node.IsSequence()) {
     for (size_t i = 0; i < node.size(); ++i) record_all(origins, node[i], path + "[" + std::to_string(i) + "]", layer);
   }
+}
+
+// Drops null values (removal markers) that no earlier layer had anything to remove from.
+void drop_nulls(YAML::Node node) {
+  if (!node.IsMap()) return;
+  std::vector<std::string> nulls;
+  for (const auto& kv : node) {
+    if (kv.second.IsNull()) nulls.push_back(kv.first.Scalar());
+    else drop_nulls(kv.second);
+  }
+  for (const auto& k : nulls) node.remove(k);
 }
 
 // A plugin map whose `type:` changes is replaced whole: the old type's parameters mean nothing
@@ -71,7 +89,7 @@ bool changes_type(const YAML::Node& existing, const YAML::Node& value) {
 
 void merge(YAML::Node dst, const YAML::Node& src, const std::string& path, Origins& origins, const Layer& layer) {
   for (const auto& kv : src) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = key_string(kv.first, layer.source);
     const std::string p = join_path(path, key);
     const YAML::Node& value = kv.second;
     const YAML::Node& cdst = dst;
@@ -85,27 +103,23 @@ void merge(YAML::Node dst, const YAML::Node& src, const std::string& path, Origi
       merge(dst[key], value, p, origins, layer);
       continue;
     }
+    YAML::Node copy = YAML::Clone(value);
+    if (!existing && copy.IsMap() && copy.size() > 0) {
+      // Removing keys under a key that does not exist (any more) removes nothing: do not
+      // leave an empty map behind that would later fail as a stage without `type:`.
+      drop_nulls(copy);
+      if (copy.size() == 0) continue;
+    }
     erase_under(origins, p);
-    dst[key] = YAML::Clone(value);
+    dst[key] = copy;
     record_all(origins, value, p, layer);
   }
-}
-
-// Drops null values (removal markers) that no earlier layer had anything to remove from.
-void drop_nulls(YAML::Node node) {
-  if (!node.IsMap()) return;
-  std::vector<std::string> nulls;
-  for (const auto& kv : node) {
-    if (kv.second.IsNull()) nulls.push_back(kv.first.as<std::string>());
-    else drop_nulls(kv.second);
-  }
-  for (const auto& k : nulls) node.remove(k);
 }
 
 fs::path libqnav_dir() {
   Dl_info info{};
   if (dladdr(reinterpret_cast<void*>(&config_search_path), &info) && info.dli_fname)
-    return fs::path(info.dli_fname).parent_path();
+    return fs::weakly_canonical(fs::path(info.dli_fname)).parent_path();
   return {};
 }
 
@@ -196,12 +210,12 @@ std::vector<fs::path> config_search_path() {
   if (const char* env = std::getenv("QNAV_CONFIG_PATH"))
     for (const auto& d : split(env, ':'))
       if (!d.empty()) dirs.emplace_back(d);
-#ifdef QNAV_SOURCE_CONFIG_DIR
-  if (fs::is_directory(QNAV_SOURCE_CONFIG_DIR)) dirs.emplace_back(QNAV_SOURCE_CONFIG_DIR);
-#endif
   const fs::path lib = libqnav_dir();
-  if (!lib.empty()) {
-    const fs::path installed = lib.parent_path() / "share" / "qnav" / "configs";
+  std::error_code ec;
+  if (!lib.empty() && fs::equivalent(lib, QNAV_BUILD_LIB_DIR, ec)) {
+    if (fs::is_directory(QNAV_SOURCE_CONFIG_DIR)) dirs.emplace_back(QNAV_SOURCE_CONFIG_DIR);
+  } else if (!lib.empty()) {
+    const fs::path installed = (lib / QNAV_LIB_TO_CONFIGS).lexically_normal();
     if (fs::is_directory(installed)) dirs.push_back(installed);
   }
   return dirs;
@@ -226,13 +240,18 @@ Config Config::load(const fs::path& file, const std::vector<std::string>& overri
         break;
       }
   }
-  if (!fs::is_regular_file(path)) throw ConfigError(file.string() + ": config file not found");
+  if (!fs::is_regular_file(path)) {
+    std::string where = "\n  " + fs::absolute(file).string();
+    if (file.is_relative())
+      for (const auto& d : config_search_path()) where += "\n  " + (d / file).string();
+    throw ConfigError(file.string() + ": config file not found; looked for:" + where);
+  }
   Composer composer;
   composer.add_file(path);
   Config c;
   c.files_ = composer.files;
   apply_layers(c.root_, *c.origins_, composer.layers);
-  for (const auto& o : overrides) c.apply_override(o);
+  c.apply_overrides(overrides);
   c.resolve_interpolations();
   return c;
 }
@@ -252,9 +271,33 @@ Config Config::parse(const std::string& yaml_text, const std::string& source_nam
   c.files_ = composer.files;
   c.files_.push_back(source_name);
   apply_layers(c.root_, *c.origins_, composer.layers);
-  for (const auto& o : overrides) c.apply_override(o);
+  c.apply_overrides(overrides);
   c.resolve_interpolations();
   return c;
+}
+
+bool Config::reaches_into_interpolation(const std::string& assignment) const {
+  static const std::regex whole(R"(^\$\{([A-Za-z0-9_.\-]+)\}$)");
+  const auto parts = split(assignment.substr(0, assignment.find('=')), '.');
+  std::string prefix;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    prefix = join_path(prefix, parts[i]);
+    const YAML::Node node = at(prefix);
+    if (!node.IsDefined()) return false;
+    if (node.IsScalar() && std::regex_match(node.Scalar(), whole)) return true;
+  }
+  return false;
+}
+
+void Config::apply_overrides(const std::vector<std::string>& overrides) {
+  // Overrides that edit a copy of an interpolated map go last, so the copy sees every other
+  // override whatever the order on the command line.
+  std::vector<std::string> into_copies;
+  for (const auto& o : overrides) {
+    if (reaches_into_interpolation(o)) into_copies.push_back(o);
+    else apply_override(o);
+  }
+  for (const auto& o : into_copies) apply_override(o);
 }
 
 void Config::apply_override(const std::string& assignment) {
@@ -264,7 +307,8 @@ void Config::apply_override(const std::string& assignment) {
     throw ConfigError(where + ": expected key.path=value (for example map.resolution=0.2)");
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
-  if (text.empty()) throw ConfigError(where + ": no value after '=' (write key=null to remove a key)");
+  if (text.find_first_not_of(" \t") == std::string::npos)
+    throw ConfigError(where + ": no value after '=' (write key=null to remove a key)");
   const auto parts = split(key, '.');
   for (const auto& p : parts)
     if (p.empty()) throw ConfigError(where + ": empty component in key path '" + key + "'");
@@ -275,6 +319,9 @@ void Config::apply_override(const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(where + ": cannot parse value '" + text + "' as YAML: " + e.msg);
   }
+  // Only an explicit null removes; text that YAML reads as nothing (`#fff`) stays a string.
+  static const std::regex explicit_null(R"(^\s*(null|Null|NULL|~)\s*$)");
+  if (value.IsNull() && !std::regex_match(text, explicit_null)) value = YAML::Node(text);
   // An override that reaches into an interpolated map (`matcher: ${pipeline.feature_matcher}`,
   // then `pipeline.stop_criterion.matcher.ratio=0.7`) first copies the referenced map in, so the
   // override edits that copy instead of replacing the reference with a one-key map.
@@ -338,7 +385,8 @@ void Config::resolve_interpolations() {
         auto begin = std::sregex_iterator(s.begin(), s.end(), embedded);
         size_t last = 0;
         for (auto it = begin; it != std::sregex_iterator(); ++it) {
-          const YAML::Node target = lookup((*it)[1], path);
+          YAML::Node target = YAML::Clone(lookup((*it)[1], path));
+          walk(target, (*it)[1], depth + 1);
           if (!target.IsScalar())
             throw ConfigError(origin(path) + ": " + path + ": ${" + std::string((*it)[1]) +
                               "} inside a string must name a scalar");

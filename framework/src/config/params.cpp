@@ -195,6 +195,8 @@ ParamValue convert(const ParamSpec& spec, const YAML::Node& n, const std::shared
     case ParamType::integer: {
       const double v = to_number(n, o, path, true);
       check_range(spec, v, o, path, n);
+      if (spec.narrow_int && (v < -2147483648.0 || v > 2147483647.0))
+        fail(o, path, "value " + scalar_text(n) + " does not fit a 32-bit integer");
       return n.as<std::int64_t>();
     }
     case ParamType::number: {
@@ -261,7 +263,8 @@ Params validate_params(const YAML::Node& node, const ParamList& specs, const std
   for (const auto& s : specs) names.push_back(s.name);
   if (node.IsMap()) {
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(origins, key_path, "map keys must be strings");
+      const std::string key = kv.first.Scalar();
       if (std::find(reserved.begin(), reserved.end(), key) != reserved.end()) continue;
       if (std::find(names.begin(), names.end(), key) != names.end()) continue;
       std::vector<std::string> all = names;

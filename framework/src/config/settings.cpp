@@ -47,6 +47,19 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<int>("layers", 2, "graph encoder layers L (paper: 2)").range(1, 16),
         param<int>("heads", 4, "attention heads (paper: 4)").range(1, 64),
         param<int>("decoder_layers", 2, "MLP layers of the pointer-network decoder (paper: 2)").range(1, 16)}},
+      {"dataset",
+       {param<std::string>("split", "test", "benchmark split (paper: 80 train / 10 test scenes)").one_of({"train", "test"}),
+        param<int>("episodes_per_difficulty", 10, "episodes per difficulty, balanced Easy / Medium / Hard").range(1, 100000),
+        param<std::string>("root", "data/datasets", "folder holding <environment>/<split>/episodes.json")}},
+      {"eval",
+       {param<std::string>("out", "", "results folder ('' = results/<config file name>)"),
+        param<int>("max_episodes", 0, "evaluate at most this many episodes (0 = all)").at_least(0),
+        param<std::vector<std::string>>("difficulties", std::vector<std::string>{"easy", "medium", "hard"},
+                                        "difficulties to evaluate")
+            .one_of({"easy", "medium", "hard"}),
+        param<bool>("pictures", true, "write a top-down picture per episode"),
+        param<int>("max_planning_failures", 5, "end an episode after this many decisions without a trajectory")
+            .range(1, 1000)}},
   };
   return schema;
 }
@@ -128,6 +141,16 @@ Settings Settings::from_config(const Config& config) {
   s.policy.layers = pol.get_int("layers");
   s.policy.heads = pol.get_int("heads");
   s.policy.decoder_layers = pol.get_int("decoder_layers");
+  const Params ds = section("dataset");
+  s.dataset.split = ds.get<std::string>("split");
+  s.dataset.episodes_per_difficulty = ds.get_int("episodes_per_difficulty");
+  s.dataset.root = ds.get<std::string>("root");
+  const Params ev = section("eval");
+  s.eval.out = ev.get<std::string>("out");
+  s.eval.max_episodes = ev.get_int("max_episodes");
+  s.eval.difficulties = ev.get<std::vector<std::string>>("difficulties");
+  s.eval.pictures = ev.get<bool>("pictures");
+  s.eval.max_planning_failures = ev.get_int("max_planning_failures");
   if (s.policy.hidden_size % s.policy.heads != 0)
     throw ConfigError(config.origin("policy.heads") + ": policy.heads: " + std::to_string(s.policy.heads) +
                       " must divide policy.hidden_size (" + std::to_string(s.policy.hidden_size) + ")");

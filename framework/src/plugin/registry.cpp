@@ -60,13 +60,19 @@ const LoadedLibrary& load_library(const fs::path& file) {
   LoadedLibrary lib;
   lib.path = key;
   LoadContext ctx;
-  LoadContext* previous = current_load();
-  current_load() = &ctx;
-  dlerror();
-  // RTLD_NODELETE: the code stays mapped for the life of the process, so no plugin object can
-  // outlive it, whatever the destruction order at exit.
-  void* handle = dlopen(key.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
-  current_load() = previous;
+  struct CurrentLoad {  // restores the previous context however dlopen returns
+    LoadContext* previous;
+    explicit CurrentLoad(LoadContext* c) : previous(current_load()) { current_load() = c; }
+    ~CurrentLoad() { current_load() = previous; }
+  };
+  void* handle = nullptr;
+  {
+    const CurrentLoad scope(&ctx);
+    dlerror();
+    // RTLD_NODELETE: the code stays mapped for the life of the process, so no plugin object
+    // can outlive it, whatever the destruction order at exit.
+    handle = dlopen(key.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+  }
   if (!handle) {
     const char* err = dlerror();
     lib.error = err ? err : "dlopen failed";
@@ -172,7 +178,9 @@ void PluginRegistry::ensure_loaded() const {
       if (!fs::is_directory(folder, ec)) continue;
       std::vector<fs::path> files;
       for (const auto& entry : fs::directory_iterator(folder, ec))
-        if (entry.path().extension() == ".so" && (entry.is_regular_file(ec) || entry.is_symlink(ec)))
+        // Only qnav_*.so: a folder on QNAV_PLUGIN_PATH may hold other libraries too.
+        if (entry.path().extension() == ".so" && entry.path().filename().string().rfind("qnav_", 0) == 0 &&
+            (entry.is_regular_file(ec) || entry.is_symlink(ec)))
           files.push_back(entry.path());
       std::sort(files.begin(), files.end());
       for (const auto& file : files) {
@@ -260,6 +268,12 @@ Params PluginRegistry::validate(const std::string& stage, const StageConfig& con
   if (!config.node.IsMap())
     throw ConfigError(where + ": expected a map with 'type:' naming a " + stage + " plugin");
   const YAML::Node type_node = config.node["type"];
+  if (type_node && !type_node.IsNull() && !type_node.IsScalar()) {
+    YAML::Emitter e;
+    e << YAML::Flow << type_node;
+    throw ConfigError(config.origin("type") + ": " + config.child_path("type") + ": must be a plugin type name, got " +
+                      e.c_str());
+  }
   if (!type_node || !type_node.IsScalar() || type_node.Scalar().empty()) {
     std::string names;
     for (const auto* p : list(stage)) names += (names.empty() ? "" : ", ") + p->type;
@@ -289,7 +303,8 @@ Params PluginRegistry::validate(const std::string& stage, const StageConfig& con
   return params;
 }
 
-Plugin* PluginRegistry::create_plugin(const std::string& stage, const StageConfig& config, const Settings& settings) const {
+Plugin* PluginRegistry::create_plugin(const std::string& stage, const StageConfig& config, const Settings& settings,
+                                      const GroundTruth* ground_truth) const {
   const PluginInfo* info = nullptr;
   const Params params = validate(stage, config, &info);
   PluginContext ctx;
@@ -297,6 +312,7 @@ Plugin* PluginRegistry::create_plugin(const std::string& stage, const StageConfi
   ctx.registry = this;
   ctx.key_path = config.key_path;
   ctx.oracle = config.node["oracle"] && config.node["oracle"].as<bool>();
+  ctx.ground_truth = ctx.oracle ? ground_truth : nullptr;
   try {
     return info->factory(params, ctx);
   } catch (const Error&) {

@@ -46,7 +46,9 @@ class Config {
   std::string to_yaml() const;
 
  private:
+  void apply_overrides(const std::vector<std::string>& overrides);
   void apply_override(const std::string& assignment);
+  bool reaches_into_interpolation(const std::string& assignment) const;
   void resolve_interpolations();
 
   YAML::Node root_;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct ParamSpec {
   std::optional<double> max;
   std::vector<std::string> choices;  // strings and string-list elements; empty = any
   std::string stage;                 // plugin parameters: the stage interface of the nested plugin
+  bool narrow_int = false;           // declared as `int`: values must fit 32 bits (Params::get_int)
 
   bool required() const { return std::holds_alternative<std::monostate>(default_value); }
 
@@ -64,6 +66,7 @@ ParamSpec param(std::string name, T default_value, std::string doc) {
   s.type = detail::ParamTypeOf<T>::value;
   s.default_value = typename detail::ParamTypeOf<T>::stored(default_value);
   s.doc = std::move(doc);
+  s.narrow_int = std::is_same_v<T, int>;
   return s;
 }
 
@@ -74,6 +77,7 @@ ParamSpec required_param(std::string name, std::string doc) {
   s.name = std::move(name);
   s.type = detail::ParamTypeOf<T>::value;
   s.doc = std::move(doc);
+  s.narrow_int = std::is_same_v<T, int>;
   return s;
 }
 

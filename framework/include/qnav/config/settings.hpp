@@ -59,6 +59,22 @@ struct PolicySettings {
   int hidden_size = 128, layers = 2, heads = 4, decoder_layers = 2;
 };
 
+// `qnav dataset`: which split to generate and where datasets live.
+struct DatasetSettings {
+  std::string split = "test";
+  int episodes_per_difficulty = 10;
+  std::string root = "data/datasets";
+};
+
+// `qnav eval`: where results go and which episodes run.
+struct EvalSettings {
+  std::string out;            // "" = results/<config file stem>
+  int max_episodes = 0;       // 0 = all
+  std::vector<std::string> difficulties{"easy", "medium", "hard"};
+  bool pictures = true;
+  int max_planning_failures = 5;
+};
+
 struct Settings {
   std::int64_t seed = 0;
   CameraSettings camera;
@@ -68,6 +84,8 @@ struct Settings {
   ViewpointSettings viewpoints;
   RewardSettings reward;
   PolicySettings policy;
+  DatasetSettings dataset;
+  EvalSettings eval;
 
   // Validates every top-level section of `config` (unknown sections and keys are errors).
   static Settings from_config(const Config& config);

@@ -8,6 +8,7 @@
 
 namespace qnav {
 
+class GroundTruth;
 class PluginRegistry;
 struct Settings;
 
@@ -27,6 +28,9 @@ struct PluginContext {
   const PluginRegistry* registry = nullptr;  // to create nested plugins
   std::string key_path;                      // where this plugin sits in the config
   bool oracle = false;                       // the config declared this instance an oracle
+  // Simulator ground truth: set only for oracle plugins declared `oracle: true`, and only
+  // when the environment has ground truth. Its contents follow the current episode.
+  const GroundTruth* ground_truth = nullptr;
 
   // Creates a nested plugin from a `plugin_param` value (e.g. a stop criterion's matcher).
   template <class StageT>

@@ -1,7 +1,8 @@
 #pragma once
 // The plugin registry (anchor: Nav2's pluginlib, without ROS).
 //
-// Plugins are MODULE libraries (*.so). The registry loads every .so in its search folders:
+// Plugins are MODULE libraries named qnav_*.so. The registry loads every such file in its
+// search folders:
 //   1. each folder of QNAV_PLUGIN_PATH (colon-separated), in order;
 //   2. the plugin folder next to libqnav: <libdir>/qnav/plugins (the build tree and the
 //      install tree use the same layout, so both find their own plugins);
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "qnav/config/stage_config.hpp"
 #include "qnav/error.hpp"
 #include "qnav/plugin/plugin.hpp"
 
@@ -55,19 +57,22 @@ class PluginRegistry {
   Params validate(const std::string& stage, const StageConfig& config, const PluginInfo** info = nullptr) const;
 
   // Creates the plugin named by `config` for stage interface StageT.
+  // `ground_truth` reaches the plugin only if its config declares `oracle: true`.
   template <class StageT>
-  std::unique_ptr<StageT> create(const StageConfig& config, const Settings& settings) const {
-    Plugin* p = create_plugin(StageT::kStageName, config, settings);
+  std::unique_ptr<StageT> create(const StageConfig& config, const Settings& settings,
+                                 const GroundTruth* ground_truth = nullptr) const {
+    Plugin* p = create_plugin(StageT::kStageName, config, settings, ground_truth);
     StageT* typed = dynamic_cast<StageT*>(p);
     if (!typed) {
       delete p;
-      throw PluginError(std::string("plugin for ") + StageT::kStageName + " does not implement that interface");
+      throw PluginError(config.key_path + ": type '" + config.type() + "' does not implement " + StageT::kStageName);
     }
     return std::unique_ptr<StageT>(typed);
   }
 
   // Untyped creation (the caller owns the result).
-  Plugin* create_plugin(const std::string& stage, const StageConfig& config, const Settings& settings) const;
+  Plugin* create_plugin(const std::string& stage, const StageConfig& config, const Settings& settings,
+                        const GroundTruth* ground_truth = nullptr) const;
 
   // An error message for an unknown `type` of `stage` (exposed for tests and the CLI).
   std::string unknown_type_message(const std::string& stage, const std::string& type) const;
@@ -82,11 +87,13 @@ class PluginRegistry {
 
 // The folders the global registry searches (2. and 3. above, after QNAV_PLUGIN_PATH).
 std::vector<std::filesystem::path> default_plugin_folders();
+// Note: PluginInfo pointers (PipelineEntry::info) point into the registry; keep the registry
+// alive as long as anything it created or described.
 
 template <class StageT>
 std::unique_ptr<StageT> PluginContext::create(const StageConfig& config) const {
   if (!registry || !settings) throw PluginError(key_path + ": no plugin registry in this context");
-  return registry->create<StageT>(config, *settings);
+  return registry->create<StageT>(config, *settings, ground_truth);
 }
 
 }  // namespace qnav

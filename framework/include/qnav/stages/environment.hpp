@@ -1,17 +1,31 @@
 #pragma once
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "qnav/plugin/plugin.hpp"
+#include "qnav/types/episode.hpp"
 #include "qnav/types/observation.hpp"
 #include "qnav/types/trajectory.hpp"
 
 namespace qnav {
 
+class GroundTruth;
+
 // What the environment reports after executing a trajectory.
 struct ExecutionResult {
-  std::vector<Observation> frames;  // camera frames along the flight, in time order
+  std::vector<Observation> frames;  // camera frames along the flight at camera.rate_hz, in time order
   bool collided = false;            // the body touched an obstacle; the episode ends
   double path_length = 0.0;         // metres actually flown
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // at the end of the execution
+};
+
+// What `qnav dataset` asks an environment for.
+struct DatasetRequest {
+  std::string split;                   // "train" or "test"
+  int episodes_per_difficulty = 10;    // balanced Easy / Medium / Hard
+  std::filesystem::path output_dir;    // goal images go to output_dir / "goal_images"
+  std::uint64_t seed = 0;
 };
 
 // The world the quadrotor flies in: a simulator scene, a user scan or a real drone.
@@ -19,10 +33,18 @@ class Environment : public Plugin {
  public:
   static constexpr const char* kStageName = "environment";
   ~Environment() override;
-  // The current observation o_t with pose x_t.
-  virtual Observation observe() = 0;
+  // Places the quadrotor at the episode's start (loading its scene) and returns o_0.
+  virtual Observation reset(const Episode& episode) = 0;
   // Flies a position + yaw reference through the tracking model.
   virtual ExecutionResult execute(const Trajectory& trajectory) = 0;
+  // The goal image I_g of an episode from a dataset folder (PNG, RGB).
+  virtual ImageRGB goal_image(const Episode& episode, const std::filesystem::path& dataset_dir);
+  // Ground truth of the current episode, or null (a real drone has none).
+  virtual const GroundTruth* ground_truth() const { return nullptr; }
+  // Generates a benchmark split; environments that cannot (a real drone) throw Error.
+  virtual std::vector<Episode> generate_episodes(const DatasetRequest& request);
+  // A short name for dataset folders, e.g. "apartment".
+  virtual std::string dataset_name() const = 0;
 };
 
 }  // namespace qnav

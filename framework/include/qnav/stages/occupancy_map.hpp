@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "qnav/plugin/plugin.hpp"
 #include "qnav/types/camera.hpp"
@@ -15,10 +16,14 @@ class OccupancyMap : public Plugin {
  public:
   static constexpr const char* kStageName = "occupancy_map";
   ~OccupancyMap() override;
+  // Forgets everything (a new episode).
+  virtual void reset() = 0;
   // Integrates one depth frame taken by `camera` at `camera_pose` (camera looks along body x).
   virtual void integrate(const DepthImage& depth, const Pose& camera_pose, const CameraModel& camera) = 0;
   virtual VoxelState state(const Eigen::Vector3d& point) const = 0;
   virtual double resolution() const = 0;
+  // Bounds of everything observed so far (empty box before the first frame).
+  virtual Eigen::AlignedBox3d known_bounds() const = 0;
 };
 
 }  // namespace qnav

@@ -10,6 +10,7 @@ namespace qnav {
 struct SelectionInput {
   const std::vector<ActionNode>* nodes = nullptr;
   Pose pose;
+  int step = 0;
 };
 
 // Picks one action node per decision (paper: graph encoder + pointer network, PPO).
@@ -17,6 +18,7 @@ class SelectionPolicy : public Plugin {
  public:
   static constexpr const char* kStageName = "selection_policy";
   ~SelectionPolicy() override;
+  virtual void reset() {}
   // Index into *input.nodes; -1 when there is nothing worth selecting.
   virtual int select(const SelectionInput& input) = 0;
 };

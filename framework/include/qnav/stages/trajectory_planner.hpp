@@ -8,10 +8,11 @@ namespace qnav {
 
 class OccupancyMap;
 
-// Start state of a plan: pose plus current velocity for a smooth continuation.
-struct PlannerStart {
-  Pose pose;
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+struct PlannerInput {
+  Pose start;
+  Eigen::Vector3d start_velocity = Eigen::Vector3d::Zero();
+  Viewpoint goal;
+  const OccupancyMap* map = nullptr;  // null if the pipeline has no map
 };
 
 // Turns a selected viewpoint into a flyable reference (paper: hybrid A* + cubic B-spline, Eq. 5).
@@ -19,8 +20,9 @@ class TrajectoryPlanner : public Plugin {
  public:
   static constexpr const char* kStageName = "trajectory_planner";
   ~TrajectoryPlanner() override;
+  virtual void reset() {}
   // An empty trajectory means no safe plan was found.
-  virtual Trajectory plan(const PlannerStart& start, const Viewpoint& goal, const OccupancyMap& map) = 0;
+  virtual Trajectory plan(const PlannerInput& input) = 0;
 };
 
 }  // namespace qnav

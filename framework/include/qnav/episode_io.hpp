@@ -1,0 +1,26 @@
+#pragma once
+// Episode datasets on disk: DIR/episodes.json (habitat InstanceImageNav-like fields) plus
+// DIR/goal_images/<episode_id>.png.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "qnav/types/episode.hpp"
+
+namespace qnav {
+
+struct Dataset {
+  std::string name;   // environment dataset name, e.g. "apartment"
+  std::string split;  // "train" / "test"
+  std::uint64_t seed = 0;
+  std::string environment_config;  // the environment stage's YAML it was generated with
+  std::vector<Episode> episodes;
+};
+
+void write_dataset(const std::filesystem::path& dir, const Dataset& dataset);
+// Throws Error naming the file and the episode index for a missing or malformed field.
+Dataset read_dataset(const std::filesystem::path& dir);
+// DIR for a dataset: <root>/<name>/<split>
+std::filesystem::path dataset_dir(const std::filesystem::path& root, const std::string& name, const std::string& split);
+
+}  // namespace qnav

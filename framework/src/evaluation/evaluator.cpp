@@ -1,0 +1,113 @@
+#include "qnav/evaluation/evaluator.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "qnav/error.hpp"
+#include "qnav/evaluation/topdown_picture.hpp"
+#include "qnav/ground_truth.hpp"
+#include "qnav/image_io.hpp"
+#include "qnav/progress.hpp"
+
+namespace qnav {
+
+namespace {
+EpisodeRecord base_record(const Episode& e) {
+  EpisodeRecord r;
+  r.episode_id = e.episode_id;
+  r.scene_id = e.scene_id;
+  r.difficulty = e.difficulty;
+  r.goal_object_id = e.goal_object_id;
+  r.object_category = e.object_category;
+  r.geodesic_distance = e.geodesic_distance;
+  r.final_pose = e.start;
+  return r;
+}
+}  // namespace
+
+EpisodeRecord judge_episode(const Episode& episode, const NavigationOutcome& o, const GroundTruth& truth,
+                            double success_distance) {
+  EpisodeRecord r = base_record(episode);
+  r.termination = o.termination;
+  r.reason = o.reason;
+  r.steps = o.steps;
+  r.frames = o.frames;
+  r.path_length = o.path_length;
+  r.trajectory = o.trajectory;
+  r.final_pose = o.final_observation.pose;
+  r.stopped = o.termination == Termination::stopped;
+  r.collided = o.termination == Termination::collision;
+  r.final_distance = truth.distance_to_instance(episode.goal_object_id, r.final_pose.position);
+  r.final_visible_pixels = truth.visible_pixels(episode.goal_object_id, r.final_pose);
+  r.success = r.stopped && r.final_distance <= success_distance && r.final_visible_pixels >= truth.min_visible_pixels();
+  r.spl = success_weighted_path_length(r.success, r.geodesic_distance, r.path_length);
+  return r;
+}
+
+EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dataset& dataset,
+                          const EvaluationOptions& opt) {
+  if (!p.environment) throw ConfigError("pipeline.environment: evaluation needs an environment");
+  ResultsFolder results(opt.out_dir, config_yaml);
+
+  std::vector<const Episode*> selected;
+  for (const auto& e : dataset.episodes)
+    if (std::find(opt.difficulties.begin(), opt.difficulties.end(), e.difficulty) != opt.difficulties.end())
+      selected.push_back(&e);
+  if (opt.max_episodes > 0 && static_cast<int>(selected.size()) > opt.max_episodes) selected.resize(opt.max_episodes);
+
+  EvaluationReport report;
+  report.episodes = static_cast<int>(selected.size());
+  NavigatorOptions nav;
+  nav.step_limit = p.settings.task.step_limit;
+  nav.max_planning_failures = p.settings.eval.max_planning_failures;
+  Progress progress("eval", report.episodes, stderr);
+
+  for (const Episode* ep : selected) {
+    if (results.is_finished(ep->episode_id)) {
+      ++report.resumed;
+      if (opt.progress) progress.tick(ep->episode_id + ": already done");
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    EpisodeRecord record;
+    try {
+      const ImageRGB goal = p.environment->goal_image(*ep, opt.dataset_dir);
+      const NavigationOutcome outcome = navigate(p, *ep, goal, nav);
+      const GroundTruth* truth = p.environment->ground_truth();
+      if (!truth) throw Error("environment '" + p.environment->dataset_name() + "' has no ground truth to judge episodes");
+      record = judge_episode(*ep, outcome, *truth, p.settings.task.success_distance);
+    } catch (const ConfigError&) {
+      throw;  // a broken pipeline fails every episode: stop now, keep what is finished
+    } catch (const std::exception& e) {
+      record = base_record(*ep);
+      record.termination = Termination::error;
+      record.reason = e.what();
+      ++report.errors;
+    }
+    record.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (opt.pictures) {
+      try {
+        if (const GroundTruth* truth = p.environment->ground_truth())
+          write_png(results.picture_path(ep->episode_id),
+                    draw_topdown_picture(truth->top_down_map(), record, truth->instance(ep->goal_object_id), *ep));
+      } catch (const std::exception& e) {
+        record.reason += std::string(record.reason.empty() ? "" : "; ") + "picture failed: " + e.what();
+      }
+    }
+    results.append(record);
+    ++report.run;
+    if (opt.progress)
+      progress.tick(ep->episode_id + ": " + (record.success ? "success" : to_string(record.termination)));
+  }
+  if (opt.progress) progress.finish();
+
+  std::vector<EpisodeRecord> in_set;
+  for (const Episode* ep : selected)
+    for (const auto& r : results.finished())
+      if (r.episode_id == ep->episode_id) in_set.push_back(r);
+  report.summary = summarize(in_set);
+  results.write_summary(report.summary, opt.title);
+  return report;
+}
+
+}  // namespace qnav

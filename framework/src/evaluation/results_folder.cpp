@@ -1,0 +1,93 @@
+#include "qnav/evaluation/results_folder.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <sstream>
+
+#include "qnav/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace qnav {
+
+namespace {
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+ResultsFolder::ResultsFolder(const fs::path& dir, const std::string& config_yaml) : dir_(dir) {
+  fs::create_directories(dir_);
+  const fs::path cfg = dir_ / "config.yaml";
+  if (fs::exists(cfg)) {
+    if (slurp(cfg) != config_yaml)
+      throw Error(dir_.string() + ": holds results of a different config (compare its config.yaml); "
+                  "use another --out folder or delete this one");
+  } else {
+    std::ofstream(cfg) << config_yaml;
+  }
+  const fs::path jsonl = dir_ / "episodes.jsonl";
+  if (!fs::exists(jsonl)) return;
+  std::ifstream in(jsonl);
+  std::string line;
+  std::uintmax_t good_bytes = 0, offset = 0;
+  while (std::getline(in, line)) {
+    const bool complete_line = !in.eof();  // getline hit '\n'
+    offset += line.size() + (complete_line ? 1 : 0);
+    if (line.empty()) {
+      good_bytes = offset;
+      continue;
+    }
+    try {
+      if (!complete_line) throw Error("no newline");
+      EpisodeRecord r = record_from_json_line(line);
+      if (finished_ids_.insert(r.episode_id).second) finished_.push_back(std::move(r));
+      good_bytes = offset;
+    } catch (const Error&) {
+      ++dropped_;
+      break;  // everything after a torn record is suspect too
+    }
+  }
+  in.close();
+  if (good_bytes < fs::file_size(jsonl)) fs::resize_file(jsonl, good_bytes);
+}
+
+void ResultsFolder::append(const EpisodeRecord& record) {
+  const std::string line = to_json_line(record) + "\n";
+  const fs::path jsonl = dir_ / "episodes.jsonl";
+  const int fd = ::open(jsonl.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd < 0) throw Error(jsonl.string() + ": cannot open for appending");
+  size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = ::write(fd, line.data() + done, line.size() - done);
+    if (n <= 0) {
+      ::close(fd);
+      throw Error(jsonl.string() + ": write failed");
+    }
+    done += static_cast<size_t>(n);
+  }
+  ::fsync(fd);  // a finished episode survives a crash or a kill of the whole run
+  ::close(fd);
+  finished_ids_.insert(record.episode_id);
+  finished_.push_back(record);
+}
+
+void ResultsFolder::write_summary(const Summary& summary, const std::string& title) const {
+  auto write_atomic = [&](const std::string& name, const std::string& text) {
+    const fs::path tmp = dir_ / (name + ".tmp");
+    std::ofstream(tmp) << text;
+    fs::rename(tmp, dir_ / name);
+  };
+  write_atomic("summary.json", summary_json(summary));
+  write_atomic("summary.md", summary_markdown(summary, title));
+}
+
+fs::path ResultsFolder::picture_path(const std::string& episode_id) const {
+  return dir_ / "pictures" / (episode_id + ".png");
+}
+
+}  // namespace qnav
