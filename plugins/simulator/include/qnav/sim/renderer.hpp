@@ -1,0 +1,56 @@
+#pragma once
+// The simulator's RGB-D camera: an Embree 3 ray caster over the scene mesh that renders
+// textured, lit RGB (bilinear texture lookups, ambient + headlight + point lights), metric
+// z-depth and per-pixel instance ids, and answers the geometric queries of collision checking
+// (nearest-surface distance) and visibility (segment occlusion).
+#include <memory>
+#include <vector>
+
+#include "qnav/sim/mesh.hpp"
+#include "qnav/types/camera.hpp"
+#include "qnav/types/image.hpp"
+#include "qnav/types/pose.hpp"
+
+namespace qnav::sim {
+
+struct RenderOptions {
+  float ambient = 0.45f;          // light everywhere
+  float headlight = 0.35f;        // a light at the camera, so no view is ever black
+  float light_intensity = 0.55f;  // each point light, at distance 0
+  float light_range = 4.0f;       // metres at which a point light falls to half
+  int threads = 2;                // rows are split among this many threads
+};
+
+class Renderer {
+ public:
+  Renderer(std::shared_ptr<const TriMesh> mesh, std::vector<Eigen::Vector3f> lights, RenderOptions options = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Renders the camera at `pose` (the camera looks along body x, level with the body). Any of
+  // the outputs may be null. Depth is z-depth in metres, NaN where nothing is hit within
+  // camera.max_depth; ids are instance ids, -1 for structure and background.
+  void render(const Pose& pose, const CameraModel& camera, ImageRGB* rgb, DepthImage* depth, InstanceImage* ids) const;
+  // Distance from `p` to the nearest surface, or `max_distance` if none is nearer.
+  float distance(const Eigen::Vector3f& p, float max_distance) const;
+  // Distance along the unit direction `dir` to the first surface, or +inf beyond `max_t`.
+  float cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float max_t) const;
+  // Whether the straight segment a-b crosses any surface (ignoring `end_slack` metres at b).
+  bool occluded(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float end_slack = 0.0f) const;
+  // Instance id of the triangle hit first along a ray, -1 for structure, -2 for nothing.
+  int cast_instance(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float max_t) const;
+
+  const TriMesh& mesh() const { return *mesh_; }
+
+ private:
+  struct Impl;
+  std::shared_ptr<const TriMesh> mesh_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3f closest_point_on_triangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                                          const Eigen::Vector3f& c);
+
+}  // namespace qnav::sim
