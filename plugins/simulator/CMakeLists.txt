@@ -12,7 +12,12 @@ add_library(qnav_simulator SHARED
   src/floor_plan.cpp
   src/furnishing.cpp
   src/apartment_generator.cpp
-  src/renderer.cpp)
+  src/renderer.cpp
+  src/scene_io.cpp
+  src/true_map.cpp
+  src/flight.cpp
+  src/sim_environment.cpp
+  src/episode_generator.cpp)
 target_include_directories(qnav_simulator PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

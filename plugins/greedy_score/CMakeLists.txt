@@ -1,0 +1,1 @@
+qnav_add_plugin(NAME greedy_score SOURCES greedy_score.cpp)

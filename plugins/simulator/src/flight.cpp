@@ -1,0 +1,103 @@
+#include "qnav/sim/flight.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace qnav::sim {
+
+namespace {
+double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+Eigen::Vector3d clamp_norm(const Eigen::Vector3d& v, double max) {
+  const double n = v.norm();
+  return n > max ? Eigen::Vector3d(v * (max / n)) : v;
+}
+}  // namespace
+
+TrajectorySample sample_at(const Trajectory& ref, double t) {
+  const auto& s = ref.samples;
+  if (s.empty()) return {};
+  if (t <= s.front().t) return s.front();
+  if (t >= s.back().t) {
+    TrajectorySample end = s.back();
+    end.velocity.setZero();
+    end.acceleration.setZero();
+    end.yaw_rate = 0;
+    return end;
+  }
+  const auto it = std::upper_bound(s.begin(), s.end(), t, [](double x, const TrajectorySample& a) { return x < a.t; });
+  const TrajectorySample& b = *it;
+  const TrajectorySample& a = *(it - 1);
+  const double f = (t - a.t) / std::max(1e-9, b.t - a.t);
+  TrajectorySample out;
+  out.t = t;
+  out.position = a.position + f * (b.position - a.position);
+  out.velocity = a.velocity + f * (b.velocity - a.velocity);
+  out.acceleration = a.acceleration + f * (b.acceleration - a.acceleration);
+  out.yaw = a.yaw + f * wrap(b.yaw - a.yaw);
+  out.yaw_rate = a.yaw_rate + f * (b.yaw_rate - a.yaw_rate);
+  return out;
+}
+
+FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const FlightOptions& o,
+                 const ClearanceQuery& clearance) {
+  FlightResult r;
+  QuadrotorState s = start;
+  const double t0 = ref.samples.empty() ? 0.0 : ref.samples.front().t;
+  const double t_end = ref.samples.empty() ? 0.0 : ref.samples.back().t;
+  const double frame_dt = 1.0 / o.frame_rate;
+  double next_frame = frame_dt, time = 0.0;
+  // Conservative advancement: `safe` is how far the body may still move before the next query.
+  const double cap = o.body_radius + 1.0;
+  double safe = clearance(s.position, cap) - o.body_radius;
+  if (safe <= 0) {
+    r.collided = true;
+    r.collision_point = s.position;
+    r.final_state = s;
+    r.frames.push_back(s);
+    return r;
+  }
+  const Eigen::Vector3d goal = ref.samples.empty() ? s.position : ref.samples.back().position;
+  while (time < o.max_duration) {
+    const TrajectorySample ref_s = sample_at(ref, t0 + time);
+    // PD tracking with feed-forward acceleration, then the limits of the vehicle.
+    Eigen::Vector3d a = ref_s.acceleration + o.kp * (ref_s.position - s.position) + o.kd * (ref_s.velocity - s.velocity);
+    a = clamp_norm(a, 1.5 * o.a_max);
+    Eigen::Vector3d v = clamp_norm(s.velocity + a * o.dt, 1.1 * o.v_max);
+    const Eigen::Vector3d step = 0.5 * (s.velocity + v) * o.dt;
+    const double yaw_err = wrap(ref_s.yaw - s.yaw);
+    const double yaw_rate = std::clamp(ref_s.yaw_rate + 4.0 * yaw_err, -o.yaw_rate_max, o.yaw_rate_max);
+    s.position += step;
+    s.velocity = v;
+    s.acceleration = a;
+    s.yaw = wrap(s.yaw + yaw_rate * o.dt);
+    s.yaw_rate = yaw_rate;
+    time += o.dt;
+    s.t = start.t + time;
+    const double moved = step.norm();
+    r.path_length += moved;
+    safe -= moved;
+    if (safe <= 1e-4) {
+      const double c = clearance(s.position, cap);
+      safe = c - o.body_radius;
+      if (safe <= 0) {
+        r.collided = true;
+        r.collision_point = s.position;
+        r.frames.push_back(s);
+        break;
+      }
+    }
+    if (time + 1e-9 >= next_frame) {
+      r.frames.push_back(s);
+      next_frame += frame_dt;
+    }
+    const bool after_end = t0 + time >= t_end;
+    const bool settled = (s.position - goal).norm() < 0.03 && s.velocity.norm() < 0.05 &&
+                         std::abs(wrap(ref_s.yaw - s.yaw)) < 0.02;
+    if (after_end && (settled || t0 + time >= t_end + o.settle_time)) break;
+  }
+  if (r.frames.empty() || r.frames.back().t != s.t) r.frames.push_back(s);
+  r.final_state = s;
+  return r;
+}
+
+}  // namespace qnav::sim
