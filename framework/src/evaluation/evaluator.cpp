@@ -70,9 +70,11 @@ EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dat
     }
     const auto t0 = std::chrono::steady_clock::now();
     EpisodeRecord record;
+    ImageRGB goal, final_view;
     try {
-      const ImageRGB goal = p.environment->goal_image(*ep, opt.dataset_dir);
+      goal = p.environment->goal_image(*ep, opt.dataset_dir);
       const NavigationOutcome outcome = navigate(p, *ep, goal, nav);
+      final_view = outcome.final_observation.rgb;
       const GroundTruth* truth = p.environment->ground_truth();
       if (!truth) throw Error("environment '" + p.environment->dataset_name() + "' has no ground truth to judge episodes");
       record = judge_episode(*ep, outcome, *truth, p.settings.task.success_distance);
@@ -89,7 +91,8 @@ EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dat
       try {
         if (const GroundTruth* truth = p.environment->ground_truth())
           write_png(results.picture_path(ep->episode_id),
-                    draw_topdown_picture(truth->top_down_map(), record, truth->instance(ep->goal_object_id), *ep));
+                    draw_topdown_picture(truth->top_down_map(), record, truth->instance(ep->goal_object_id), *ep,
+                                         goal, final_view));
       } catch (const std::exception& e) {
         record.reason += std::string(record.reason.empty() ? "" : "; ") + "picture failed: " + e.what();
       }
