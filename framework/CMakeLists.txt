@@ -19,7 +19,8 @@ add_library(qnav SHARED
   src/evaluation/evaluator.cpp
   src/evaluation/topdown_picture.cpp
   src/planning/grid_search.cpp
-  src/planning/time_parametrization.cpp)
+  src/planning/time_parametrization.cpp
+  src/planning/map_safety.cpp)
 add_library(qnav::qnav ALIAS qnav)
 target_include_directories(qnav PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

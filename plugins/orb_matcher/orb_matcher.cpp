@@ -58,13 +58,18 @@ class OrbMatcher final : public qnav::FeatureMatcher {
       pb.push_back(kb[m[0].trainIdx].pt);
     }
     result.matches = static_cast<int>(pa.size());
-    if (geometry_ == "none") return result;
+    if (geometry_ == "none") {
+      for (const auto& p : pb) result.points_b.emplace_back(p.x, p.y);
+      return result;
+    }
     const size_t min_points = geometry_ == "fundamental" ? 8 : 4;
     if (pa.size() < min_points) return result;
     cv::Mat mask;
     if (geometry_ == "fundamental") cv::findFundamentalMat(pa, pb, cv::FM_RANSAC, ransac_px_, 0.99, mask);
     else cv::findHomography(pa, pb, cv::RANSAC, ransac_px_, mask);
     result.inliers = mask.empty() ? 0 : cv::countNonZero(mask);
+    for (int i = 0; i < mask.rows; ++i)
+      if (mask.at<uchar>(i)) result.points_b.emplace_back(pb[i].x, pb[i].y);
     return result;
   }
 

@@ -64,26 +64,25 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       out.final_observation = obs;
       return out;
     }
-    // Policy -> one action node.
-    SelectionInput sin;
-    sin.nodes = &nodes;
-    sin.pose = obs.pose;
-    sin.step = step;
-    const int chosen = p.selection_policy->select(sin);
-    if (chosen < 0 || chosen >= static_cast<int>(nodes.size())) {
-      out.termination = Termination::no_action_nodes;
-      out.reason = "the policy selected no node";
-      out.steps = step;
-      out.final_observation = obs;
-      return out;
+    // Policy -> one action node; planner -> trajectory. A node the planner cannot reach is
+    // dropped and the policy chooses again among the rest (a few times per decision).
+    Trajectory traj;
+    for (int attempt = 0; attempt < options.reselections && !nodes.empty(); ++attempt) {
+      SelectionInput sin;
+      sin.nodes = &nodes;
+      sin.pose = obs.pose;
+      sin.step = step;
+      const int chosen = p.selection_policy->select(sin);
+      if (chosen < 0 || chosen >= static_cast<int>(nodes.size())) break;
+      PlannerInput pin;
+      pin.start = obs.pose;
+      pin.start_velocity = velocity;
+      pin.goal = nodes[chosen].viewpoint;
+      pin.map = p.occupancy_map.get();
+      traj = p.trajectory_planner->plan(pin);
+      if (traj.samples.size() >= 2) break;
+      nodes.erase(nodes.begin() + chosen);
     }
-    // Planner -> trajectory.
-    PlannerInput pin;
-    pin.start = obs.pose;
-    pin.start_velocity = velocity;
-    pin.goal = nodes[chosen].viewpoint;
-    pin.map = p.occupancy_map.get();
-    const Trajectory traj = p.trajectory_planner->plan(pin);
     if (traj.samples.size() < 2) {
       if (++planning_failures >= options.max_planning_failures) {
         out.termination = Termination::planning_failed;

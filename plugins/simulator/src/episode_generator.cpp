@@ -99,7 +99,8 @@ std::vector<Episode> SimEnvironment::generate_episodes(const DatasetRequest& req
           const double fraction = static_cast<double>(visible) / unoccluded;
           const double coverage = static_cast<double>(visible) / (cam.width * cam.height);
           if (fraction < options_.goal_min_visible_fraction || coverage < options_.goal_min_coverage) continue;
-          if (!best || coverage > best->coverage) best = GoalView{pose, coverage};
+          best = GoalView{pose, coverage};
+          break;  // the first valid view: random distance and direction, not always the closest
         }
         if (!best) continue;
         episode_.goal_object_id = obj.id;
@@ -140,6 +141,7 @@ std::vector<Episode> SimEnvironment::generate_episodes(const DatasetRequest& req
           write_png(req.output_dir / e.goal_image, goal_rgb);
           out[di].push_back(e);
           taken[di] = true;
+          break;  // one episode per goal instance, so goal images differ
         }
       }
       std::cerr << "dataset: scene " << scene.id << " pass " << pass + 1 << ": easy " << out[0].size() << ", medium "

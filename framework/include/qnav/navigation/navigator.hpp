@@ -23,6 +23,7 @@ struct NavigationOutcome {
 struct NavigatorOptions {
   int step_limit = 150;
   int max_planning_failures = 5;  // consecutive decisions without a trajectory
+  int reselections = 5;           // nodes tried per decision when the planner finds no path
 };
 
 // Runs one episode with the pipeline's stages. Exceptions from plugins propagate (the

@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Core>
+#include <cstdint>
 #include <Eigen/Geometry>
 
 #include "qnav/plugin/plugin.hpp"
@@ -24,6 +25,12 @@ class OccupancyMap : public Plugin {
   virtual double resolution() const = 0;
   // Bounds of everything observed so far (empty box before the first frame).
   virtual Eigen::AlignedBox3d known_bounds() const = 0;
+  // Integrations so far; with changed_region() it lets consumers (frontier detection) update
+  // incrementally instead of rescanning the whole map.
+  virtual std::uint64_t update_count() const = 0;
+  // The union of the regions changed by the integrations after `since` (an update_count()
+  // value); all of known_bounds() when `since` is too old for the map to tell.
+  virtual Eigen::AlignedBox3d changed_region(std::uint64_t since) const = 0;
 };
 
 }  // namespace qnav

@@ -1,0 +1,1 @@
+qnav_add_plugin(NAME astar_follower SOURCES astar_follower.cpp)
