@@ -75,6 +75,11 @@ int run_dataset(const Args& args) {
   const fs::path dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), s.dataset.split);
   if (fs::exists(dir / "episodes.json") && !force) {
     const Dataset existing = read_dataset(dir);
+    if (existing.episodes_per_difficulty != s.dataset.episodes_per_difficulty ||
+        existing.environment_config != environment_yaml(config))
+      return fail((dir / "episodes.json").string() + " exists with another request (" +
+                  std::to_string(existing.episodes_per_difficulty) + " per difficulty, or another environment " +
+                  "config); regenerate it with --force or set dataset.root elsewhere");
     std::cout << "dataset exists: " << (dir / "episodes.json").string() << " (" << existing.episodes.size()
               << " episodes); --force regenerates it\n";
     return 0;
@@ -89,6 +94,7 @@ int run_dataset(const Args& args) {
   d.split = req.split;
   d.seed = req.seed;
   d.environment_config = environment_yaml(config);
+  d.episodes_per_difficulty = req.episodes_per_difficulty;
   d.episodes = pipeline.environment->generate_episodes(req);
   write_dataset(dir, d);
   int count[3] = {0, 0, 0};
@@ -121,6 +127,10 @@ int run_eval(const Args& args) {
   EvaluationOptions opt;
   opt.dataset_dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), s.dataset.split);
   const Dataset dataset = read_dataset(opt.dataset_dir);
+  if (dataset.episodes_per_difficulty != s.dataset.episodes_per_difficulty)
+    return fail(opt.dataset_dir.string() + ": holds " + std::to_string(dataset.episodes_per_difficulty) +
+                " episodes per difficulty but the config asks for " + std::to_string(s.dataset.episodes_per_difficulty) +
+                "; run 'qnav dataset " + file + " --force' with the same settings");
   if (!dataset.environment_config.empty() && dataset.environment_config != environment_yaml(config))
     return fail(opt.dataset_dir.string() + ": generated with another environment config; regenerate it with 'qnav "
                 "dataset " + file + " --force' or point dataset.root elsewhere");

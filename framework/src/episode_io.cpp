@@ -78,6 +78,7 @@ void write_dataset(const std::filesystem::path& dir, const Dataset& d) {
          {"split", d.split},
          {"seed", d.seed},
          {"environment_config", d.environment_config},
+         {"episodes_per_difficulty", d.episodes_per_difficulty},
          {"episodes", json::array()}};
   for (const auto& e : d.episodes) j["episodes"].push_back(to_json(e));
   const auto file = dir / "episodes.json";
@@ -106,6 +107,7 @@ Dataset read_dataset(const std::filesystem::path& dir) {
     d.split = j.at("split").get<std::string>();
     d.seed = j.value("seed", std::uint64_t{0});
     d.environment_config = j.value("environment_config", std::string());
+    d.episodes_per_difficulty = j.value("episodes_per_difficulty", 0);
     const json& eps = j.at("episodes");
     for (size_t i = 0; i < eps.size(); ++i)
       d.episodes.push_back(from_json(eps[i], file.string() + ": episodes[" + std::to_string(i) + "]"));

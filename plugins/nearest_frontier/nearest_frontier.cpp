@@ -40,6 +40,9 @@ class NearestFrontier final : public qnav::NodeGenerator {
             .range(0, 8),
         qnav::param<bool>("viewpoints_in_unknown", false,
                           "a viewpoint's body sphere may reach into unknown space (never into occupied space)"),
+        qnav::param<double>("revisit_radius", 0.75,
+                            "drop viewpoints this close to a place the drone already decided from, m (0: off)")
+            .range(0.0, 10),
         qnav::param<int>("spins", 4, "when no frontier gives a node, turn 90 degrees in place up to this many times")
             .range(0, 100),
     };
@@ -53,6 +56,7 @@ class NearestFrontier final : public qnav::NodeGenerator {
         min_distance_(p.get_double("min_distance")),
         radius_(ctx.settings->agent.body_radius + 0.1),
         initial_spins_(p.get_int("initial_spins")),
+        revisit_radius_(p.get_double("revisit_radius")),
         viewpoints_in_unknown_(p.get<bool>("viewpoints_in_unknown")),
         max_spins_(p.get_int("spins")) {}
 
@@ -60,6 +64,7 @@ class NearestFrontier final : public qnav::NodeGenerator {
     frontier_.clear();
     seen_updates_ = 0;
     spins_ = 0;
+    visited_.clear();
   }
 
   std::vector<qnav::ActionNode> generate(const qnav::NodeGenerationInput& in) override {
@@ -68,6 +73,9 @@ class NearestFrontier final : public qnav::NodeGenerator {
     const double res = map.resolution();
     update_frontier(map, res);
     const Eigen::Vector3d here = in.observation->pose.position;
+    // Frontiers that stay after their viewpoint was reached (unobservable from there) must not
+    // draw the drone back forever: remember where it has been.
+    visited_.push_back(here);
     if (in.step < initial_spins_) {
       // A forward camera sees a 90 degree wedge: look around before choosing a frontier.
       qnav::ActionNode spin;
@@ -126,6 +134,9 @@ class NearestFrontier final : public qnav::NodeGenerator {
         if (!qnav::body_fits(map, vp, safety)) continue;
         const double dist = (vp - here).norm();
         if (dist < min_distance_) break;
+        bool revisit = false;
+        for (const auto& v : visited_) revisit |= (v - vp).norm() < revisit_radius_;
+        if (revisit) break;
         qnav::ActionNode node;
         node.kind = qnav::ActionNode::Kind::exploration;
         node.viewpoint.position = vp;
@@ -182,6 +193,8 @@ class NearestFrontier final : public qnav::NodeGenerator {
   int min_cluster_;
   double min_z_, max_z_, standoff_, min_distance_, radius_;
   int initial_spins_;
+  double revisit_radius_;
+  std::vector<Eigen::Vector3d> visited_;
   bool viewpoints_in_unknown_;
   int max_spins_, spins_ = 0;
   KeySet frontier_;

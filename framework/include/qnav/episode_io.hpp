@@ -14,6 +14,7 @@ struct Dataset {
   std::string split;  // "train" / "test"
   std::uint64_t seed = 0;
   std::string environment_config;  // the environment stage's YAML it was generated with
+  int episodes_per_difficulty = 0; // as requested (a split may hold fewer if scenes ran out)
   std::vector<Episode> episodes;
 };
 

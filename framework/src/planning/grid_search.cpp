@@ -145,13 +145,19 @@ AStarResult astar(const GridShape& grid, const Eigen::Vector3i& start, const Eig
 
 std::vector<Eigen::Vector3d> shortcut_path(const GridShape& grid, const std::vector<Eigen::Vector3i>& cells,
                                            const Passable& passable) {
+  return shortcut_path(grid, cells, [&](const Eigen::Vector3d& p) { return passable(grid.cell_of(p)); },
+                       0.5 * grid.resolution);
+}
+
+std::vector<Eigen::Vector3d> shortcut_path(const GridShape& grid, const std::vector<Eigen::Vector3i>& cells,
+                                           const std::function<bool(const Eigen::Vector3d&)>& point_ok, double step) {
   std::vector<Eigen::Vector3d> out;
   if (cells.empty()) return out;
   auto clear = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     const double len = (b - a).norm();
-    const int n = std::max(1, static_cast<int>(std::ceil(len / (0.5 * grid.resolution))));
+    const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
     for (int k = 1; k < n; ++k)
-      if (!passable(grid.cell_of(a + (b - a) * (static_cast<double>(k) / n)))) return false;
+      if (!point_ok(a + (b - a) * (static_cast<double>(k) / n))) return false;
     return true;
   };
   size_t i = 0;

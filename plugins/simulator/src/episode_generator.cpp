@@ -2,7 +2,7 @@
 // the floor with random yaw, goal instances with a goal image in which the instance is wholly
 // in frame and unoccluded, difficulty by Euclidean start-goal distance, balanced per
 // difficulty, and L = the shortest collision-free path (0.1 m grid on the true geometry,
-// inflated by the body radius) to the nearest success pose.
+// inflated by the body radius, then shortened by line of sight) to the nearest success pose.
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -116,8 +116,12 @@ std::vector<Episode> SimEnvironment::generate_episodes(const DatasetRequest& req
           const Eigen::Vector3d p = g.center(cell);
           const double h = p.z() - scene.floor_z;
           if (h < options_.start_min_height || h > options_.start_max_height || !map.free(cell)) continue;
-          const float L = region.field[g.index(cell)];
-          if (!std::isfinite(L) || L < 0.5) continue;  // unreachable, or already at the goal
+          if (!std::isfinite(region.field[g.index(cell)])) continue;  // unreachable
+          // L: the grid path shortened by line-of-sight (the oracle's path), a tighter estimate
+          // of the true shortest path than the 26-connected grid length, which overestimates
+          // by up to ~8%.
+          const double L = polyline_length(truth_.optimal_path(p));
+          if (L < 0.5) continue;  // already at the goal
           const double euclid = (p - obj.box.center()).norm();
           Difficulty d;
           if (!difficulty_of(euclid, d)) continue;

@@ -66,16 +66,35 @@ FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const Fligh
     const Eigen::Vector3d step = 0.5 * (s.velocity + v) * o.dt;
     const double yaw_err = wrap(ref_s.yaw - s.yaw);
     const double yaw_rate = std::clamp(ref_s.yaw_rate + 4.0 * yaw_err, -o.yaw_rate_max, o.yaw_rate_max);
-    s.position += step;
+    // Conservative advancement within the step: where the step is longer than the distance known
+    // to be free, query again part way, so a step never jumps over a thin wall or a corner.
+    const double moved = step.norm();
+    double done = 0.0;
+    bool hit = false;
+    while (moved - done > safe) {
+      done = std::min(moved, done + std::max(safe, 1e-4));
+      safe = clearance(s.position + step * (done / moved), cap) - o.body_radius;
+      if (safe <= 0) {
+        hit = true;
+        break;
+      }
+    }
+    s.position = hit ? Eigen::Vector3d(s.position + step * (done / moved)) : Eigen::Vector3d(s.position + step);
     s.velocity = v;
     s.acceleration = a;
     s.yaw = wrap(s.yaw + yaw_rate * o.dt);
     s.yaw_rate = yaw_rate;
     time += o.dt;
     s.t = start.t + time;
-    const double moved = step.norm();
+    if (hit) {
+      r.path_length += done;
+      r.collided = true;
+      r.collision_point = s.position;
+      r.frames.push_back(s);
+      break;
+    }
     r.path_length += moved;
-    safe -= moved;
+    safe -= moved - done;
     if (safe <= 1e-4) {
       const double c = clearance(s.position, cap);
       safe = c - o.body_radius;

@@ -118,8 +118,10 @@ void save_scene(const Scene& scene, const fs::path& dir) {
   }
   ai->mNumMeshes = static_cast<unsigned>(groups.size());
   ai->mMeshes = new aiMesh*[ai->mNumMeshes];
-  ai->mRootNode->mNumMeshes = ai->mNumMeshes;
-  ai->mRootNode->mMeshes = new unsigned[ai->mNumMeshes];
+  // One node per mesh: the glTF exporter turns the meshes of one node into the primitives of
+  // one glTF mesh named after the first, which would lose every instance_<id> name.
+  ai->mRootNode->mNumChildren = ai->mNumMeshes;
+  ai->mRootNode->mChildren = new aiNode*[ai->mNumMeshes];
   unsigned mi = 0;
   for (const auto& [key, tris] : groups) {
     auto* mesh = new aiMesh();
@@ -148,7 +150,11 @@ void save_scene(const Scene& scene, const fs::path& dir) {
       }
     }
     ai->mMeshes[mi] = mesh;
-    ai->mRootNode->mMeshes[mi] = mi;
+    auto* node = new aiNode(mesh->mName.C_Str());
+    node->mParent = ai->mRootNode;
+    node->mNumMeshes = 1;
+    node->mMeshes = new unsigned[1]{mi};
+    ai->mRootNode->mChildren[mi] = node;
     ++mi;
   }
   const fs::path glb = dir / (scene.id + ".glb");
@@ -210,7 +216,8 @@ Scene load_scene(const fs::path& mesh_file, const fs::path& instances_json) {
       s.object.box = Eigen::AlignedBox3d(
           Eigen::Vector3d(b.at("min").at(0).get<double>(), b.at("min").at(1).get<double>(), b.at("min").at(2).get<double>()),
           Eigen::Vector3d(b.at("max").at(0).get<double>(), b.at("max").at(1).get<double>(), b.at("max").at(2).get<double>()));
-      if (s.object.box.isEmpty()) throw Error("instance " + std::to_string(s.object.id) + " has an empty box");
+      if (s.object.box.isEmpty())
+        throw Error(instances_json.string() + ": instance " + std::to_string(s.object.id) + " has an empty box");
       scene.instances.push_back(s);
     }
   } catch (const json::exception& e) {
@@ -219,6 +226,8 @@ Scene load_scene(const fs::path& mesh_file, const fs::path& instances_json) {
   if (up != "y" && up != "z") throw Error(instances_json.string() + ": up_axis must be \"y\" or \"z\", not \"" + up + "\"");
 
   Assimp::Importer importer;
+  // Pre-transform without joining meshes that share a material: each keeps its instance name.
+  importer.SetPropertyBool(AI_CONFIG_PP_PTV_KEEP_HIERARCHY, true);
   const aiScene* ai = importer.ReadFile(mesh_file.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices |
                                                                 aiProcess_JoinIdenticalVertices | aiProcess_FindInvalidData);
   if (!ai || !ai->mRootNode || ai->mNumMeshes == 0)

@@ -135,7 +135,12 @@ std::vector<Eigen::Vector3d> SimGroundTruth::optimal_path(const Eigen::Vector3d&
     if (best > 1e8) return {};
   }
   const auto cells = descend(g, region.field, start);
-  std::vector<Eigen::Vector3d> path = shortcut_path(g, cells, map.passable());
+  // Shortcuts must keep the full clearance on the continuous segment, not only at the voxel
+  // centres the segment passes, or a corner is cut closer than the body allows.
+  const Renderer& r = *env_.current().renderer;
+  const float need = static_cast<float>(env_.options_.true_map.clearance);
+  std::vector<Eigen::Vector3d> path = shortcut_path(
+      g, cells, [&](const Eigen::Vector3d& p) { return r.distance(p.cast<float>(), need + 0.01f) >= need; }, 0.05);
   if (!path.empty() && (path.front() - from).norm() > 1e-6) path.insert(path.begin(), from);
   return path;
 }

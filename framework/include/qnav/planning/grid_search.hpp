@@ -61,6 +61,10 @@ AStarResult astar(const GridShape& grid, const Eigen::Vector3i& start, const Eig
 std::vector<Eigen::Vector3d> shortcut_path(const GridShape& grid, const std::vector<Eigen::Vector3i>& cells,
                                            const Passable& passable);
 
+// The same with a test on the continuous segment: `point_ok` is asked every `step` metres.
+std::vector<Eigen::Vector3d> shortcut_path(const GridShape& grid, const std::vector<Eigen::Vector3i>& cells,
+                                           const std::function<bool(const Eigen::Vector3d&)>& point_ok, double step);
+
 // Length of a polyline.
 double polyline_length(const std::vector<Eigen::Vector3d>& points);
 

@@ -1,0 +1,146 @@
+// Simulator benchmarks: scene build, a 256x256 RGB + depth + instance render, collision
+// queries (nearest-surface distance, a checked flight), and episode generation.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <random>
+
+#include "qnav/config/config.hpp"
+#include "qnav/config/settings.hpp"
+#include "qnav/planning/time_parametrization.hpp"
+#include "qnav/plugin/registry.hpp"
+#include "qnav/sim/apartment_generator.hpp"
+#include "qnav/sim/flight.hpp"
+#include "qnav/sim/renderer.hpp"
+#include "qnav/sim/sim_environment.hpp"
+
+using namespace qnav;
+using namespace qnav::sim;
+
+namespace {
+
+const FurnitureCatalog& catalog() {
+  static const FurnitureCatalog c = FurnitureCatalog::load(FurnitureCatalog::default_files());
+  return c;
+}
+
+const Scene& scene() {
+  static const Scene s = build_apartment("bench", 900000, ApartmentOptions{}, catalog(), default_textures_jar());
+  return s;
+}
+
+const Renderer& renderer() {
+  static const Renderer r(std::make_shared<TriMesh>(scene().mesh), scene().lights, RenderOptions{});
+  return r;
+}
+
+// Camera poses in the middle of each room, turning, at 1.2 m.
+std::vector<Pose> poses() {
+  std::vector<Pose> out;
+  for (const auto& room : scene().rooms)
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector2d c = room.footprint.center();
+      out.push_back(Pose::from_position_yaw(Eigen::Vector3d(c.x(), c.y(), 1.2), k * M_PI / 2));
+    }
+  return out;
+}
+
+void scene_build(benchmark::State& state) {
+  std::uint64_t seed = 900000;
+  for (auto _ : state) {
+    Scene s = build_apartment("b", seed++, ApartmentOptions{}, catalog(), default_textures_jar());
+    benchmark::DoNotOptimize(s.mesh.triangles.data());
+    state.counters["triangles"] = static_cast<double>(s.mesh.triangles.size());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(scene_build)->Name("scene_build/apartment")->Unit(benchmark::kMillisecond)->Iterations(5);
+
+void bvh_build(benchmark::State& state) {
+  auto mesh = std::make_shared<TriMesh>(scene().mesh);
+  for (auto _ : state) {
+    Renderer r(mesh, scene().lights, RenderOptions{});
+    benchmark::DoNotOptimize(&r);
+  }
+  state.counters["triangles"] = static_cast<double>(mesh->triangles.size());
+}
+BENCHMARK(bvh_build)->Name("scene_build/embree_bvh")->Unit(benchmark::kMillisecond)->Iterations(5);
+
+void render(benchmark::State& state) {
+  RenderOptions opt;
+  opt.threads = static_cast<int>(state.range(0));
+  const Renderer r(std::make_shared<TriMesh>(scene().mesh), scene().lights, opt);
+  const CameraModel cam = CameraModel::from_fov(256, 256, 90, 90);
+  const auto ps = poses();
+  ImageRGB rgb;
+  DepthImage depth;
+  InstanceImage ids;
+  size_t i = 0;
+  for (auto _ : state) {
+    r.render(ps[i++ % ps.size()], cam, &rgb, &depth, &ids);
+    benchmark::DoNotOptimize(rgb.data.data());
+  }
+  state.SetItemsProcessed(state.iterations());  // frames per second
+  state.counters["triangles"] = static_cast<double>(scene().mesh.triangles.size());
+}
+BENCHMARK(render)->Name("render/rgb_depth_instance_256")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void distance_query(benchmark::State& state) {
+  const Eigen::AlignedBox3d b = scene().bounds();
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 4096; ++i)
+    pts.push_back((b.min() + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(b.sizes())).cast<float>());
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(renderer().distance(pts[i++ % pts.size()], 1.2f));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(distance_query)->Name("collision/distance_query");
+
+void checked_flight(benchmark::State& state) {
+  // A 4 m straight flight through the living room, collision-checked all the way.
+  const Eigen::Vector2d c = scene().rooms.front().footprint.center();
+  TimeParametrizationOptions o;
+  const Trajectory ref = time_parametrize({Eigen::Vector3d(c.x() - 2, c.y(), 2.2), Eigen::Vector3d(c.x() + 2, c.y(), 2.2)},
+                                          0, 0, o);
+  QuadrotorState s;
+  s.position = ref.samples.front().position;
+  FlightOptions fo;
+  double queries = 0;
+  for (auto _ : state) {
+    const FlightResult r = fly(s, ref, fo, [&](const Eigen::Vector3d& p, double cap) {
+      ++queries;
+      return static_cast<double>(renderer().distance(p.cast<float>(), static_cast<float>(cap)));
+    });
+    benchmark::DoNotOptimize(r.path_length);
+  }
+  state.counters["distance_queries_per_flight"] = queries / static_cast<double>(state.iterations());
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(checked_flight)->Name("collision/checked_flight_4m")->Unit(benchmark::kMillisecond);
+
+void episode_generation(benchmark::State& state) {
+  PluginRegistry registry({QNAV_BUILD_PLUGIN_DIR});
+  const Config config = Config::parse("defaults: ['" + std::string(QNAV_SOURCE_DIR) +
+                                          "/configs/benchmark.yaml']\npipeline:\n  environment: {test_scenes: 1, scene_dir: ''}\n",
+                                      "bench.yaml");
+  const Settings settings = Settings::from_config(config);
+  auto env = registry.create<Environment>(config.stage("pipeline.environment"), settings);
+  const auto dir = std::filesystem::temp_directory_path() / "qnav_bench_episodes";
+  size_t episodes = 0;
+  for (auto _ : state) {
+    DatasetRequest req;
+    req.split = "test";
+    req.episodes_per_difficulty = 2;
+    req.output_dir = dir;
+    episodes += env->generate_episodes(req).size();
+  }
+  std::filesystem::remove_all(dir);
+  state.SetItemsProcessed(static_cast<std::int64_t>(episodes));  // episodes per second
+}
+BENCHMARK(episode_generation)->Name("episodes/generate_6_one_scene")->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,1 @@
+qnav_add_plugin(NAME match_approach SOURCES match_approach.cpp)
