@@ -21,8 +21,11 @@ add_executable(qnav_tests
   pipeline_test.cpp
   cli_test.cpp
   docs_test.cpp
-  orb_matcher_test.cpp)
-target_link_libraries(qnav_tests PRIVATE qnav qnav_warnings GTest::gtest_main)
+  orb_matcher_test.cpp
+  metrics_test.cpp
+  results_folder_test.cpp
+  episode_io_test.cpp)
+target_link_libraries(qnav_tests PRIVATE qnav qnav_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(qnav_tests PRIVATE
   QNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   QNAV_TEST_PLUGIN_ROOT="${QNAV_TEST_PLUGIN_ROOT}"
@@ -37,3 +40,22 @@ add_test(NAME out_of_tree_plugin
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh"
           "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/out_of_tree")
 set_tests_properties(out_of_tree_plugin PROPERTIES LABELS slow TIMEOUT 600)
+
+# Simulator suites: they link libqnav_simulator directly (it is a library, not a plugin).
+# Tests that load the furniture catalogs or build apartments are labelled `slow`.
+add_executable(qnav_sim_tests
+  sim/furniture_catalog_test.cpp
+  sim/apartment_test.cpp
+  sim/episodes_test.cpp
+  sim/evaluation_test.cpp)
+target_link_libraries(qnav_sim_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)
+target_compile_definitions(qnav_sim_tests PRIVATE
+  QNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
+add_dependencies(qnav_sim_tests qnav_plugin_apartment qnav_plugin_scene_file qnav_plugin_oracle
+  qnav_plugin_greedy_score qnav_plugin_octomap_map qnav_plugin_nearest_frontier qnav_plugin_astar_follower
+  qnav_plugin_orb_matcher qnav_plugin_feature_match_stop qnav_plugin_match_approach)
+gtest_discover_tests(qnav_sim_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
+add_executable(qnav_sim_fast_tests sim/fast/renderer_test.cpp sim/fast/collision_test.cpp sim/fast/scene_io_test.cpp sim/fast/grid_search_test.cpp)
+target_link_libraries(qnav_sim_fast_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)
+gtest_discover_tests(qnav_sim_fast_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)

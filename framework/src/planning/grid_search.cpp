@@ -143,10 +143,48 @@ AStarResult astar(const GridShape& grid, const Eigen::Vector3i& start, const Eig
   return result;
 }
 
+namespace {
+// Every voxel the segment a-b passes through (3D DDA, Amanatides & Woo), so a shortcut can
+// never clip the corner of a blocked voxel between two samples.
+bool segment_passable(const GridShape& grid, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Passable& passable) {
+  Eigen::Vector3i c = grid.cell_of(a);
+  const Eigen::Vector3i end = grid.cell_of(b);
+  const Eigen::Vector3d d = b - a;
+  Eigen::Vector3i step;
+  Eigen::Vector3d t_max, t_delta;
+  for (int k = 0; k < 3; ++k) {
+    step[k] = d[k] > 0 ? 1 : d[k] < 0 ? -1 : 0;
+    const double boundary = grid.origin[k] + (c[k] + (step[k] > 0 ? 1 : 0)) * grid.resolution;
+    t_max[k] = step[k] ? (boundary - a[k]) / d[k] : std::numeric_limits<double>::infinity();
+    t_delta[k] = step[k] ? grid.resolution / std::abs(d[k]) : std::numeric_limits<double>::infinity();
+  }
+  for (int guard = 0; guard < 100000; ++guard) {
+    if (!passable(c)) return false;
+    if (c == end) return true;
+    int k = 0;
+    if (t_max[1] < t_max[k]) k = 1;
+    if (t_max[2] < t_max[k]) k = 2;
+    if (t_max[k] > 1.0) return true;  // numerically at b
+    c[k] += step[k];
+    t_max[k] += t_delta[k];
+  }
+  return false;
+}
+}  // namespace
+
 std::vector<Eigen::Vector3d> shortcut_path(const GridShape& grid, const std::vector<Eigen::Vector3i>& cells,
                                            const Passable& passable) {
-  return shortcut_path(grid, cells, [&](const Eigen::Vector3d& p) { return passable(grid.cell_of(p)); },
-                       0.5 * grid.resolution);
+  std::vector<Eigen::Vector3d> out;
+  if (cells.empty()) return out;
+  size_t i = 0;
+  out.push_back(grid.center(cells[0]));
+  while (i + 1 < cells.size()) {
+    size_t j = cells.size() - 1;
+    while (j > i + 1 && !segment_passable(grid, grid.center(cells[i]), grid.center(cells[j]), passable)) --j;
+    out.push_back(grid.center(cells[j]));
+    i = j;
+  }
+  return out;
 }
 
 std::vector<Eigen::Vector3d> shortcut_path(const GridShape& grid, const std::vector<Eigen::Vector3i>& cells,

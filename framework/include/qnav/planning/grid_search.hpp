@@ -56,8 +56,8 @@ struct AStarResult {
 AStarResult astar(const GridShape& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
                   const Passable& passable, size_t max_expansions = 2000000);
 
-// Removes intermediate cells while the straight segment between kept points stays passable
-// (sampled every half voxel), giving a shorter polyline through the same free space.
+// Removes intermediate cells while every voxel the straight segment between kept points
+// crosses is passable, giving a shorter polyline through the same free space.
 std::vector<Eigen::Vector3d> shortcut_path(const GridShape& grid, const std::vector<Eigen::Vector3i>& cells,
                                            const Passable& passable);
 

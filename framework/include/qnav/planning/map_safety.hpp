@@ -12,7 +12,7 @@ struct MapSafety {
   double radius = 0.3;            // body radius + margin, metres
   bool unknown_is_free = false;   // optimistic planning through unseen space
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
-  double free_start_radius = 0.6; // unknown counts as free this close to the start (the body is there)
+  double free_start_radius = 0.3; // unknown counts as free this close to the start (the body is there)
   double min_z = -1e9, max_z = 1e9;  // flying band, world z
 };
 
