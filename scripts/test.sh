@@ -6,4 +6,4 @@ cd "$(dirname "$0")/.."
 preset=release
 if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then preset=$1; shift; fi
 bash scripts/setup.sh "$preset"
-ctest --preset "$preset" --output-on-failure "$@"
+ctest --preset "$preset" --output-on-failure --parallel 2 "$@"
