@@ -21,6 +21,10 @@ class AStarFollower final : public qnav::TrajectoryPlanner {
         qnav::param<double>("horizon", 3.0, "fly at most this far along the path per decision, m").range(0.2, 100),
         qnav::param<int>("max_expansions", 200000, "A* gives up after this many expansions").range(100, 100000000),
         qnav::param<bool>("unknown_is_free", false, "plan through unknown space (optimistic)"),
+        qnav::param<double>("partial_min_progress", 0.5,
+                            "when the goal is unreachable, fly to the reachable cell nearest to it if that brings "
+                            "the drone this much closer, m (0: never)")
+            .range(0.0, 100),
         qnav::param<double>("corner_speed", 0.4, "speed through a 90 degree corner, m/s").range(0.05, 10),
         qnav::param<double>("min_height", 0.3, "lowest flying height, m above floor_z").range(0.0, 10),
         qnav::param<double>("max_height", 2.4, "highest flying height, m above floor_z").range(0.1, 10),
@@ -29,7 +33,9 @@ class AStarFollower final : public qnav::TrajectoryPlanner {
   }
 
   AStarFollower(const qnav::Params& p, const qnav::PluginContext& ctx)
-      : horizon_(p.get_double("horizon")), max_expansions_(static_cast<size_t>(p.get_int("max_expansions"))) {
+      : horizon_(p.get_double("horizon")),
+        max_expansions_(static_cast<size_t>(p.get_int("max_expansions"))),
+        partial_progress_(p.get_double("partial_min_progress")) {
     safety_.radius = ctx.settings->agent.body_radius + p.get_double("margin");
     safety_.unknown_is_free = p.get<bool>("unknown_is_free");
     safety_.min_z = p.get_double("floor_z") + p.get_double("min_height");
@@ -47,11 +53,15 @@ class AStarFollower final : public qnav::TrajectoryPlanner {
     safety.start = start;
     const qnav::GridShape grid = qnav::planning_grid(*in.map, start, goal, 1.0);
     const qnav::Passable passable = qnav::map_passable(*in.map, grid, safety);
-    const auto result = qnav::astar(grid, grid.cell_of(start), grid.cell_of(goal), passable, max_expansions_);
+    const auto result =
+        qnav::astar(grid, grid.cell_of(start), grid.cell_of(goal), passable, max_expansions_, partial_progress_ > 0);
     if (result.cells.empty()) return {};
+    if (!result.reached &&
+        (goal - start).norm() - (goal - grid.center(result.cells.back())).norm() < partial_progress_)
+      return {};
     std::vector<Eigen::Vector3d> path = qnav::shortcut_path(grid, result.cells, passable);
     path.front() = start;
-    path.back() = goal;
+    if (result.reached) path.back() = goal;
     // Receding horizon: fly the first `horizon` metres, then decide again.
     std::vector<Eigen::Vector3d> cut{path.front()};
     double travelled = 0;
@@ -70,6 +80,7 @@ class AStarFollower final : public qnav::TrajectoryPlanner {
  private:
   double horizon_;
   size_t max_expansions_;
+  double partial_progress_;
   qnav::MapSafety safety_;
   qnav::TimeParametrizationOptions timing_;
 };

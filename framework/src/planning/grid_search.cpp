@@ -98,9 +98,12 @@ std::vector<Eigen::Vector3i> descend(const GridShape& grid, const std::vector<fl
 }
 
 AStarResult astar(const GridShape& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
-                  const Passable& passable, size_t max_expansions) {
+                  const Passable& passable, size_t max_expansions, bool partial) {
   AStarResult result;
-  if (!grid.contains(start) || !grid.contains(goal) || !passable(start) || !passable(goal)) return result;
+  // The start is where the body already is: it need not pass the test (a drone 0.25 m from a
+  // wall must still be able to move away from it).
+  if (!grid.contains(start) || !grid.contains(goal)) return result;
+  if (!partial && !passable(goal)) return result;
   const float res = static_cast<float>(grid.resolution);
   auto h = [&](const Eigen::Vector3i& c) { return (c - goal).cast<float>().norm() * res; };
   std::unordered_map<size_t, float> g;
@@ -110,6 +113,8 @@ AStarResult astar(const GridShape& grid, const Eigen::Vector3i& start, const Eig
   const size_t si = grid.index(start), gi = grid.index(goal);
   g[si] = 0.0f;
   open.push({h(start), si});
+  size_t closest = si;
+  float closest_h = h(start);
   while (!open.empty() && result.expansions < max_expansions) {
     const QueueItem top = open.top();
     open.pop();
@@ -118,6 +123,10 @@ AStarResult astar(const GridShape& grid, const Eigen::Vector3i& start, const Eig
     if (top.key > gc + h(c) + 1e-5f) continue;  // stale entry
     ++result.expansions;
     if (top.index == gi) break;
+    if (h(c) < closest_h) {
+      closest_h = h(c);
+      closest = top.index;
+    }
     for (const auto& s : steps26()) {
       const Eigen::Vector3i n = c + s.d;
       if (!grid.contains(n)) continue;
@@ -133,13 +142,18 @@ AStarResult astar(const GridShape& grid, const Eigen::Vector3i& start, const Eig
       open.push({ng + h(n), ni});
     }
   }
-  if (!g.count(gi)) return result;
-  for (size_t i = gi;; i = parent[i]) {
+  size_t last = gi;
+  if (!g.count(gi)) {
+    if (!partial || closest == si) return result;
+    last = closest;
+  }
+  result.reached = last == gi;
+  for (size_t i = last;; i = parent[i]) {
     result.cells.push_back(grid.cell(i));
     if (i == si) break;
   }
   std::reverse(result.cells.begin(), result.cells.end());
-  result.length = g[gi];
+  result.length = g[last];
   return result;
 }
 

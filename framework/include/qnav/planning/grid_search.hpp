@@ -47,14 +47,18 @@ std::vector<float> distance_field(const GridShape& grid, const std::vector<Eigen
 std::vector<Eigen::Vector3i> descend(const GridShape& grid, const std::vector<float>& field, const Eigen::Vector3i& start);
 
 struct AStarResult {
-  std::vector<Eigen::Vector3i> cells;  // start ... goal; empty if no path
+  std::vector<Eigen::Vector3i> cells;  // start ... goal (or the closest reached cell); empty if none
   double length = 0.0;                 // metres along the cells
   size_t expansions = 0;
+  bool reached = false;                // cells end at the goal
 };
 
-// A* from `start` to `goal` (both must be passable). Gives up after `max_expansions`.
+// A* from `start` to `goal` (the start cell is not tested: the body is there). Gives up after
+// `max_expansions`.
+// With `partial`, an unreachable goal yields the path to the expanded cell nearest to it
+// (exploration planners fly towards a frontier they cannot reach yet and look again).
 AStarResult astar(const GridShape& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
-                  const Passable& passable, size_t max_expansions = 2000000);
+                  const Passable& passable, size_t max_expansions = 2000000, bool partial = false);
 
 // Removes intermediate cells while every voxel the straight segment between kept points
 // crosses is passable, giving a shorter polyline through the same free space.
