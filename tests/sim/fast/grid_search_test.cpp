@@ -127,10 +127,28 @@ TEST(AStar, UnreachableOrBlockedEndsGiveNoPath) {
   const Passable all = [&](const Eigen::Vector3i& c) { return g.contains(c); };
   const Passable not_goal = [&](const Eigen::Vector3i& c) { return g.contains(c) && c != goal; };
   EXPECT_TRUE(astar(g, {0, 0, 0}, goal, not_goal).cells.empty());
-  EXPECT_TRUE(astar(g, goal, {0, 0, 0}, not_goal).cells.empty());
+  // The start is where the body already is: a start cell that fails the test still leads out.
+  const AStarResult out = astar(g, goal, {0, 0, 0}, not_goal);
+  ASSERT_FALSE(out.cells.empty());
+  EXPECT_TRUE(out.reached);
+  EXPECT_EQ(out.cells.back(), Eigen::Vector3i(0, 0, 0));
   // Outside the grid.
   EXPECT_TRUE(astar(g, {0, 0, 0}, {12, 0, 0}, all).cells.empty());
   EXPECT_TRUE(descend(g, field, {-1, 0, 0}).empty());
+}
+
+TEST(AStar, PartialPathsEndAtTheReachableCellNearestTheGoal) {
+  const GridShape g = grid(12, 12, 3);
+  const Eigen::Vector3i goal(6, 6, 1);
+  const Passable shell = [&](const Eigen::Vector3i& c) {
+    return g.contains(c) && (c - goal).cwiseAbs().maxCoeff() != 1;
+  };
+  const AStarResult r = astar(g, {0, 0, 1}, goal, shell, 2000000, true);
+  ASSERT_FALSE(r.cells.empty());
+  EXPECT_FALSE(r.reached);
+  // Nothing reachable is nearer the enclosed goal than two cells (the shell is one cell thick).
+  EXPECT_NEAR((r.cells.back() - goal).cast<double>().norm(), 2.0, 1e-9);
+  for (const auto& c : r.cells) EXPECT_TRUE(shell(c));
 }
 
 TEST(DistanceField, DescentLengthEqualsTheFieldAndMatchesAStar) {
