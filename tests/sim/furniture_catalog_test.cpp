@@ -159,7 +159,7 @@ class DebianCatalogs : public ::testing::Test {
   }
   static void TearDownTestSuite() { catalog_.reset(); }
   void SetUp() override {
-    if (!catalog_) GTEST_SKIP() << "sweethome3d-furniture is not installed";
+    ASSERT_TRUE(catalog_) << "sweethome3d-furniture is not installed (scripts/setup.sh installs it)";
   }
 
   static const CatalogEntry* find(const std::string& field, const std::string& value) {
@@ -210,7 +210,7 @@ TEST_F(DebianCatalogs, ParsesAllEntries) {
 
 TEST_F(DebianCatalogs, ReadsEntryFields) {
   const CatalogEntry* basin = find("id", "Scopia#bathroom3");
-  if (!basin) GTEST_SKIP() << "Scopia#bathroom3 is not in this catalog version";
+  ASSERT_NE(basin, nullptr) << "Scopia#bathroom3 is not in the Debian catalogs";
   EXPECT_EQ(basin->name, "Washbasin");
   EXPECT_EQ(basin->category, "Bathroom");
   EXPECT_EQ(basin->model, "scopia/bathroom3/bathroom3.obj");
@@ -245,7 +245,7 @@ TEST_F(DebianCatalogs, FrontFacesMinusY) {
   // Scopia's chair also has a modelRotation: its backrest (the top quarter of the model) must
   // end up behind the seat, at +y, when the front faces -y.
   const CatalogEntry* chair = find("id", "Scopia#chair");
-  if (!chair) GTEST_SKIP() << "Scopia#chair is not in this catalog version";
+  ASSERT_NE(chair, nullptr) << "Scopia#chair is not in the Debian catalogs";
   EXPECT_FALSE(chair->model_rotation.isIdentity());
   const auto mesh = catalog_->load_model(*chair);
   expect_placed(*chair, *mesh);
@@ -263,7 +263,7 @@ TEST_F(DebianCatalogs, FrontFacesMinusY) {
 
 TEST_F(DebianCatalogs, TexturedModelSharesCachedTextures) {
   const CatalogEntry* bed = find("id", "Scopia#bed1");
-  if (!bed) GTEST_SKIP() << "Scopia#bed1 is not in this catalog version";
+  ASSERT_NE(bed, nullptr) << "Scopia#bed1 is not in the Debian catalogs";
   const auto mesh = catalog_->load_model(*bed);
   std::shared_ptr<const Texture> texture;
   for (const Material& m : mesh->materials)
@@ -320,7 +320,7 @@ TEST(FurnitureCatalog, CorruptArchiveNamesTheFile) {
 
 TEST(FurnitureCatalog, JarTextures) {
   const std::filesystem::path jar = "/usr/share/sweethome3d/sweethome3d.jar";
-  if (!std::filesystem::exists(jar)) GTEST_SKIP() << "sweethome3d is not installed";
+  ASSERT_TRUE(std::filesystem::exists(jar)) << "sweethome3d is not installed (scripts/setup.sh installs it)";
   const auto tiles = FurnitureCatalog::load_texture(jar, "com/eteks/sweethome3d/io/resources/textures/beigeTile.jpg");
   ASSERT_TRUE(tiles);
   EXPECT_GT(tiles->width, 0);
