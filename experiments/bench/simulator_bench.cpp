@@ -99,11 +99,29 @@ void distance_query(benchmark::State& state) {
 BENCHMARK(distance_query)->Name("collision/distance_query");
 
 void checked_flight(benchmark::State& state) {
-  // A 4 m straight flight through the living room, collision-checked all the way.
-  const Eigen::Vector2d c = scene().rooms.front().footprint.center();
+  // A collision-free 3 m straight flight (the first found across a room centre), checked all
+  // the way: the cost of continuous collision checking per flight.
+  std::vector<Eigen::Vector3d> segment;
+  for (const auto& room : scene().rooms) {
+    const Eigen::Vector2d c = room.footprint.center();
+    for (double z = 1.0; z <= 2.0 && segment.empty(); z += 0.25)
+      for (int axis = 0; axis < 2 && segment.empty(); ++axis) {
+        Eigen::Vector3d a(c.x(), c.y(), z), b = a;
+        a[axis] -= 1.5;
+        b[axis] += 1.5;
+        bool clear = true;
+        for (double f = 0; f <= 1.0 && clear; f += 0.01)
+          clear = renderer().distance((a + f * (b - a)).cast<float>(), 0.5f) > 0.4f;
+        if (clear) segment = {a, b};
+      }
+    if (!segment.empty()) break;
+  }
+  if (segment.empty()) {
+    state.SkipWithError("no free 3 m segment in the benchmark scene");
+    return;
+  }
   TimeParametrizationOptions o;
-  const Trajectory ref = time_parametrize({Eigen::Vector3d(c.x() - 2, c.y(), 2.2), Eigen::Vector3d(c.x() + 2, c.y(), 2.2)},
-                                          0, 0, o);
+  const Trajectory ref = time_parametrize(segment, 0, 0, o);
   QuadrotorState s;
   s.position = ref.samples.front().position;
   FlightOptions fo;
@@ -114,11 +132,15 @@ void checked_flight(benchmark::State& state) {
       return static_cast<double>(renderer().distance(p.cast<float>(), static_cast<float>(cap)));
     });
     benchmark::DoNotOptimize(r.path_length);
+    if (r.collided) {
+      state.SkipWithError("the benchmark flight collided");
+      return;
+    }
   }
   state.counters["distance_queries_per_flight"] = queries / static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(checked_flight)->Name("collision/checked_flight_4m")->Unit(benchmark::kMillisecond);
+BENCHMARK(checked_flight)->Name("collision/checked_flight_3m")->Unit(benchmark::kMillisecond);
 
 void episode_generation(benchmark::State& state) {
   PluginRegistry registry({QNAV_BUILD_PLUGIN_DIR});
