@@ -27,6 +27,8 @@
 
 namespace qnav::sim {
 
+std::shared_ptr<const Texture> decode_texture(const std::string& bytes, const std::string& name);
+
 namespace {
 
 constexpr const char* kCatalogProperties = "PluginFurnitureCatalog.properties";
@@ -162,27 +164,6 @@ struct TextureCache {
 TextureCache& texture_cache() {
   static TextureCache cache;
   return cache;
-}
-
-std::shared_ptr<const Texture> decode_texture(const std::string& bytes, const std::string& name) {
-  if (bytes.empty() || bytes.size() > static_cast<size_t>(INT_MAX))
-    throw Error("cannot decode texture " + name + ": " + std::to_string(bytes.size()) + " bytes");
-  const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
-  // Texture coordinates refer to the stored pixels (Java's ImageIO, which Sweet Home 3D uses,
-  // ignores EXIF orientation), so OpenCV must not rotate the image either.
-  const cv::Mat bgr = cv::imdecode(raw, cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION);
-  if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("cannot decode texture " + name + ": not a readable image");
-  cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  auto texture = std::make_shared<Texture>();
-  texture->name = name;
-  texture->width = rgb.cols;
-  texture->height = rgb.rows;
-  texture->rgb.resize(static_cast<size_t>(rgb.cols) * static_cast<size_t>(rgb.rows) * 3);
-  for (int r = 0; r < rgb.rows; ++r)
-    std::memcpy(texture->rgb.data() + static_cast<size_t>(r) * static_cast<size_t>(rgb.cols) * 3, rgb.ptr(r),
-                static_cast<size_t>(rgb.cols) * 3);
-  return texture;
 }
 
 std::shared_ptr<const Texture> cached_texture(const ZipArchive& zip, const std::string& path) {
@@ -415,6 +396,28 @@ TriMesh read_model(const CatalogEntry& entry) {
 }
 
 }  // namespace
+
+std::shared_ptr<const Texture> decode_texture(const std::string& bytes, const std::string& name) {
+  if (bytes.empty() || bytes.size() > static_cast<size_t>(INT_MAX))
+    throw Error("cannot decode texture " + name + ": " + std::to_string(bytes.size()) + " bytes");
+  const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
+  // Texture coordinates refer to the stored pixels (Java's ImageIO, which Sweet Home 3D uses,
+  // ignores EXIF orientation), so OpenCV must not rotate the image either.
+  const cv::Mat bgr = cv::imdecode(raw, cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION);
+  if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("cannot decode texture " + name + ": not a readable image");
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  auto texture = std::make_shared<Texture>();
+  texture->name = name;
+  texture->width = rgb.cols;
+  texture->height = rgb.rows;
+  texture->rgb.resize(static_cast<size_t>(rgb.cols) * static_cast<size_t>(rgb.rows) * 3);
+  for (int r = 0; r < rgb.rows; ++r)
+    std::memcpy(texture->rgb.data() + static_cast<size_t>(r) * static_cast<size_t>(rgb.cols) * 3, rgb.ptr(r),
+                static_cast<size_t>(rgb.cols) * 3);
+  return texture;
+}
+
 
 // ---------------------------------------------------------------------------------------------
 

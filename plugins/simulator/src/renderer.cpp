@@ -209,21 +209,24 @@ float Renderer::distance(const Eigen::Vector3f& p, float max_distance) const {
   return q.radius;
 }
 
-float Renderer::cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float max_t) const {
+namespace {
+RTCRayHit intersect(RTCScene scene, const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float max_t) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
   init_ray(rh, origin, dir, max_t);
-  rtcIntersect1(impl_->scene, &ctx, &rh);
+  rtcIntersect1(scene, &ctx, &rh);
+  return rh;
+}
+}  // namespace
+
+float Renderer::cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float max_t) const {
+  const RTCRayHit rh = intersect(impl_->scene, origin, dir, max_t);
   return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : rh.ray.tfar;
 }
 
 int Renderer::cast_instance(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float max_t) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
-  init_ray(rh, origin, dir, max_t);
-  rtcIntersect1(impl_->scene, &ctx, &rh);
+  const RTCRayHit rh = intersect(impl_->scene, origin, dir, max_t);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return -2;
   return mesh_->triangle_instance.empty() ? -1 : mesh_->triangle_instance[rh.hit.primID];
 }

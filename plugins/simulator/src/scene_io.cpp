@@ -7,6 +7,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -46,18 +47,13 @@ std::string encode_png(const Texture& t) {
   return std::string(buf.begin(), buf.end());
 }
 
-std::shared_ptr<const Texture> decode_image(const void* data, size_t size, const std::string& name) {
-  const cv::Mat raw(1, static_cast<int>(size), CV_8UC1, const_cast<void*>(data));
-  const cv::Mat bgr = cv::imdecode(raw, cv::IMREAD_COLOR);
-  if (bgr.empty()) return nullptr;
-  cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  auto t = std::make_shared<Texture>();
-  t->name = name;
-  t->width = rgb.cols;
-  t->height = rgb.rows;
-  t->rgb.assign(rgb.data, rgb.data + static_cast<size_t>(rgb.cols) * rgb.rows * 3);
-  return t;
+// A texture, or null when the file holds no readable image (the material keeps its colour).
+std::shared_ptr<const Texture> decode_or_null(const std::string& bytes, const std::string& name) {
+  try {
+    return decode_texture(bytes, name);
+  } catch (const Error&) {
+    return nullptr;
+  }
 }
 
 json box_json(const Eigen::AlignedBox3d& b) {
@@ -247,12 +243,14 @@ Scene load_scene(const fs::path& mesh_file, const fs::path& instances_json) {
       const std::string p = path.C_Str();
       if (!loaded.count(p)) {
         if (const aiTexture* t = ai->GetEmbeddedTexture(p.c_str())) {
-          loaded[p] = t->mHeight == 0 ? decode_image(t->pcData, t->mWidth, p) : nullptr;
+          loaded[p] = t->mHeight == 0
+                          ? decode_or_null(std::string(reinterpret_cast<const char*>(t->pcData), t->mWidth), p)
+                          : nullptr;
         } else {
-          const cv::Mat bgr = cv::imread((mesh_file.parent_path() / p).string(), cv::IMREAD_COLOR);
-          std::vector<uchar> buf;
-          if (!bgr.empty() && cv::imencode(".png", bgr, buf)) loaded[p] = decode_image(buf.data(), buf.size(), p);
-          else loaded[p] = nullptr;
+          std::ifstream file(mesh_file.parent_path() / p, std::ios::binary);
+          std::stringstream bytes;
+          bytes << file.rdbuf();
+          loaded[p] = file ? decode_or_null(bytes.str(), p) : nullptr;
         }
       }
       mat.texture = loaded[p];

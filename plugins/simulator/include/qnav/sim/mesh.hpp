@@ -41,4 +41,8 @@ struct TriMesh {
   void validate(const std::string& what) const;
 };
 
+// Decodes a JPEG or PNG (any format OpenCV reads) into an RGB texture, ignoring EXIF
+// orientation as Sweet Home 3D does. Throws qnav::Error naming `name` when it cannot.
+std::shared_ptr<const Texture> decode_texture(const std::string& bytes, const std::string& name);
+
 }  // namespace qnav::sim
