@@ -44,6 +44,7 @@ set_tests_properties(out_of_tree_plugin PROPERTIES LABELS slow TIMEOUT 600)
 # Simulator suites: they link libqnav_simulator directly (it is a library, not a plugin).
 # Tests that load the furniture catalogs or build apartments are labelled `slow`.
 add_executable(qnav_sim_tests
+  test_util.cpp
   sim/furniture_catalog_test.cpp
   sim/apartment_test.cpp
   sim/episodes_test.cpp
@@ -56,6 +57,6 @@ add_dependencies(qnav_sim_tests qnav_plugin_apartment qnav_plugin_scene_file qna
   qnav_plugin_greedy_score qnav_plugin_octomap_map qnav_plugin_nearest_frontier qnav_plugin_astar_follower
   qnav_plugin_orb_matcher qnav_plugin_feature_match_stop qnav_plugin_match_approach)
 gtest_discover_tests(qnav_sim_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
-add_executable(qnav_sim_fast_tests sim/fast/renderer_test.cpp sim/fast/collision_test.cpp sim/fast/scene_io_test.cpp sim/fast/grid_search_test.cpp)
+add_executable(qnav_sim_fast_tests test_util.cpp sim/fast/renderer_test.cpp sim/fast/collision_test.cpp sim/fast/scene_io_test.cpp sim/fast/grid_search_test.cpp)
 target_link_libraries(qnav_sim_fast_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)
 gtest_discover_tests(qnav_sim_fast_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)

@@ -1,6 +1,8 @@
 // Episode generation through the plugin registry (apartment environment of configs/benchmark.yaml): bins, L, goal images, starts, determinism.
 #include <gtest/gtest.h>
 
+#include "../test_util.hpp"
+
 #include <stdlib.h>
 
 #include <cmath>
@@ -28,24 +30,14 @@ constexpr double kSuccessDistance = 1.5;  // task.success_distance of base.yaml
 constexpr double kBodyRadius = 0.2;       // agent.body_radius of base.yaml
 constexpr int kPerDifficulty = 2;
 
-fs::path make_temp_dir() {
-  std::string tmpl = (fs::temp_directory_path() / "qnav_episodes_XXXXXX").string();
-  if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-  return tmpl;
-}
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string slurp(const fs::path& f) { return qnav::test::read_file(f); }
 
 // The benchmark's apartment environment with one test scene, built through the registry, and
 // the episodes it generates; once per process (the scene, its true map and goal regions cost
 // several seconds).
 struct Generated {
-  fs::path root = make_temp_dir();
+  qnav::test::TempDir scratch;  // removed when the process ends
+  fs::path root = scratch.path();
   PluginRegistry registry{{QNAV_BUILD_PLUGIN_DIR}};
   Config config;
   Settings settings;

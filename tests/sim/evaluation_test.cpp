@@ -1,6 +1,8 @@
 // End-to-end evaluation with the real plugins on a tiny generated dataset: oracle SR/SPL, resume after a kill, determinism, recorded errors.
 #include <gtest/gtest.h>
 
+#include "../test_util.hpp"
+
 #include <stdlib.h>
 
 #include <filesystem>
@@ -25,18 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-fs::path make_temp_dir() {
-  std::string tmpl = (fs::temp_directory_path() / "qnav_evaluation_XXXXXX").string();
-  if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-  return tmpl;
-}
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string slurp(const fs::path& f) { return qnav::test::read_file(f); }
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
@@ -69,7 +60,8 @@ Config compose(const std::string& file, const fs::path& root, const std::string&
 // A dataset of the benchmark environment (one scene, one episode per difficulty), generated and
 // written once per process.
 struct TinyDataset {
-  fs::path root = make_temp_dir();
+  qnav::test::TempDir scratch;  // removed when the process ends
+  fs::path root = scratch.path();
   fs::path dir;
   Dataset dataset;
 

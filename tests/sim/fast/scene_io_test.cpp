@@ -1,6 +1,8 @@
 // Scene files: save_scene / load_scene round trip (GLB + JSON) and the errors for corrupt or incomplete files.
 #include <gtest/gtest.h>
 
+#include "../../test_util.hpp"
+
 #include <stdlib.h>
 
 #include <cmath>
@@ -18,23 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A scratch folder removed at the end of the test.
-class Scratch {
- public:
-  Scratch() {
-    std::string tmpl = (fs::temp_directory_path() / "qnav_scene_io_XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using Scratch = qnav::test::TempDir;
 
 // Appends a box with per-vertex UVs (world x, y scaled) tagged `instance`, material `material`.
 void add_box(TriMesh& m, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, int instance, int material) {
