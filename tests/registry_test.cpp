@@ -7,6 +7,7 @@
 #include "qnav/abi.hpp"
 #include "qnav/config/config.hpp"
 #include "qnav/config/settings.hpp"
+#include "qnav/ground_truth.hpp"
 #include "qnav/plugin/registry.hpp"
 #include "qnav/stages/feature_matcher.hpp"
 #include "qnav/stages/stop_criterion.hpp"
@@ -116,7 +117,7 @@ TEST(Registry, MissingTypeKey) {
   PluginRegistry reg({kGood});
   Inline c("pipeline:\n  stop: {threshold: 3}\n");
   const std::string msg = error_of([&] { reg.validate("stop_criterion", c.stage()); });
-  EXPECT_NE(msg.find("pipeline.stop: missing 'type:' (available stop_criterion types: counting, oracle_stop)"),
+  EXPECT_NE(msg.find("pipeline.stop: missing 'type:' (available stop_criterion types: counting, oracle_stop, truth_probe)"),
             std::string::npos)
       << msg;
 }
@@ -161,6 +162,28 @@ TEST(Registry, OraclesMustBeDeclared) {
   auto stop = reg.create<StopCriterion>(declared.stage(), declared.settings);
   EXPECT_TRUE(stop->decide(Observation{}).stop);  // the plugin saw context.oracle == true
   EXPECT_TRUE(reg.find("stop_criterion", "oracle_stop")->oracle);
+}
+
+TEST(Registry, GroundTruthReachesOnlyRegisteredOracles) {
+  PluginRegistry reg({kGood});
+  // A type not registered as an oracle gets no ground truth even if its config claims it.
+  struct NoTruth final : GroundTruth {
+    const std::vector<ObjectInstance>& instances() const override { return none; }
+    int goal_instance() const override { return -1; }
+    int visible_pixels(int, const Pose&) const override { return 0; }
+    double clearance(const Eigen::Vector3d&) const override { return 0; }
+    std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d&) const override { return {}; }
+    double success_yaw(const Eigen::Vector3d&) const override { return 0; }
+    TopDownMap top_down_map() const override { return {}; }
+    int min_visible_pixels() const override { return 1; }
+    std::vector<ObjectInstance> none;
+  } truth;
+  Inline claimed("pipeline:\n  stop: {type: truth_probe, oracle: true}\n");
+  auto not_oracle = reg.create<StopCriterion>(claimed.stage(), claimed.settings, &truth);
+  EXPECT_FALSE(not_oracle->decide(Observation{}).stop);
+  Inline declared("pipeline:\n  stop: {type: oracle_stop, oracle: true}\n");
+  auto oracle = reg.create<StopCriterion>(declared.stage(), declared.settings, &truth);
+  EXPECT_TRUE(oracle->decide(Observation{}).stop);  // oracle_stop saw context.oracle == true
 }
 
 TEST(Registry, MissingLibraryIsReportedWithDlerror) {
@@ -236,9 +259,10 @@ TEST(Registry, ObjectsOutliveTheRegistryThatMadeThem) {
 TEST(Registry, ListsByStage) {
   PluginRegistry reg({kGood});
   const auto stops = reg.list("stop_criterion");
-  ASSERT_EQ(stops.size(), 2u);
+  ASSERT_EQ(stops.size(), 3u);
   EXPECT_EQ(stops[0]->type, "counting");
   EXPECT_EQ(stops[1]->type, "oracle_stop");
+  EXPECT_EQ(stops[2]->type, "truth_probe");
   EXPECT_EQ(reg.list("feature_matcher").size(), 1u);
   EXPECT_TRUE(reg.list("environment").empty());
 }

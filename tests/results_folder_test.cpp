@@ -61,6 +61,35 @@ TEST(ResultsFolder, ResumeSkipsFinishedAndDropsATornLine) {
   EXPECT_EQ(third.finished().size(), 3u);
 }
 
+TEST(ResultsFolder, ACompleteLineThatDoesNotParseIsAnErrorNotATruncation) {
+  test::TempDir d;
+  {
+    ResultsFolder f(d.path() / "r", "cfg: 1\n");
+    f.append(record("e1"));
+  }
+  const auto jsonl = d.path() / "r" / "episodes.jsonl";
+  std::ofstream(jsonl, std::ios::app) << "{\"episode_id\": \"e2\"}\n";
+  const std::string before = test::read_file(jsonl);
+  try {
+    ResultsFolder f(d.path() / "r", "cfg: 1\n");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("episodes.jsonl:2"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(test::read_file(jsonl), before);  // nothing deleted
+}
+
+TEST(ResultsFolder, TheEvalSectionMayDiffer) {
+  test::TempDir d;
+  {
+    ResultsFolder f(d.path() / "r", "a: 1\neval: {max_episodes: 0}\n");
+    f.append(record("e1"));
+  }
+  ResultsFolder subset(d.path() / "r", "a: 1\neval: {max_episodes: 5}\n");
+  EXPECT_TRUE(subset.is_finished("e1"));
+  EXPECT_THROW(ResultsFolder(d.path() / "r", "a: 2\neval: {max_episodes: 0}\n"), Error);
+}
+
 TEST(ResultsFolder, ADifferentConfigIsRefused) {
   test::TempDir d;
   { ResultsFolder f(d.path() / "r", "cfg: 1\n"); }

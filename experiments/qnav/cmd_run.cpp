@@ -76,10 +76,11 @@ int run_dataset(const Args& args) {
   if (fs::exists(dir / "episodes.json") && !force) {
     const Dataset existing = read_dataset(dir);
     if (existing.episodes_per_difficulty != s.dataset.episodes_per_difficulty ||
-        existing.environment_config != environment_yaml(config))
+        existing.seed != static_cast<std::uint64_t>(s.seed) || existing.environment_config != environment_yaml(config))
       return fail((dir / "episodes.json").string() + " exists with another request (" +
-                  std::to_string(existing.episodes_per_difficulty) + " per difficulty, or another environment " +
-                  "config); regenerate it with --force or set dataset.root elsewhere");
+                  std::to_string(existing.episodes_per_difficulty) + " per difficulty, seed " +
+                  std::to_string(existing.seed) + ", or another environment config); regenerate it with --force or " +
+                  "set dataset.root elsewhere");
     std::cout << "dataset exists: " << (dir / "episodes.json").string() << " (" << existing.episodes.size()
               << " episodes); --force regenerates it\n";
     return 0;
@@ -127,6 +128,9 @@ int run_eval(const Args& args) {
   EvaluationOptions opt;
   opt.dataset_dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), s.dataset.split);
   const Dataset dataset = read_dataset(opt.dataset_dir);
+  if (dataset.seed != static_cast<std::uint64_t>(s.seed))
+    return fail(opt.dataset_dir.string() + ": generated with seed " + std::to_string(dataset.seed) +
+                " but the config says seed " + std::to_string(s.seed) + "; run 'qnav dataset " + file + " --force'");
   if (dataset.episodes_per_difficulty != s.dataset.episodes_per_difficulty)
     return fail(opt.dataset_dir.string() + ": holds " + std::to_string(dataset.episodes_per_difficulty) +
                 " episodes per difficulty but the config asks for " + std::to_string(s.dataset.episodes_per_difficulty) +

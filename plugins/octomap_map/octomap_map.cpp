@@ -1,8 +1,9 @@
 // occupancy_map "octomap": an OctoMap OcTree with FUEL-like log-odds (p_hit 0.65, p_miss 0.35,
 // clamping 0.12-0.97) filled from depth frames. Integration does not use OctoMap's
 // insertPointCloud: each frame casts one ray per distinct endpoint voxel and applies the key
-// updates in one batch (a voxel hit in this frame is never also cleared by it), and invalid
-// readings (NaN, zero, beyond max_range) clear space up to max_range without adding a hit.
+// updates in one batch (a voxel hit in this frame is never also cleared by it). Readings with
+// no return (NaN) or beyond max_range clear space up to max_range without adding a hit; zero
+// (too near to measure) readings are skipped.
 // The tree holds the log-odds; a dense byte mirror of the voxel states around the first pose
 // answers state() in O(1), since frontier detection and planning ask it millions of times.
 #include <octomap/OcTree.h>
@@ -72,7 +73,10 @@ class OctomapMap final : public qnav::OccupancyMap {
         // Ray direction in the body frame with unit forward component (z-depth along it).
         const Eigen::Vector3d dir_b(1.0, -(u - cam.cx) / cam.fx, -(v - cam.cy) / cam.fy);
         const double norm = dir_b.norm();
-        const bool valid = std::isfinite(z) && z > cam.min_depth && z * norm <= max_range_;
+        // 0 (or below min_depth): a surface too near to measure; it says nothing about the
+        // space along the ray, so the ray is skipped rather than cleared through the surface.
+        if (std::isfinite(z) && z <= cam.min_depth) continue;
+        const bool valid = std::isfinite(z) && z * norm <= max_range_;
         const double range = valid ? z * norm : max_range_;
         const Eigen::Vector3d end = o + R * (dir_b / norm) * range;
         octomap::OcTreeKey key;

@@ -60,7 +60,24 @@ class CountingStop final : public qnav::StopCriterion {
   int count_ = 0;
 };
 
+// Stops exactly when it was handed ground truth (it is not registered as an oracle).
+class TruthProbe final : public qnav::StopCriterion {
+ public:
+  static qnav::ParamList parameters() { return {}; }
+  TruthProbe(const qnav::Params&, const qnav::PluginContext& ctx) : has_truth_(ctx.ground_truth != nullptr) {}
+  void reset(const qnav::ImageRGB&) override {}
+  qnav::StopDecision decide(const qnav::Observation&) override {
+    qnav::StopDecision d;
+    d.stop = has_truth_;
+    return d;
+  }
+
+ private:
+  bool has_truth_;
+};
+
 }  // namespace
 
+QNAV_REGISTER_PLUGIN(qnav::StopCriterion, TruthProbe, "truth_probe", "test double: reports whether it got ground truth")
 QNAV_REGISTER_PLUGIN(qnav::FeatureMatcher, ConstantMatcher, "constant", "test double: fixed inlier count")
 QNAV_REGISTER_PLUGIN(qnav::StopCriterion, CountingStop, "counting", "test double: stop after N decisions")

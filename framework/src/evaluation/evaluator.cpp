@@ -87,7 +87,7 @@ EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dat
       ++report.errors;
     }
     record.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (opt.pictures) {
+    if (opt.pictures && record.termination != Termination::error) {  // the scene may not have loaded
       try {
         if (const GroundTruth* truth = p.environment->ground_truth())
           write_png(results.picture_path(ep->episode_id),

@@ -44,6 +44,7 @@ SplitMetrics metrics_of(const std::vector<const EpisodeRecord*>& rs) {
     } else {
       ++m.failures;
       if (r->collided) ++m.collision_failures;
+      if (r->termination == Termination::error) ++m.errors;
     }
   }
   if (m.n == 0) return m;
@@ -70,6 +71,7 @@ nlohmann::json to_json(const SplitMetrics& m) {
           {"successes", m.successes},
           {"failures", m.failures},
           {"collision_failures", m.collision_failures},
+          {"errors", m.errors},
           {"mean_path_length", m.mean_path_length}};
 }
 

@@ -5,6 +5,8 @@
 
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "qnav/error.hpp"
 
 namespace fs = std::filesystem;
@@ -20,15 +22,33 @@ std::string slurp(const fs::path& f) {
 }
 }  // namespace
 
+namespace {
+// The config without its `eval` section: which episodes run, pictures and the output folder
+// do not change a result, so a rerun on a subset or with pictures off still resumes.
+std::string result_identity(const std::string& yaml) {
+  try {
+    YAML::Node n = YAML::Load(yaml);
+    if (n.IsMap()) n.remove("eval");
+    YAML::Emitter e;
+    e << n;
+    return e.c_str();
+  } catch (const YAML::Exception&) {
+    return yaml;
+  }
+}
+}  // namespace
+
 ResultsFolder::ResultsFolder(const fs::path& dir, const std::string& config_yaml) : dir_(dir) {
   fs::create_directories(dir_);
   const fs::path cfg = dir_ / "config.yaml";
   if (fs::exists(cfg)) {
-    if (slurp(cfg) != config_yaml)
+    if (result_identity(slurp(cfg)) != result_identity(config_yaml))
       throw Error(dir_.string() + ": holds results of a different config (compare its config.yaml); "
                   "use another --out folder or delete this one");
   } else {
-    std::ofstream(cfg) << config_yaml;
+    const fs::path tmp = dir_ / "config.yaml.tmp";
+    std::ofstream(tmp) << config_yaml;
+    fs::rename(tmp, cfg);
   }
   const fs::path jsonl = dir_ / "episodes.jsonl";
   if (!fs::exists(jsonl)) return;
@@ -42,14 +62,18 @@ ResultsFolder::ResultsFolder(const fs::path& dir, const std::string& config_yaml
       good_bytes = offset;
       continue;
     }
+    if (!complete_line) {
+      ++dropped_;  // the record a killed run was writing: drop it, the episode runs again
+      break;
+    }
     try {
-      if (!complete_line) throw Error("no newline");
       EpisodeRecord r = record_from_json_line(line);
       if (finished_ids_.insert(r.episode_id).second) finished_.push_back(std::move(r));
       good_bytes = offset;
-    } catch (const Error&) {
-      ++dropped_;
-      break;  // everything after a torn record is suspect too
+    } catch (const Error& e) {
+      // A complete line that does not parse is not a torn write: never delete finished results.
+      throw Error(jsonl.string() + ":" + std::to_string(finished_.size() + dropped_ + 1) + ": " + e.what() +
+                  " (written by another qnav version? move the folder aside or use another --out)");
     }
   }
   in.close();

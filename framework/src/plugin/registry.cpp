@@ -311,7 +311,8 @@ Plugin* PluginRegistry::create_plugin(const std::string& stage, const StageConfi
   ctx.settings = &settings;
   ctx.registry = this;
   ctx.key_path = config.key_path;
-  ctx.oracle = config.node["oracle"] && config.node["oracle"].as<bool>();
+  // Ground truth reaches only a type registered as an oracle whose config also says so.
+  ctx.oracle = info->oracle && config.node["oracle"] && config.node["oracle"].as<bool>();
   ctx.ground_truth = ctx.oracle ? ground_truth : nullptr;
   try {
     return info->factory(params, ctx);

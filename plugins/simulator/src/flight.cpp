@@ -49,7 +49,7 @@ FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const Fligh
   // Conservative advancement: `safe` is how far the body may still move before the next query.
   const double cap = o.body_radius + 1.0;
   double safe = clearance(s.position, cap) - o.body_radius;
-  if (safe <= 0) {
+  if (!(safe > 0)) {  // also NaN
     r.collided = true;
     r.collision_point = s.position;
     r.final_state = s;
@@ -74,7 +74,7 @@ FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const Fligh
     while (moved - done > safe) {
       done = std::min(moved, done + std::max(safe, 1e-4));
       safe = clearance(s.position + step * (done / moved), cap) - o.body_radius;
-      if (safe <= 0) {
+      if (!(safe > 0)) {  // also NaN
         hit = true;
         break;
       }
@@ -98,7 +98,7 @@ FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const Fligh
     if (safe <= 1e-4) {
       const double c = clearance(s.position, cap);
       safe = c - o.body_radius;
-      if (safe <= 0) {
+      if (!(safe > 0)) {  // also NaN
         r.collided = true;
         r.collision_point = s.position;
         r.frames.push_back(s);

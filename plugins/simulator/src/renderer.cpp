@@ -153,7 +153,11 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
         const Eigen::Vector3f dir = fwd - a * left - b * up;
         init_ray(rh, origin, dir, max_t);
         rtcIntersect1(impl_->scene, &ctx, &rh);
-        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || rh.ray.tfar < min_t) continue;
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;  // no return: NaN depth
+        if (rh.ray.tfar < min_t) {
+          if (depth) *depth->at(u, v) = 0.0f;  // a surface too near to measure (as RGB-D sensors report)
+          continue;
+        }
         const unsigned prim = rh.hit.primID;
         if (depth) *depth->at(u, v) = rh.ray.tfar;
         if (ids) *ids->at(u, v) = mesh.triangle_instance.empty() ? -1 : mesh.triangle_instance[prim];

@@ -203,7 +203,7 @@ Observation SimEnvironment::observe(const QuadrotorState& state) {
   if (options_.depth_noise_std > 0) {
     std::normal_distribution<float> noise(0.0f, static_cast<float>(options_.depth_noise_std));
     for (float& d : o.depth.data)
-      if (std::isfinite(d)) d = std::max(0.0f, d + noise(noise_rng_));
+      if (std::isfinite(d) && d > 0.0f) d = std::max(0.0f, d + noise(noise_rng_));
   }
   return o;
 }
@@ -225,6 +225,12 @@ Observation SimEnvironment::reset(const Episode& episode) {
 }
 
 ExecutionResult SimEnvironment::execute(const Trajectory& trajectory) {
+  for (size_t i = 0; i < trajectory.samples.size(); ++i) {
+    const TrajectorySample& s = trajectory.samples[i];
+    if (!s.position.allFinite() || !s.velocity.allFinite() || !s.acceleration.allFinite() || !std::isfinite(s.yaw) ||
+        !std::isfinite(s.t) || (i > 0 && s.t < trajectory.samples[i - 1].t))
+      throw Error("environment: trajectory sample " + std::to_string(i) + " is not finite or goes back in time");
+  }
   ExecutionResult r;
   const Renderer& renderer = *current().renderer;
   const FlightResult f = fly(state_, trajectory, options_.flight, [&](const Eigen::Vector3d& p, double cap) {

@@ -16,6 +16,7 @@ struct SplitMetrics {
   int successes = 0;
   int failures = 0;
   int collision_failures = 0;
+  int errors = 0;  // episodes ended by a plugin exception (counted as failures)
   double sr = 0.0;   // successes / n
   double spl = 0.0;  // mean of S_i * L_i / max(P_i, L_i)
   double cfr = 0.0;  // collision failures / failures (0 when nothing failed)

@@ -16,7 +16,7 @@ namespace qnav {
 class ResultsFolder {
  public:
   // Creates `dir` if needed. If it already holds a config.yaml that differs from
-  // `config_yaml`, throws Error: results of two configs must not mix.
+  // `config_yaml` outside its `eval` section, throws Error: results of two configs must not mix.
   ResultsFolder(const std::filesystem::path& dir, const std::string& config_yaml);
 
   const std::filesystem::path& dir() const { return dir_; }

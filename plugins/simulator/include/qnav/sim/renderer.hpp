@@ -30,7 +30,8 @@ class Renderer {
 
   // Renders the camera at `pose` (the camera looks along body x, level with the body). Any of
   // the outputs may be null. Depth is z-depth in metres, NaN where nothing is hit within
-  // camera.max_depth; ids are instance ids, -1 for structure and background.
+  // camera.max_depth and 0 where a surface is nearer than camera.min_depth; ids are instance
+  // ids, -1 for structure and background.
   void render(const Pose& pose, const CameraModel& camera, ImageRGB* rgb, DepthImage* depth, InstanceImage* ids) const;
   // Distance from `p` to the nearest surface, or `max_distance` if none is nearer.
   float distance(const Eigen::Vector3f& p, float max_distance) const;
