@@ -94,6 +94,13 @@ TEST(Cli, PipelinePrintsTheLoadedPipeline) {
   EXPECT_NE(r.output.find("2 stage(s) created"), std::string::npos) << r.output;
 }
 
+TEST(Cli, CrossKeyErrorsNameTheKeyPath) {
+  const std::string cfg = std::string(QNAV_SOURCE_DIR) + "/configs/default.yaml";
+  const auto r = run_command(qnav("pipeline " + cfg + " pipeline.environment.min_rooms=9 pipeline.environment.max_rooms=4"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("pipeline.environment.min_rooms: 9 exceeds max_rooms (4)"), std::string::npos) << r.output;
+}
+
 TEST(Cli, ConfigsAreFoundOnTheSearchPath) {
   // A bare name resolves against the configs folder, from any working directory.
   const auto r = run_command("cd / && " + qnav("config show base.yaml"));

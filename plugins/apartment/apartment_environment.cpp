@@ -27,8 +27,12 @@ class ApartmentSource final : public SceneSource {
     options_.max_area = p.get_double("max_area");
     options_.hanging_probability = p.get_double("hanging_probability");
     options_.on_top_probability = p.get_double("on_top_probability");
-    if (options_.min_rooms > options_.max_rooms) throw ConfigError("min_rooms must not exceed max_rooms");
-    if (options_.min_area > options_.max_area) throw ConfigError("min_area must not exceed max_area");
+    if (options_.min_rooms > options_.max_rooms)
+      throw ConfigError(p.key_path() + ".min_rooms: " + std::to_string(options_.min_rooms) + " exceeds max_rooms (" +
+                        std::to_string(options_.max_rooms) + ")");
+    if (options_.min_area > options_.max_area)
+      throw ConfigError(p.key_path() + ".min_area: " + std::to_string(options_.min_area) + " exceeds max_area (" +
+                        std::to_string(options_.max_area) + ")");
     std::vector<std::filesystem::path> files;
     for (const auto& f : p.get<std::vector<std::string>>("catalogs")) files.emplace_back(f);
     if (files.empty()) files = FurnitureCatalog::default_files();

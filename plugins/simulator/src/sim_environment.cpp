@@ -11,7 +11,7 @@ SceneSource::~SceneSource() = default;
 
 ParamList sim_parameters() {
   return {
-      param<double>("min_visible_pixels", 150, "goal pixels for 'the instance appears in the observation'").range(1, 1e6),
+      param<int>("min_visible_pixels", 150, "goal pixels for 'the instance appears in the observation'").range(1, 1000000),
       param<double>("goal_min_visible_fraction", 0.9, "goal images: visible / unoccluded pixels of the instance")
           .range(0.05, 1.0),
       param<double>("goal_min_coverage", 0.02, "goal images: share of the image the instance covers").range(0.0, 1.0),
@@ -49,7 +49,7 @@ SimOptions sim_options(const Params& p, const Settings& s) {
   o.true_map.clearance = s.agent.body_radius + p.get_double("clearance_margin");
   o.success_distance = s.task.success_distance;
   o.vfov_deg = s.camera.vfov_deg;
-  o.min_visible_pixels = static_cast<int>(p.get_double("min_visible_pixels"));
+  o.min_visible_pixels = p.get_int("min_visible_pixels");
   o.goal_min_visible_fraction = p.get_double("goal_min_visible_fraction");
   o.goal_min_coverage = p.get_double("goal_min_coverage");
   o.goal_min_distance = p.get_double("goal_min_distance");
@@ -60,8 +60,11 @@ SimOptions sim_options(const Params& p, const Settings& s) {
   o.scene_cache = p.get_int("scene_cache");
   o.seed = static_cast<std::uint64_t>(s.seed);
   if (o.goal_min_distance >= o.goal_max_distance)
-    throw ConfigError("goal_min_distance must be below goal_max_distance");
-  if (o.start_min_height > o.start_max_height) throw ConfigError("start_min_height must not exceed start_max_height");
+    throw ConfigError(p.key_path() + ".goal_min_distance: " + std::to_string(o.goal_min_distance) +
+                      " must be below goal_max_distance (" + std::to_string(o.goal_max_distance) + ")");
+  if (o.start_min_height > o.start_max_height)
+    throw ConfigError(p.key_path() + ".start_min_height: " + std::to_string(o.start_min_height) +
+                      " exceeds start_max_height (" + std::to_string(o.start_max_height) + ")");
   return o;
 }
 
