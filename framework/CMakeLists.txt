@@ -20,7 +20,9 @@ add_library(qnav SHARED
   src/evaluation/topdown_picture.cpp
   src/planning/grid_search.cpp
   src/planning/time_parametrization.cpp
-  src/planning/map_safety.cpp)
+  src/planning/map_safety.cpp
+  src/mapping/depth_endpoints.cpp
+  src/mapping/occupancy_queries.cpp)
 add_library(qnav::qnav ALIAS qnav)
 target_include_directories(qnav PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

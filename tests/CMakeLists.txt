@@ -60,3 +60,17 @@ gtest_discover_tests(qnav_sim_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
 add_executable(qnav_sim_fast_tests test_util.cpp sim/fast/renderer_test.cpp sim/fast/collision_test.cpp sim/fast/scene_io_test.cpp sim/fast/grid_search_test.cpp)
 target_link_libraries(qnav_sim_fast_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)
 gtest_discover_tests(qnav_sim_fast_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+
+# Exploration: the occupancy-map backends on rendered frames, frontiers, visibility (IG, Cov),
+# the safe A* and the node generators on hand-built maps.
+add_executable(qnav_exploration_tests
+  exploration/map_backends_test.cpp
+  exploration/frontier_test.cpp
+  exploration/visibility_test.cpp
+  exploration/path_field_test.cpp
+  exploration/generators_test.cpp)
+target_link_libraries(qnav_exploration_tests PRIVATE qnav_exploration qnav_simulator qnav qnav_warnings GTest::gtest_main)
+target_compile_definitions(qnav_exploration_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
+add_dependencies(qnav_exploration_tests qnav_plugin_octomap_map qnav_plugin_voxel_grid_map qnav_plugin_frontier_viewpoints
+  qnav_plugin_frontier_centroids qnav_plugin_object_viewpoints qnav_plugin_nearest_frontier)
+gtest_discover_tests(qnav_exploration_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)

@@ -51,7 +51,7 @@ TEST(Pipeline, UnknownStageIsAnError) {
 
 TEST(Pipeline, NodeGeneratorsAreNamedInstances) {
   try {
-    Pipeline::check(Config::load(kBase, {"pipeline.node_generators.frontier.type=frontier_viewpoints"}),
+    Pipeline::check(Config::load(kBase, {"pipeline.node_generators.frontier.type=frontier_viewpoint"}),
                     product_registry());
     FAIL() << "no error";
   } catch (const PluginError& e) {
@@ -59,6 +59,7 @@ TEST(Pipeline, NodeGeneratorsAreNamedInstances) {
     EXPECT_NE(std::string(e.what()).find("pipeline.node_generators.frontier.type: unknown node_generator type"),
               std::string::npos)
         << e.what();
+    EXPECT_NE(std::string(e.what()).find("frontier_viewpoints"), std::string::npos) << e.what();  // did you mean
   }
   EXPECT_THROW(Pipeline::check(Config::load(kBase, {"pipeline.node_generators=3"}), product_registry()), ConfigError);
 }

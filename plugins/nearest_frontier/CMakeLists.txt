@@ -1,1 +1,1 @@
-qnav_add_plugin(NAME nearest_frontier SOURCES nearest_frontier.cpp)
+qnav_add_plugin(NAME nearest_frontier SOURCES nearest_frontier.cpp LINK qnav_exploration)

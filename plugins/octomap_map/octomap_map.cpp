@@ -1,19 +1,19 @@
 // occupancy_map "octomap": an OctoMap OcTree with FUEL-like log-odds (p_hit 0.65, p_miss 0.35,
 // clamping 0.12-0.97) filled from depth frames. Integration does not use OctoMap's
 // insertPointCloud: each frame casts one ray per distinct endpoint voxel and applies the key
-// updates in one batch (a voxel hit in this frame is never also cleared by it). Readings with
-// no return (NaN) or beyond max_range clear space up to max_range without adding a hit; zero
-// (too near to measure) readings are skipped.
+// updates in one batch (a voxel hit in this frame is never also cleared by it). Depth cleaning
+// (qnav/mapping/depth_endpoints.hpp) is shared with the voxel_grid backend: NaN or beyond
+// max_range clears space up to max_range only, zero (too near to measure) is skipped.
 // The tree holds the log-odds; a dense byte mirror of the voxel states around the first pose
 // answers state() in O(1), since frontier detection and planning ask it millions of times.
 #include <octomap/OcTree.h>
 
-#include <cmath>
-#include <deque>
 #include <unordered_set>
 
 #include "qnav/config/settings.hpp"
 #include "qnav/error.hpp"
+#include "qnav/mapping/depth_endpoints.hpp"
+#include "qnav/mapping/update_history.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/occupancy_map.hpp"
 
@@ -52,59 +52,44 @@ class OctomapMap final : public qnav::OccupancyMap {
   void reset() override {
     tree_.clear();
     mirror_.clear();
-    known_.setEmpty();
-    updates_ = 0;
     history_.clear();
   }
 
   void integrate(const qnav::DepthImage& depth, const qnav::Pose& pose, const qnav::CameraModel& cam) override {
-    const Eigen::Matrix3d R = pose.orientation.toRotationMatrix();
     const Eigen::Vector3d o = pose.position;
     const octomap::point3d origin(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
     octomap::OcTreeKey origin_key;
     if (!tree_.coordToKeyChecked(origin, origin_key)) return;
     if (mirror_.empty()) allocate_mirror(o);
+    qnav::depth_endpoints(depth, pose, cam, max_range_, stride_, rays_);
     // Distinct endpoint voxels: hits (a surface within range) and clears (no valid reading).
-    std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> hits, ends;
-    Eigen::AlignedBox3d box(o, o);
-    for (int v = 0; v < depth.height; v += stride_)
-      for (int u = 0; u < depth.width; u += stride_) {
-        const float z = *depth.at(u, v);
-        // Ray direction in the body frame with unit forward component (z-depth along it).
-        const Eigen::Vector3d dir_b(1.0, -(u - cam.cx) / cam.fx, -(v - cam.cy) / cam.fy);
-        const double norm = dir_b.norm();
-        // 0 (or below min_depth): a surface too near to measure; it says nothing about the
-        // space along the ray, so the ray is skipped rather than cleared through the surface.
-        if (std::isfinite(z) && z <= cam.min_depth) continue;
-        const bool valid = std::isfinite(z) && z * norm <= max_range_;
-        const double range = valid ? z * norm : max_range_;
-        const Eigen::Vector3d end = o + R * (dir_b / norm) * range;
-        octomap::OcTreeKey key;
-        if (!tree_.coordToKeyChecked(octomap::point3d(static_cast<float>(end.x()), static_cast<float>(end.y()),
-                                                      static_cast<float>(end.z())), key))
-          continue;
-        (valid ? hits : ends).insert(key);
-        box.extend(end);
-      }
+    hits_.clear();
+    ends_.clear();
+    auto keys = [&](const std::vector<Eigen::Vector3d>& points, KeySet& out) {
+      octomap::OcTreeKey key;
+      for (const auto& e : points)
+        if (tree_.coordToKeyChecked(octomap::point3d(static_cast<float>(e.x()), static_cast<float>(e.y()),
+                                                     static_cast<float>(e.z())), key))
+          out.insert(key);
+    };
+    keys(rays_.hits, hits_);
+    keys(rays_.clears, ends_);
     // One ray per distinct endpoint; free keys collected once.
-    std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> free;
-    octomap::KeyRay ray;
+    free_.clear();
     auto trace = [&](const octomap::OcTreeKey& k, bool include_end) {
       const octomap::point3d end = tree_.keyToCoord(k);
-      if (!tree_.computeRayKeys(origin, end, ray)) return;
-      for (const auto& f : ray) free.insert(f);
-      if (include_end) free.insert(k);
+      if (!tree_.computeRayKeys(origin, end, ray_)) return;
+      for (const auto& f : ray_) free_.insert(f);
+      if (include_end) free_.insert(k);
     };
-    for (const auto& k : hits) trace(k, false);
-    for (const auto& k : ends) trace(k, true);
-    for (const auto& k : free)
-      if (!hits.count(k)) mirror(k, tree_.updateNode(k, false, true));  // lazy: inner nodes once, below
-    for (const auto& k : hits) mirror(k, tree_.updateNode(k, true, true));
+    for (const auto& k : hits_) trace(k, false);
+    for (const auto& k : ends_) trace(k, true);
+    // A voxel hit in this frame is not also cleared by it; inner nodes are updated once, below.
+    for (const auto& k : free_)
+      if (!hits_.count(k)) mirror(k, tree_.updateNode(k, false, true));
+    for (const auto& k : hits_) mirror(k, tree_.updateNode(k, true, true));
     tree_.updateInnerOccupancy();
-    known_.extend(box);
-    ++updates_;
-    history_.emplace_back(updates_, box);
-    if (history_.size() > 256) history_.pop_front();
+    history_.record(rays_.bounds);
   }
 
   qnav::VoxelState state(const Eigen::Vector3d& p) const override {
@@ -120,18 +105,9 @@ class OctomapMap final : public qnav::OccupancyMap {
   }
 
   double resolution() const override { return tree_.getResolution(); }
-  Eigen::AlignedBox3d known_bounds() const override { return known_; }
-  std::uint64_t update_count() const override { return updates_; }
-
-  Eigen::AlignedBox3d changed_region(std::uint64_t since) const override {
-    if (since >= updates_) return Eigen::AlignedBox3d();
-    if (history_.empty() || history_.front().first > since + 1) return known_;
-    Eigen::AlignedBox3d box;
-    box.setEmpty();
-    for (const auto& [count, b] : history_)
-      if (count > since) box.extend(b);
-    return box;
-  }
+  Eigen::AlignedBox3d known_bounds() const override { return history_.known(); }
+  std::uint64_t update_count() const override { return history_.count(); }
+  Eigen::AlignedBox3d changed_region(std::uint64_t since) const override { return history_.changed_since(since); }
 
  private:
   void allocate_mirror(const Eigen::Vector3d& centre) {
@@ -165,9 +141,12 @@ class OctomapMap final : public qnav::OccupancyMap {
   octomap::OcTreeKey mirror_key0_;
   Eigen::Vector3d mirror_origin_ = Eigen::Vector3d::Zero();
   Eigen::Vector3i mirror_dims_ = Eigen::Vector3i::Zero();
-  Eigen::AlignedBox3d known_;
-  std::uint64_t updates_ = 0;
-  std::deque<std::pair<std::uint64_t, Eigen::AlignedBox3d>> history_;
+  qnav::UpdateHistory history_;
+  // Per-frame scratch, kept to avoid reallocating.
+  using KeySet = std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash>;
+  qnav::DepthEndpoints rays_;
+  KeySet hits_, ends_, free_;
+  octomap::KeyRay ray_;
 };
 
 }  // namespace

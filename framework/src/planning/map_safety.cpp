@@ -2,40 +2,34 @@
 
 #include <cmath>
 
+#include "qnav/mapping/voxel_traversal.hpp"
+
 namespace qnav {
 
-namespace {
-const std::vector<Eigen::Vector3d>& sphere_directions() {
-  static const std::vector<Eigen::Vector3d> dirs = [] {
-    std::vector<Eigen::Vector3d> d;
-    for (int z = -1; z <= 1; ++z)
-      for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x)
-          if (x || y || z) d.push_back(Eigen::Vector3d(x, y, z).normalized());
-    return d;
-  }();
-  return dirs;
+BodyClass body_class(const OccupancyMap& map, const Eigen::Vector3d& p, double radius) {
+  const double res = map.resolution();
+  const Eigen::Vector3i c = voxel_key(p, res);
+  const int n = static_cast<int>(std::ceil(radius / res));
+  const double r2 = (radius + 1e-6) * (radius + 1e-6);  // a voxel centre exactly at the radius counts
+  bool unknown = false;
+  for (int dz = -n; dz <= n; ++dz)
+    for (int dy = -n; dy <= n; ++dy)
+      for (int dx = -n; dx <= n; ++dx) {
+        const Eigen::Vector3d q = voxel_center(c + Eigen::Vector3i(dx, dy, dz), res);
+        if ((q - p).squaredNorm() > r2 && !(dx == 0 && dy == 0 && dz == 0)) continue;
+        const VoxelState v = map.state(q);
+        if (v == VoxelState::occupied) return BodyClass::blocked;
+        unknown |= v == VoxelState::unknown;
+      }
+  return unknown ? BodyClass::touches_unknown : BodyClass::clear;
 }
-}  // namespace
 
 bool body_fits(const OccupancyMap& map, const Eigen::Vector3d& p, const MapSafety& s) {
   if (p.z() < s.min_z || p.z() > s.max_z) return false;
-  const bool near_start = (p - s.start).norm() <= s.free_start_radius;
-  auto ok = [&](const Eigen::Vector3d& q) {
-    const VoxelState v = map.state(q);
-    if (v == VoxelState::occupied) return false;
-    if (v == VoxelState::unknown) return s.unknown_is_free || near_start || (q - s.start).norm() <= s.free_start_radius;
-    return true;
-  };
-  if (!ok(p)) return false;
-  for (const auto& d : sphere_directions())
-    if (!ok(p + d * s.radius)) return false;
-  for (int axis = 0; axis < 3; ++axis)
-    for (int sign : {-1, 1}) {
-      Eigen::Vector3d q = p;
-      q[axis] += sign * 0.5 * s.radius;
-      if (!ok(q)) return false;
-    }
+  const BodyClass b = body_class(map, p, s.radius);
+  if (b == BodyClass::blocked) return false;
+  if (b == BodyClass::touches_unknown)
+    return s.unknown_is_free || (p - s.start).norm() <= s.free_start_radius;  // near the start the body is there
   return true;
 }
 

@@ -1,8 +1,9 @@
 #pragma once
-// Where the body may be on the online occupancy map: a voxel is passable when the body sphere
-// around its centre touches no occupied voxel and (unless allowed) no unknown one. Sampled at
-// the centre and 32 points on spheres of the body radius and half of it: exact enough at the
-// map's 0.1 m resolution, and cheap enough to test for every voxel an A* search expands.
+// Where the body may be on the online occupancy map: a point is passable when no occupied voxel
+// (and, unless allowed, no unknown one) has its centre within the body radius + margin of it.
+// Every voxel of that ball is tested, so a wall one voxel thin cannot slip between samples; a
+// voxel whose centre is just outside may still reach half a voxel into the ball, which the
+// margin absorbs.
 #include "qnav/planning/grid_search.hpp"
 #include "qnav/stages/occupancy_map.hpp"
 
@@ -15,6 +16,10 @@ struct MapSafety {
   double free_start_radius = 0.3; // unknown counts as free this close to the start (the body is there)
   double min_z = -1e9, max_z = 1e9;  // flying band, world z
 };
+
+enum class BodyClass { clear, touches_unknown, blocked };
+// What the ball of `radius` around `p` touches: an occupied voxel (blocked), else an unknown one.
+BodyClass body_class(const OccupancyMap& map, const Eigen::Vector3d& p, double radius);
 
 bool body_fits(const OccupancyMap& map, const Eigen::Vector3d& p, const MapSafety& safety);
 Passable map_passable(const OccupancyMap& map, const GridShape& grid, const MapSafety& safety);

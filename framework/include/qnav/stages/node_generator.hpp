@@ -1,4 +1,5 @@
 #pragma once
+#include <Eigen/Geometry>
 #include <vector>
 
 #include "qnav/plugin/plugin.hpp"
@@ -10,12 +11,21 @@ namespace qnav {
 
 class OccupancyMap;
 
+// An object that may be the goal instance (from the object layer of the memory graph once
+// feature matching fires): the input of object-inspection viewpoints (Eq. 4).
+struct SuspectedObject {
+  Eigen::AlignedBox3d box;  // world frame
+  double similarity = 0.0;  // to the goal (r^obj_t vs r^obj_g); higher is more likely
+  int object_node = -1;     // object layer node (-1: none)
+};
+
 // What a node generator sees at one decision.
 struct NodeGenerationInput {
   const OccupancyMap* map = nullptr;        // null if the pipeline has no map
   const Observation* observation = nullptr; // the latest observation (pose inside)
   const ImageRGB* goal_image = nullptr;     // I_g
   int step = 0;                             // decision index in the episode
+  const std::vector<SuspectedObject>* objects = nullptr;  // suspected goal objects (may be null)
 };
 
 // Produces action nodes: exploration viewpoints around frontier clusters (Eq. 3) or

@@ -12,6 +12,14 @@ namespace qnav {
 
 enum class VoxelState { unknown, free, occupied };
 
+// The first occupied voxel along a ray (MapRayHit::hit false: none within the range).
+struct MapRayHit {
+  bool hit = false;
+  double distance = 0.0;        // from the origin to the occupied voxel's entry, metres
+  Eigen::Vector3i voxel = Eigen::Vector3i::Zero();  // key: floor(p / resolution)
+  int unknown_crossed = 0;      // unknown voxels passed before it
+};
+
 // The online 3D occupancy grid ("Action Node Set Update": frontier extraction and safe A*).
 class OccupancyMap : public Plugin {
  public:
@@ -31,6 +39,14 @@ class OccupancyMap : public Plugin {
   // The union of the regions changed by the integrations after `since` (an update_count()
   // value); all of known_bounds() when `since` is too old for the map to tell.
   virtual Eigen::AlignedBox3d changed_region(std::uint64_t since) const = 0;
+
+  // Ray casting (occlusion tests of viewpoints): walks the voxels from `origin` along
+  // `direction` up to `max_range`. The default walks state(); backends may do better.
+  virtual MapRayHit cast_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range) const;
+  // Clearance for planning: distance from `p` to the nearest occupied voxel centre (and unknown
+  // one when `unknown_is_obstacle`), at most `max_distance`. The default searches the voxels
+  // within max_distance.
+  virtual double clearance(const Eigen::Vector3d& p, double max_distance, bool unknown_is_obstacle) const;
 };
 
 }  // namespace qnav

@@ -15,6 +15,9 @@ struct ActionNode {
   enum class Kind { exploration, shortcut };
   Viewpoint viewpoint;
   Kind kind = Kind::exploration;
+  double information = 0.0;   // IG_i (exploration: unknown voxels seen) or Cov_i (shortcut: box fraction seen)
+  double path_length = -1.0;  // D_i: safe A* length from the current pose, metres (-1: not computed)
+  int cluster = -1;           // the frontier cluster (or object) the node was generated for (-1: none)
   int observation_node = -1;  // nearest observation node in the memory graph (-1: none yet)
   double edge_weight = 0.0;   // safe A* path length to that observation node, metres
 };

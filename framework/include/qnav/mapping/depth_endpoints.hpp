@@ -1,0 +1,28 @@
+#pragma once
+// Depth cleaning shared by the occupancy maps (and the stock OctoMap benchmark), so every
+// backend integrates exactly the same rays:
+//  - a reading within max_range is a hit: free space up to it, an occupied voxel at it;
+//  - NaN (no return) or a reading beyond max_range clears space up to max_range only;
+//  - 0 or below min_depth (a surface too near to measure) is skipped: clearing along it would
+//    clear through that surface.
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "qnav/types/camera.hpp"
+#include "qnav/types/image.hpp"
+#include "qnav/types/pose.hpp"
+
+namespace qnav {
+
+struct DepthEndpoints {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> hits;    // surfaces within range
+  std::vector<Eigen::Vector3d> clears;  // free up to here (max_range along the pixel's ray)
+  Eigen::AlignedBox3d bounds;           // origin and every endpoint
+};
+
+// The camera looks along body x (y left, z up); pixel (u, v) looks along (1, -(u-cx)/fx, -(v-cy)/fy).
+void depth_endpoints(const DepthImage& depth, const Pose& camera_pose, const CameraModel& camera, double max_range,
+                     int pixel_stride, DepthEndpoints& out);
+
+}  // namespace qnav

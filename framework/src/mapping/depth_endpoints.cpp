@@ -1,0 +1,36 @@
+#include "qnav/mapping/depth_endpoints.hpp"
+
+#include <cmath>
+
+namespace qnav {
+
+namespace {
+constexpr double kSurfaceNudge = 1e-4;  // metres
+}  // namespace
+
+void depth_endpoints(const DepthImage& depth, const Pose& pose, const CameraModel& cam, double max_range, int stride,
+                     DepthEndpoints& out) {
+  out.hits.clear();
+  out.clears.clear();
+  const Eigen::Matrix3d R = pose.orientation.toRotationMatrix();
+  out.origin = pose.position;
+  out.bounds = Eigen::AlignedBox3d(out.origin, out.origin);
+  if (stride < 1) stride = 1;
+  for (int v = 0; v < depth.height; v += stride)
+    for (int u = 0; u < depth.width; u += stride) {
+      const float z = *depth.at(u, v);
+      if (std::isfinite(z) && z <= cam.min_depth) continue;
+      // z-depth is measured along body x: the ray has unit forward component.
+      const Eigen::Vector3d dir_b(1.0, -(u - cam.cx) / cam.fx, -(v - cam.cy) / cam.fy);
+      const double norm = dir_b.norm();
+      const bool hit = std::isfinite(z) && z * norm <= max_range;
+      // A hit is moved 0.1 mm past the surface: a face lying exactly on a voxel boundary (walls
+      // of built scenes often do) then always marks the voxel behind it, whatever the float or
+      // double rounding of a backend's keys.
+      const Eigen::Vector3d end = out.origin + R * (dir_b / norm) * (hit ? z * norm + kSurfaceNudge : max_range);
+      (hit ? out.hits : out.clears).push_back(end);
+      out.bounds.extend(end);
+    }
+}
+
+}  // namespace qnav

@@ -1,0 +1,55 @@
+// Default ray casting and clearance of OccupancyMap, written against state() so that every
+// backend has them.
+#include <cmath>
+
+#include "qnav/mapping/voxel_traversal.hpp"
+#include "qnav/stages/occupancy_map.hpp"
+
+namespace qnav {
+
+MapRayHit OccupancyMap::cast_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                 double max_range) const {
+  MapRayHit out;
+  const double n = direction.norm();
+  if (!(n > 0) || !(max_range > 0) || !origin.allFinite()) return out;
+  const Eigen::Vector3d dir = direction / n;
+  const double res = resolution();
+  traverse_voxels(origin, origin + dir * max_range, res, true, [&](const Eigen::Vector3i& k) {
+    const VoxelState s = state(voxel_center(k, res));
+    if (s == VoxelState::occupied) {
+      out.hit = true;
+      out.voxel = k;
+      // Entry distance into the voxel's box (slab test).
+      double t0 = 0.0;
+      for (int i = 0; i < 3; ++i)
+        if (dir[i] != 0) {
+          const double a = (k[i] * res - origin[i]) / dir[i], b = ((k[i] + 1) * res - origin[i]) / dir[i];
+          t0 = std::max(t0, std::min(a, b));
+        }
+      out.distance = t0;
+      return false;
+    }
+    if (s == VoxelState::unknown) ++out.unknown_crossed;
+    return true;
+  });
+  return out;
+}
+
+double OccupancyMap::clearance(const Eigen::Vector3d& p, double max_distance, bool unknown_is_obstacle) const {
+  const double res = resolution();
+  const Eigen::Vector3i c = voxel_key(p, res);
+  const int r = static_cast<int>(std::ceil(max_distance / res));
+  double best2 = max_distance * max_distance;
+  for (int dz = -r; dz <= r; ++dz)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        const Eigen::Vector3d q = voxel_center(c + Eigen::Vector3i(dx, dy, dz), res);
+        const double d2 = (q - p).squaredNorm();
+        if (d2 >= best2) continue;
+        const VoxelState s = state(q);
+        if (s == VoxelState::occupied || (unknown_is_obstacle && s == VoxelState::unknown)) best2 = d2;
+      }
+  return std::sqrt(best2);
+}
+
+}  // namespace qnav

@@ -1,0 +1,72 @@
+#pragma once
+// Exploration action nodes (paper, "Action Node Set Update", Eq. 3). Per frontier cluster:
+// candidate viewpoints from cylindrical sampling around it, kept only in known-free space
+// where the body fits with its margin, each with the yaw candidates that see some of the
+// cluster's down-sampled cells; scored S = λ_IG·IG + λ_yaw·|Δψ| − λ_path·D with IG the
+// unknown voxels visible in the frustum (occlusion-aware) and D the safe A* length from the
+// current pose; selected greedily by descending S until the configured fraction of the
+// cluster's cells is covered. Candidates of a cluster are kept while the cluster is unchanged;
+// D and Δψ are re-evaluated every decision.
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "qnav/exploration/cylinder_sampling.hpp"
+#include "qnav/exploration/frontier.hpp"
+#include "qnav/exploration/observation_nodes.hpp"
+#include "qnav/exploration/safe_path_field.hpp"
+#include "qnav/exploration/viewpoint_scoring.hpp"
+#include "qnav/exploration/visibility.hpp"
+#include "qnav/types/action_node.hpp"
+#include "qnav/types/pose.hpp"
+
+namespace qnav::exploration {
+
+struct FrontierViewpointOptions {
+  ClusteringOptions clustering;
+  CylinderSampling sampling;
+  double frontier_margin = 1.0;   // frontiers count this far below and above the flight band, m
+  double yaw_step = M_PI / 6;     // paper: 30°
+  Frustum frustum;                // the camera: 90°x90°, max range
+  double ray_step = 6.0 * M_PI / 180;  // IG ray spacing
+  double coverage_fraction = 0.8; // greedy selection stops once this much of a cluster is covered
+  int max_per_cluster = 3;
+  int min_gain = 10;              // viewpoints that would see fewer unknown voxels are dropped
+  bool turn_in_place = true;      // also offer the current position with its best new yaw
+  bool connect_observation_nodes = true;
+  SafePathOptions path;           // also gives the flight band (min_z, max_z)
+  ViewpointWeights weights;
+};
+
+struct ViewpointCandidate {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  int gain = 0;                   // IG
+  std::vector<int> covers;        // indices into the cluster's samples
+};
+
+class FrontierViewpoints {
+ public:
+  explicit FrontierViewpoints(const FrontierViewpointOptions& options);
+  void reset();
+  // One decision: update frontiers and clusters, (re)generate candidates of changed clusters,
+  // score and select. `pose` is the current camera pose.
+  std::vector<ActionNode> generate(const OccupancyMap& map, const Pose& pose);
+
+  const FrontierTracker& tracker() const { return tracker_; }
+  SafePathField& path_field() { return field_; }
+  size_t candidate_count() const;
+  const FrontierViewpointOptions& options() const { return options_; }
+
+ private:
+  std::vector<ViewpointCandidate> make_candidates(const OccupancyMap& map, const FrontierCluster& cluster);
+
+  FrontierViewpointOptions options_;
+  FrontierTracker tracker_;
+  SafePathField field_;
+  InformationGain gain_;
+  ObservationNodes observations_;
+  std::map<std::uint64_t, std::vector<ViewpointCandidate>> candidates_;  // per cluster id
+};
+
+}  // namespace qnav::exploration

@@ -1,0 +1,144 @@
+#include "qnav/exploration/frontier_viewpoints.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace qnav::exploration {
+
+FrontierViewpoints::FrontierViewpoints(const FrontierViewpointOptions& o)
+    : options_(o),
+      tracker_(o.path.min_z - o.frontier_margin, o.path.max_z + o.frontier_margin, o.clustering),
+      field_(o.path),
+      gain_(o.frustum, o.ray_step) {}
+
+void FrontierViewpoints::reset() {
+  tracker_.reset();
+  field_.reset();
+  observations_.reset();
+  candidates_.clear();
+}
+
+size_t FrontierViewpoints::candidate_count() const {
+  size_t n = 0;
+  for (const auto& [id, c] : candidates_) n += c.size();
+  return n;
+}
+
+std::vector<ViewpointCandidate> FrontierViewpoints::make_candidates(const OccupancyMap& map,
+                                                                     const FrontierCluster& cluster) {
+  std::vector<ViewpointCandidate> out;
+  const std::vector<double> yaws = yaw_candidates(0.0, options_.yaw_step);
+  std::vector<char> visible(cluster.samples.size());
+  for (const Eigen::Vector3d& sample : cylinder_samples(cluster.centroid, options_.sampling)) {
+    if (sample.z() < options_.path.min_z || sample.z() > options_.path.max_z) continue;
+    const Eigen::Vector3d p = field_.snap(sample);
+    // Known-free with clearance: the body sphere touches neither occupied nor unknown voxels.
+    if (field_.cell_class_at(map, p) != CellClass::clear) continue;
+    // Which of the cluster's cells are in range and in line of sight from here.
+    bool any = false;
+    for (size_t i = 0; i < cluster.samples.size(); ++i) {
+      const Eigen::Vector3d d = cluster.samples[i] - p;
+      visible[i] = d.norm() <= options_.frustum.range && line_of_sight(map, p, cluster.samples[i], false);
+      any |= visible[i] != 0;
+    }
+    if (!any) continue;
+    const std::vector<int> gains = gain_.evaluate(map, p, yaws);
+    for (size_t y = 0; y < yaws.size(); ++y) {
+      if (gains[y] < options_.min_gain) continue;
+      ViewpointCandidate c;
+      c.position = p;
+      c.yaw = yaws[y];
+      c.gain = gains[y];
+      for (size_t i = 0; i < cluster.samples.size(); ++i)
+        if (visible[i] && options_.frustum.contains(cluster.samples[i] - p, yaws[y])) c.covers.push_back(static_cast<int>(i));
+      if (!c.covers.empty()) out.push_back(std::move(c));
+    }
+  }
+  return out;
+}
+
+std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, const Pose& pose) {
+  const Eigen::Vector3d here = pose.position;
+  const double yaw_now = pose.yaw();
+  observations_.add(here);
+  field_.sync(map, here);
+  tracker_.update(map);
+  // Forget candidates of dissolved clusters, make those of new ones.
+  for (auto it = candidates_.begin(); it != candidates_.end();)
+    it = tracker_.clusters().count(it->first) ? std::next(it) : candidates_.erase(it);
+  for (const auto& [id, cluster] : tracker_.clusters())
+    if (!candidates_.count(id)) candidates_[id] = make_candidates(map, cluster);
+
+  // D for every candidate from one Dijkstra field grown from the current pose.
+  std::vector<Eigen::Vector3d> targets;
+  for (const auto& [id, cs] : candidates_)
+    for (const auto& c : cs) targets.push_back(c.position);
+  field_.update(map, here, targets);
+
+  std::vector<ActionNode> nodes;
+  struct Scored {
+    const ViewpointCandidate* c;
+    double d, s;
+  };
+  for (const auto& [id, cs] : candidates_) {
+    const FrontierCluster& cluster = tracker_.clusters().at(id);
+    std::vector<Scored> scored;
+    for (const auto& c : cs) {
+      const double d = field_.distance(c.position);
+      if (!std::isfinite(d)) continue;
+      scored.push_back({&c, d, options_.weights.exploration(c.gain, yaw_change(yaw_now, c.yaw), d)});
+    }
+    std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.s > b.s; });
+    // Greedy coverage of the cluster's cells by descending S.
+    std::vector<char> covered(cluster.samples.size(), 0);
+    size_t n_covered = 0, picked = 0;
+    for (const auto& sc : scored) {
+      size_t fresh = 0;
+      for (int i : sc.c->covers) fresh += covered[i] == 0;
+      if (fresh == 0) continue;
+      for (int i : sc.c->covers)
+        if (!covered[i]) {
+          covered[i] = 1;
+          ++n_covered;
+        }
+      ActionNode n;
+      n.kind = ActionNode::Kind::exploration;
+      n.viewpoint.position = sc.c->position;
+      n.viewpoint.yaw = sc.c->yaw;
+      n.viewpoint.score = sc.s;
+      n.information = sc.c->gain;
+      n.path_length = sc.d;
+      n.cluster = static_cast<int>(id);
+      nodes.push_back(n);
+      if (++picked >= static_cast<size_t>(options_.max_per_cluster) ||
+          n_covered >= options_.coverage_fraction * static_cast<double>(cluster.samples.size()))
+        break;
+    }
+  }
+  if (options_.turn_in_place) {
+    // The current position is a viewpoint too: the best yaw that is not the current one.
+    std::vector<double> yaws = yaw_candidates(yaw_now + options_.yaw_step, options_.yaw_step);
+    yaws.pop_back();  // that one is the current yaw again
+    const std::vector<int> gains = gain_.evaluate(map, here, yaws);
+    int best = -1;
+    for (int i = 0; i < static_cast<int>(yaws.size()); ++i)
+      if (gains[i] >= options_.min_gain &&
+          (best < 0 || options_.weights.exploration(gains[i], yaw_change(yaw_now, yaws[i]), 0) >
+                           options_.weights.exploration(gains[best], yaw_change(yaw_now, yaws[best]), 0)))
+        best = i;
+    if (best >= 0) {
+      ActionNode n;
+      n.viewpoint.position = here;
+      n.viewpoint.yaw = yaws[best];
+      n.information = gains[best];
+      n.path_length = 0.0;
+      n.viewpoint.score = options_.weights.exploration(gains[best], yaw_change(yaw_now, yaws[best]), 0.0);
+      nodes.push_back(n);
+    }
+  }
+  if (options_.connect_observation_nodes) observations_.connect(nodes, map, field_);
+  return nodes;
+}
+
+}  // namespace qnav::exploration

@@ -1,0 +1,258 @@
+#include "qnav/exploration/safe_path_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <unordered_map>
+
+#include "qnav/planning/map_safety.hpp"
+
+namespace qnav::exploration {
+
+namespace {
+
+struct Step {
+  Eigen::Vector3i d;
+  float length;  // in cells
+};
+const std::vector<Step>& steps26() {
+  static const std::vector<Step> s = [] {
+    std::vector<Step> out;
+    for (int z = -1; z <= 1; ++z)
+      for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x)
+          if (x || y || z) out.push_back({{x, y, z}, std::sqrt(static_cast<float>(x * x + y * y + z * z))});
+    return out;
+  }();
+  return s;
+}
+
+struct Item {
+  float key;
+  std::uint32_t index;
+  bool operator>(const Item& o) const { return key > o.key || (key == o.key && index > o.index); }
+};
+
+}  // namespace
+
+SafePathField::SafePathField(const SafePathOptions& options) : options_(options) {}
+
+void SafePathField::reset() {
+  class_.clear();
+  dist_.clear();
+  run_of_.clear();
+  done_of_.clear();
+  parent_.clear();
+  run_ = 0;
+  map_updates_seen_ = 0;
+  settled_ = 0;
+}
+
+void SafePathField::allocate(const OccupancyMap& map, const Eigen::Vector3d& centre) {
+  // Cells are aligned with the map's voxels (a cell centre is a voxel centre).
+  const double res = map.resolution();
+  const int stride = std::max(1, static_cast<int>(std::lround(options_.cell / res)));
+  options_.cell = stride * res;
+  const double c = options_.cell;
+  const Eigen::Vector3d lo(centre.x() - 0.5 * options_.extent.x(), centre.y() - 0.5 * options_.extent.y(),
+                           options_.min_z);
+  origin_ = (lo.array() / res).floor().matrix() * res;
+  dims_ = Eigen::Vector3i(static_cast<int>(std::ceil(options_.extent.x() / c)),
+                          static_cast<int>(std::ceil(options_.extent.y() / c)),
+                          static_cast<int>(std::floor((options_.max_z - origin_.z()) / c)) + 1)
+              .cwiseMax(1);
+  const size_t n = static_cast<size_t>(dims_.x()) * dims_.y() * dims_.z();
+  class_.assign(n, CellClass::untested);
+  dist_.assign(n, std::numeric_limits<float>::infinity());
+  run_of_.assign(n, 0u);
+  done_of_.assign(n, 0u);
+  parent_.assign(n, -1);
+  run_ = 0;
+}
+
+Eigen::Vector3i SafePathField::cell_of(const Eigen::Vector3d& p) const {
+  return ((p - origin_) / options_.cell).array().floor().cast<int>();
+}
+Eigen::Vector3d SafePathField::center(const Eigen::Vector3i& c) const {
+  return origin_ + (c.cast<double>().array() + 0.5).matrix() * options_.cell;
+}
+
+CellClass SafePathField::classify(const OccupancyMap& map, const Eigen::Vector3d& p) const {
+  if (p.z() < options_.min_z || p.z() > options_.max_z) return CellClass::blocked;
+  switch (body_class(map, p, options_.radius)) {
+    case BodyClass::blocked: return CellClass::blocked;
+    case BodyClass::touches_unknown: return CellClass::unknown;
+    case BodyClass::clear: break;
+  }
+  return CellClass::clear;
+}
+
+CellClass SafePathField::cell_class(const OccupancyMap& map, const Eigen::Vector3i& c) {
+  CellClass& k = class_[index(c)];
+  if (k == CellClass::untested) k = classify(map, center(c));
+  return k;
+}
+
+float SafePathField::cost_factor(const OccupancyMap& map, const Eigen::Vector3i& c) {
+  const CellClass k = cell_class(map, c);
+  if (k == CellClass::clear) return 1.0f;
+  if (k == CellClass::blocked) return std::numeric_limits<float>::infinity();
+  if ((center(c) - start_).norm() <= options_.free_start_radius) return 1.0f;
+  return options_.unknown_blocked ? std::numeric_limits<float>::infinity() : static_cast<float>(options_.unknown_cost);
+}
+
+bool SafePathField::passable(const OccupancyMap& map, const Eigen::Vector3d& p) {
+  sync(map, p);
+  const Eigen::Vector3i c = cell_of(p);
+  if (!inside(c)) return false;
+  return std::isfinite(cost_factor(map, c));
+}
+
+void SafePathField::invalidate(const Eigen::AlignedBox3d& box) {
+  if (box.isEmpty()) return;
+  const Eigen::Vector3i lo = cell_of(box.min().array() - options_.radius - options_.cell).cwiseMax(0);
+  const Eigen::Vector3i hi = cell_of(box.max().array() + options_.radius + options_.cell).cwiseMin(dims_ - Eigen::Vector3i::Ones());
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      const size_t row = index(Eigen::Vector3i(lo.x(), y, z));
+      if (hi.x() >= lo.x()) std::fill(class_.begin() + row, class_.begin() + row + (hi.x() - lo.x() + 1), CellClass::untested);
+    }
+}
+
+void SafePathField::sync(const OccupancyMap& map, const Eigen::Vector3d& centre) {
+  if (!allocated()) allocate(map, centre);
+  if (map.update_count() == map_updates_seen_) return;
+  invalidate(map.changed_region(map_updates_seen_));
+  map_updates_seen_ = map.update_count();
+}
+
+CellClass SafePathField::cell_class_at(const OccupancyMap& map, const Eigen::Vector3d& p) {
+  if (!allocated()) allocate(map, p);
+  const Eigen::Vector3i c = cell_of(p);
+  return inside(c) ? cell_class(map, c) : CellClass::blocked;
+}
+
+void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start, const std::vector<Eigen::Vector3d>& targets) {
+  sync(map, start);
+  start_ = start;
+  settled_ = 0;
+  if (++run_ == 0) {
+    std::fill(run_of_.begin(), run_of_.end(), 0u);
+    std::fill(done_of_.begin(), done_of_.end(), 0u);
+    run_ = 1;
+  }
+  const Eigen::Vector3i s = cell_of(start).cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
+  if (!inside(cell_of(start))) return;
+  // Targets still to settle (cells not passable can never settle; they are not waited for).
+  size_t pending = 0;
+  std::unordered_map<std::uint32_t, int> target_cells;
+  for (const auto& t : targets) {
+    const Eigen::Vector3i c = cell_of(t);
+    if (!inside(c) || !std::isfinite(cost_factor(map, c))) continue;
+    if (target_cells.emplace(static_cast<std::uint32_t>(index(c)), 1).second) ++pending;
+  }
+  const bool all = targets.empty();
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  const size_t si = index(s);
+  dist_[si] = 0.0f;
+  run_of_[si] = run_;
+  parent_[si] = -1;
+  open.push({0.0f, static_cast<std::uint32_t>(si)});
+  const float cell = static_cast<float>(options_.cell);
+  const float max_d = static_cast<float>(options_.max_distance);
+  while (!open.empty()) {
+    const Item top = open.top();
+    open.pop();
+    if (top.key > dist_[top.index] || done_of_[top.index] == run_) continue;
+    done_of_[top.index] = run_;  // settled: distance() reports only these
+    ++settled_;
+    if (!all) {
+      auto it = target_cells.find(top.index);
+      if (it != target_cells.end() && it->second) {
+        it->second = 0;
+        if (--pending == 0) break;
+      }
+    }
+    if (top.key > max_d) break;
+    const Eigen::Vector3i c(static_cast<int>(top.index % dims_.x()),
+                            static_cast<int>((top.index / dims_.x()) % dims_.y()),
+                            static_cast<int>(top.index / (static_cast<size_t>(dims_.x()) * dims_.y())));
+    for (const auto& st : steps26()) {
+      const Eigen::Vector3i n = c + st.d;
+      if (!inside(n)) continue;
+      const size_t ni = index(n);
+      const bool fresh = run_of_[ni] != run_;
+      if (!fresh && dist_[ni] <= top.key) continue;
+      const float f = cost_factor(map, n);
+      if (!std::isfinite(f)) continue;
+      const float nd = top.key + st.length * cell * f;
+      if (!fresh && nd >= dist_[ni]) continue;
+      dist_[ni] = nd;
+      run_of_[ni] = run_;
+      parent_[ni] = static_cast<std::int32_t>(top.index);
+      open.push({nd, static_cast<std::uint32_t>(ni)});
+    }
+  }
+}
+
+double SafePathField::distance(const Eigen::Vector3d& p) const {
+  if (!allocated()) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector3i c = cell_of(p);
+  if (!inside(c)) return std::numeric_limits<double>::infinity();
+  const size_t i = index(c);
+  return done_of_[i] == run_ ? static_cast<double>(dist_[i]) : std::numeric_limits<double>::infinity();
+}
+
+std::vector<Eigen::Vector3d> SafePathField::path_to(const Eigen::Vector3d& p) const {
+  std::vector<Eigen::Vector3d> out;
+  if (!std::isfinite(distance(p))) return out;
+  for (std::int64_t i = static_cast<std::int64_t>(index(cell_of(p))); i >= 0; i = parent_[static_cast<size_t>(i)]) {
+    const size_t u = static_cast<size_t>(i);
+    out.push_back(center(Eigen::Vector3i(static_cast<int>(u % dims_.x()), static_cast<int>((u / dims_.x()) % dims_.y()),
+                                         static_cast<int>(u / (static_cast<size_t>(dims_.x()) * dims_.y())))));
+    if (out.size() > class_.size()) break;  // never loops; a guard against a corrupted parent chain
+  }
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+double SafePathField::astar_length(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                   size_t max_expansions) {
+  if (!allocated()) allocate(map, a);
+  const Eigen::Vector3i s = cell_of(a), g = cell_of(b);
+  if (!inside(s) || !inside(g) || !std::isfinite(cost_factor(map, g))) return std::numeric_limits<double>::infinity();
+  const float cell = static_cast<float>(options_.cell);
+  auto h = [&](const Eigen::Vector3i& c) { return static_cast<float>((c - g).cast<float>().norm()) * cell; };
+  std::unordered_map<std::uint32_t, float> cost;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  const auto si = static_cast<std::uint32_t>(index(s)), gi = static_cast<std::uint32_t>(index(g));
+  cost[si] = 0.0f;
+  open.push({h(s), si});
+  size_t expansions = 0;
+  while (!open.empty() && expansions < max_expansions) {
+    const Item top = open.top();
+    open.pop();
+    const Eigen::Vector3i c(static_cast<int>(top.index % dims_.x()),
+                            static_cast<int>((top.index / dims_.x()) % dims_.y()),
+                            static_cast<int>(top.index / (static_cast<size_t>(dims_.x()) * dims_.y())));
+    const float gc = cost[top.index];
+    if (top.key > gc + h(c) + 1e-4f) continue;  // stale entry
+    if (top.index == gi) return gc;
+    ++expansions;
+    for (const auto& st : steps26()) {
+      const Eigen::Vector3i n = c + st.d;
+      if (!inside(n)) continue;
+      const float f = cost_factor(map, n);
+      if (!std::isfinite(f)) continue;
+      const float nd = gc + st.length * cell * f;
+      const auto ni = static_cast<std::uint32_t>(index(n));
+      auto it = cost.find(ni);
+      if (it != cost.end() && nd >= it->second) continue;
+      cost[ni] = nd;
+      open.push({nd + h(n), ni});
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+}  // namespace qnav::exploration

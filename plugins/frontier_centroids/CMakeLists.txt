@@ -1,0 +1,1 @@
+qnav_add_plugin(NAME frontier_centroids SOURCES frontier_centroids.cpp LINK qnav_exploration)

@@ -1,0 +1,1 @@
+qnav_add_plugin(NAME frontier_viewpoints SOURCES frontier_viewpoints.cpp LINK qnav_exploration)

@@ -1,0 +1,1 @@
+qnav_add_plugin(NAME object_viewpoints SOURCES object_viewpoints.cpp LINK qnav_exploration)

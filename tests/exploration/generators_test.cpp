@@ -1,0 +1,182 @@
+// The node generators on hand-built maps: exploration viewpoints (Eq. 3), cluster centroids,
+// object-inspection viewpoints (Eq. 4), and the plugins' parameters.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "qnav/config/config.hpp"
+#include "qnav/config/settings.hpp"
+#include "qnav/error.hpp"
+#include "qnav/exploration/frontier_centroids.hpp"
+#include "qnav/exploration/frontier_viewpoints.hpp"
+#include "qnav/exploration/object_viewpoints.hpp"
+#include "qnav/plugin/registry.hpp"
+#include "qnav/stages/node_generator.hpp"
+#include "test_grid.hpp"
+
+namespace qnav::exploration {
+namespace {
+
+using qnav::test::TestGrid;
+using V = Eigen::Vector3d;
+
+// A 8 x 4 x 2.6 m room whose west half (x < 4) has been seen: free inside, walls, floor and
+// ceiling known there; the east half is unknown.
+void half_seen_room(TestGrid& map) {
+  map.set(V(0, 0, 0), V(4, 4, 2.6), VoxelState::free);
+  map.set(V(-0.1, -0.1, -0.1), V(4, 4.1, -0.01), VoxelState::occupied);  // floor
+  map.set(V(-0.1, -0.1, 2.61), V(4, 4.1, 2.7), VoxelState::occupied);    // ceiling
+  map.set(V(-0.1, -0.1, 0), V(-0.01, 4.1, 2.6), VoxelState::occupied);   // west wall
+  map.set(V(0, -0.1, 0), V(4, -0.01, 2.6), VoxelState::occupied);        // south wall
+  map.set(V(0, 4.01, 0), V(4, 4.1, 2.6), VoxelState::occupied);          // north wall
+}
+
+FrontierViewpointOptions viewpoint_options() {
+  FrontierViewpointOptions o;
+  o.path.radius = 0.3;
+  o.path.min_z = 0.5;
+  o.path.max_z = 2.0;
+  return o;
+}
+
+TEST(FrontierViewpoints, PlacesScoredViewpointsInKnownFreeSpaceFacingTheFrontier) {
+  TestGrid map;
+  half_seen_room(map);
+  FrontierViewpoints gen(viewpoint_options());
+  const Pose pose = Pose::from_position_yaw(V(1.05, 2.05, 1.25), M_PI);  // looking west, away from the frontier
+  const auto nodes = gen.generate(map, pose);
+  ASSERT_FALSE(gen.tracker().clusters().empty());
+  ASSERT_GE(nodes.size(), 2u);
+  SafePathField check(viewpoint_options().path);
+  const ActionNode* best = nullptr;
+  for (const auto& n : nodes) {
+    EXPECT_EQ(check.classify(map, n.viewpoint.position), CellClass::clear) << n.viewpoint.position.transpose();
+    EXPECT_GE(n.information, viewpoint_options().min_gain);
+    ASSERT_GE(n.path_length, 0.0);
+    EXPECT_GE(n.path_length + 0.2, (n.viewpoint.position - pose.position).norm());
+    // Eq. 3 with the paper's weights.
+    const double dpsi = std::abs(std::remainder(n.viewpoint.yaw - pose.yaw(), 2 * M_PI));
+    EXPECT_NEAR(n.viewpoint.score, 1.0 * n.information + 0.3 * dpsi - 0.1 * n.path_length, 1e-9);
+    EXPECT_EQ(n.observation_node, 0);
+    if (!best || n.viewpoint.score > best->viewpoint.score) best = &n;
+  }
+  // The best viewpoint looks east, into the unknown half.
+  EXPECT_LT(std::abs(std::remainder(best->viewpoint.yaw, 2 * M_PI)), M_PI / 3 + 1e-9);
+  EXPECT_GT(best->information, 200);
+}
+
+TEST(FrontierViewpoints, GreedySelectionIsBoundedPerClusterAndDeterministic) {
+  TestGrid map;
+  half_seen_room(map);
+  FrontierViewpointOptions o = viewpoint_options();
+  o.max_per_cluster = 2;
+  o.turn_in_place = false;
+  FrontierViewpoints a(o), b(o);
+  const Pose pose = Pose::from_position_yaw(V(1.05, 2.05, 1.25), 0.0);
+  const auto na = a.generate(map, pose);
+  const auto nb = b.generate(map, pose);
+  ASSERT_EQ(na.size(), nb.size());
+  std::map<int, int> per_cluster;
+  for (size_t i = 0; i < na.size(); ++i) {
+    EXPECT_EQ(na[i].viewpoint.position, nb[i].viewpoint.position);
+    EXPECT_EQ(na[i].viewpoint.yaw, nb[i].viewpoint.yaw);
+    ++per_cluster[na[i].cluster];
+  }
+  for (const auto& [c, n] : per_cluster) EXPECT_LE(n, 2);
+  // Once the east half is seen too (a closed room), no exploration node is left.
+  map.set(V(4, 0, 0), V(8, 4, 2.6), VoxelState::free);
+  map.set(V(4, -0.1, -0.1), V(8.1, 4.1, -0.01), VoxelState::occupied);
+  map.set(V(4, -0.1, 2.61), V(8.1, 4.1, 2.7), VoxelState::occupied);
+  map.set(V(8.01, -0.1, 0), V(8.1, 4.1, 2.6), VoxelState::occupied);
+  map.set(V(4, -0.1, 0), V(8, -0.01, 2.6), VoxelState::occupied);
+  map.set(V(4, 4.01, 0), V(8, 4.1, 2.6), VoxelState::occupied);
+  EXPECT_TRUE(a.generate(map, pose).empty());
+  EXPECT_TRUE(a.tracker().clusters().empty());
+}
+
+TEST(FrontierCentroids, GiveOneReachableNodePerCluster) {
+  TestGrid map;
+  half_seen_room(map);
+  FrontierCentroidOptions o;
+  o.path = viewpoint_options().path;
+  FrontierCentroids gen(o);
+  const Pose pose = Pose::from_position_yaw(V(1.05, 2.05, 1.25), 0.0);
+  const auto nodes = gen.generate(map, pose);
+  ASSERT_FALSE(nodes.empty());
+  EXPECT_LE(nodes.size(), gen.tracker().clusters().size());
+  SafePathField check(o.path);
+  for (const auto& n : nodes) {
+    EXPECT_EQ(check.classify(map, n.viewpoint.position), CellClass::clear);
+    EXPECT_LE((n.viewpoint.position - gen.tracker().clusters().at(n.cluster).centroid).norm(),
+              o.search_radius + 1.0);  // the centroid, moved into free space (and into the band)
+    EXPECT_TRUE(std::isfinite(n.path_length));
+  }
+}
+
+TEST(ObjectViewpoints, LookAtTheBoxFromOutsideItsMarginAndScoreByCoverage) {
+  TestGrid map;
+  map.set(V(0, 0, 0), V(6, 6, 2.6), VoxelState::free);
+  const Eigen::AlignedBox3d box(V(2.8, 2.8, 0.8), V(3.4, 3.2, 1.4));  // a wall cabinet's size, free-floating
+  map.set(box.min(), box.max(), VoxelState::occupied);
+  ObjectViewpointOptions o;
+  o.path = viewpoint_options().path;
+  o.max_nodes = 4;
+  ObjectViewpoints gen(o);
+  const Pose pose = Pose::from_position_yaw(V(1.05, 1.05, 1.25), 0.0);
+  EXPECT_TRUE(gen.generate(map, pose, {}).empty());
+  SuspectedObject obj;
+  obj.box = box;
+  const auto nodes = gen.generate(map, pose, {obj});
+  ASSERT_EQ(nodes.size(), 4u);
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const auto& n = nodes[i];
+    EXPECT_EQ(n.kind, ActionNode::Kind::shortcut);
+    const V p = n.viewpoint.position;
+    EXPECT_GE((p - p.cwiseMax(box.min()).cwiseMin(box.max())).norm(), o.safety_margin - 1e-9);
+    const V c = box.center();
+    EXPECT_NEAR(n.viewpoint.yaw, std::atan2(c.y() - p.y(), c.x() - p.x()), 1e-9);
+    EXPECT_GT(n.information, 0.0);
+    EXPECT_LE(n.information, 1.0);
+    if (i) {
+      EXPECT_GE(nodes[i - 1].viewpoint.score, n.viewpoint.score);
+    }
+  }
+  // From above the box one sees its top too: more of it than from its own level.
+  const auto cands = gen.candidates(map, box);
+  ASSERT_FALSE(cands.empty());
+  double level = 0, above = 0;
+  for (const auto& c : cands) {
+    EXPECT_LE(c.coverage, 1.0);
+    if (c.position.z() > 1.5) above = std::max(above, c.coverage);            // sees the top too
+    if (std::abs(c.position.z() - 1.15) < 0.1) level = std::max(level, c.coverage);  // sides only
+  }
+  EXPECT_GT(above, level);
+}
+
+PluginRegistry& registry() {
+  static PluginRegistry reg({QNAV_BUILD_PLUGIN_DIR});
+  return reg;
+}
+
+TEST(ExplorationPlugins, AreCreatedFromConfigsAndCheckTheirBand) {
+  const Settings settings;
+  for (const char* type : {"frontier_viewpoints", "frontier_centroids", "object_viewpoints", "nearest_frontier"}) {
+    StageConfig sc = StageConfig::of_type(type);
+    sc.key_path = "pipeline.node_generators.x";
+    auto gen = registry().create<NodeGenerator>(sc, settings);
+    ASSERT_TRUE(gen) << type;
+    // No map: nothing to generate, and no crash.
+    NodeGenerationInput in;
+    EXPECT_TRUE(gen->generate(in).empty()) << type;
+    sc.node["min_height"] = 2.5;
+    try {
+      registry().create<NodeGenerator>(sc, settings);
+      FAIL() << type << ": a band with min_height above max_height was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("pipeline.node_generators.x.min_height"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace qnav::exploration

@@ -1,0 +1,140 @@
+// The two occupancy-map backends (octomap, voxel_grid) on the same rendered frames of a
+// hand-built room: they classify >= 99% of the observed voxels alike, and both follow the
+// depth-cleaning rules (NaN clears up to the range, zero is skipped, hits are occupied).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "qnav/config/settings.hpp"
+#include "qnav/mapping/voxel_traversal.hpp"
+#include "qnav/plugin/registry.hpp"
+#include "qnav/sim/renderer.hpp"
+#include "qnav/stages/occupancy_map.hpp"
+
+namespace qnav {
+namespace {
+
+void add_box(sim::TriMesh& m, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+  const int base = static_cast<int>(m.positions.size());
+  for (int k = 0; k < 8; ++k)
+    m.positions.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+  const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
+  for (const auto& f : faces) {
+    m.triangles.emplace_back(base + f[0], base + f[1], base + f[2]);
+    m.triangles.emplace_back(base + f[0], base + f[2], base + f[3]);
+    for (int t = 0; t < 2; ++t) {
+      m.triangle_material.push_back(0);
+      m.triangle_instance.push_back(-1);
+    }
+  }
+}
+
+// A 7 x 5 x 2.7 m room with a doorway-less partition, a table and a cabinet.
+std::shared_ptr<sim::TriMesh> room() {
+  auto m = std::make_shared<sim::TriMesh>();
+  sim::Material grey;
+  grey.name = "grey";
+  m->materials = {grey};
+  add_box(*m, {-0.1f, -0.1f, -0.1f}, {7.1f, 5.1f, 0.0f});   // floor
+  add_box(*m, {-0.1f, -0.1f, 2.7f}, {7.1f, 5.1f, 2.8f});    // ceiling
+  add_box(*m, {-0.1f, -0.1f, 0.0f}, {0.0f, 5.1f, 2.7f});    // walls
+  add_box(*m, {7.0f, -0.1f, 0.0f}, {7.1f, 5.1f, 2.7f});
+  add_box(*m, {0.0f, -0.1f, 0.0f}, {7.0f, 0.0f, 2.7f});
+  add_box(*m, {0.0f, 5.0f, 0.0f}, {7.0f, 5.1f, 2.7f});
+  add_box(*m, {4.0f, 0.0f, 0.0f}, {4.1f, 3.0f, 2.7f});      // partition
+  add_box(*m, {1.5f, 1.0f, 0.7f}, {2.5f, 2.0f, 0.75f});     // table top
+  add_box(*m, {5.5f, 4.0f, 0.0f}, {6.5f, 4.6f, 1.8f});      // cabinet
+  return m;
+}
+
+PluginRegistry& registry() {
+  static PluginRegistry reg({QNAV_BUILD_PLUGIN_DIR});
+  return reg;
+}
+
+std::unique_ptr<OccupancyMap> make_map(const std::string& type) {
+  StageConfig sc = StageConfig::of_type(type);
+  sc.key_path = "pipeline.occupancy_map";
+  return registry().create<OccupancyMap>(sc, Settings{});
+}
+
+TEST(MapBackends, ClassifyTheObservedVoxelsAlike) {
+  const sim::Renderer renderer(room(), {}, sim::RenderOptions{});
+  const CameraModel cam = CameraModel::from_fov(256, 256, 90, 90);
+  auto octo = make_map("octomap");
+  auto grid = make_map("voxel_grid");
+  DepthImage depth;
+  // A flight through the room, turning on the way: 24 frames.
+  for (int i = 0; i < 24; ++i) {
+    const Eigen::Vector3d p(1.0 + 0.2 * i, 3.8 - 0.05 * i, 1.0 + 0.02 * i);
+    const Pose pose = Pose::from_position_yaw(p, -0.6 + 0.35 * i);
+    renderer.render(pose, cam, nullptr, &depth, nullptr);
+    octo->integrate(depth, pose, cam);
+    grid->integrate(depth, pose, cam);
+  }
+  ASSERT_EQ(octo->update_count(), 24u);
+  ASSERT_EQ(grid->update_count(), 24u);
+  const Eigen::AlignedBox3d box = octo->known_bounds();
+  ASSERT_FALSE(box.isEmpty());
+  size_t observed = 0, same = 0, occupied = 0;
+  size_t confusion[3][3] = {};
+  const Eigen::Vector3i lo = voxel_key(box.min(), 0.1), hi = voxel_key(box.max(), 0.1);
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const Eigen::Vector3d c = voxel_center({x, y, z}, 0.1);
+        const VoxelState a = octo->state(c), b = grid->state(c);
+        if (a == VoxelState::unknown && b == VoxelState::unknown) continue;
+        ++observed;
+        same += a == b;
+        ++confusion[static_cast<int>(a)][static_cast<int>(b)];
+        occupied += a == VoxelState::occupied;
+      }
+  EXPECT_GT(observed, 50000u);
+  EXPECT_GT(occupied, 3000u);
+  const double agreement = static_cast<double>(same) / static_cast<double>(observed);
+  EXPECT_GE(agreement, 0.99) << same << " of " << observed << "; octomap unknown/free/occupied vs voxel_grid: "
+                              << confusion[0][1] << " " << confusion[0][2] << " | " << confusion[1][0] << " "
+                              << confusion[1][2] << " | " << confusion[2][0] << " " << confusion[2][1];
+  // Surfaces are occupied and the air in front of them free, in both.
+  for (const OccupancyMap* m : {octo.get(), grid.get()}) {
+    EXPECT_EQ(m->state({4.05, 1.5, 1.5}), VoxelState::occupied);  // the partition
+    EXPECT_EQ(m->state({3.0, 1.5, 1.5}), VoxelState::free);
+    EXPECT_EQ(m->state({2.0, 1.5, 0.72}), VoxelState::occupied);  // the table top
+    const MapRayHit hit = m->cast_ray({3.0, 1.5, 1.5}, {1, 0, 0}, 4.0);
+    ASSERT_TRUE(hit.hit);
+    EXPECT_NEAR(hit.distance, 1.0, 0.11);
+    EXPECT_NEAR(m->clearance({3.75, 1.5, 1.5}, 1.0, false), 0.25, 0.06);  // the partition's face voxels
+  }
+}
+
+TEST(MapBackends, FollowTheDepthCleaningRules) {
+  const CameraModel cam = CameraModel::from_fov(256, 256, 90, 90);
+  for (const char* type : {"octomap", "voxel_grid"}) {
+    auto map = make_map(type);
+    DepthImage depth(256, 256, std::numeric_limits<float>::quiet_NaN());  // no return anywhere
+    for (int v = 0; v < 256; ++v)
+      for (int u = 0; u < 128; ++u) *depth.at(u, v) = 0.0f;  // the left half: too near to measure
+    const Pose pose = Pose::from_position_yaw({0.05, 0.05, 1.05}, 0.0);
+    map->integrate(depth, pose, cam);
+    // NaN cleared space up to max_range (4.5 m) but made nothing occupied; zero cleared nothing.
+    EXPECT_EQ(map->state({3.0, -0.5, 1.05}), VoxelState::free) << type;   // right of centre
+    EXPECT_EQ(map->state({5.0, -0.5, 1.05}), VoxelState::unknown) << type;  // beyond the range
+    EXPECT_EQ(map->state({3.0, 1.0, 1.05}), VoxelState::unknown) << type;   // the zero half
+    // A wall 2 m ahead.
+    DepthImage wall(256, 256, 2.0f);
+    map->integrate(wall, pose, cam);
+    EXPECT_EQ(map->state({2.05, 0.05, 1.05}), VoxelState::occupied) << type;
+    EXPECT_EQ(map->state({1.5, 0.05, 1.05}), VoxelState::free) << type;
+    EXPECT_FALSE(map->changed_region(0).isEmpty());
+    EXPECT_TRUE(map->changed_region(2).isEmpty());
+    map->reset();
+    EXPECT_EQ(map->state({1.5, 0.05, 1.05}), VoxelState::unknown) << type;
+    EXPECT_EQ(map->update_count(), 0u);
+  }
+}
+
+}  // namespace
+}  // namespace qnav

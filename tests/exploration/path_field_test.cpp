@@ -1,0 +1,85 @@
+// The safe A* field: detours around walls, the body margin, unknown space blocked or costly,
+// unreachable targets, and the bounded A* for edge weights.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "qnav/exploration/safe_path_field.hpp"
+#include "test_grid.hpp"
+
+namespace qnav::exploration {
+namespace {
+
+using qnav::test::TestGrid;
+using V = Eigen::Vector3d;
+
+// A 6 x 4 m room, free from z 0 to 2.5, with a wall at x = 3 that has a 1 m gap at y in [3, 4].
+void room_with_wall(TestGrid& map) {
+  map.set(V(0, 0, 0), V(6, 4, 2.5), VoxelState::free);
+  map.set(V(2.95, 0, 0), V(3.05, 3.0, 2.5), VoxelState::occupied);
+}
+
+SafePathOptions options() {
+  SafePathOptions o;
+  o.radius = 0.3;
+  o.min_z = 0.5;
+  o.max_z = 2.0;
+  o.extent = Eigen::Vector2d(20, 20);
+  return o;
+}
+
+TEST(SafePathField, GoesAroundWallsThroughTheGap) {
+  TestGrid map;
+  room_with_wall(map);
+  SafePathField f(options());
+  const V start(1.05, 1.05, 1.05), goal(5.05, 1.05, 1.05);
+  f.update(map, start, {goal});
+  const double d = f.distance(goal);
+  ASSERT_TRUE(std::isfinite(d));
+  // Via the gap near y = 3.5: about 2 * hypot(2, 2.4) = 6.2 m, well above the 4 m straight line.
+  EXPECT_GT(d, 5.8);
+  EXPECT_LT(d, 7.2);
+  const auto path = f.path_to(goal);
+  ASSERT_GE(path.size(), 2u);
+  bool through_gap = false;
+  for (const auto& p : path) through_gap |= std::abs(p.x() - 3.0) < 0.1 && p.y() > 3.0;
+  EXPECT_TRUE(through_gap);
+  // The A* between the same points agrees with the field.
+  EXPECT_NEAR(f.astar_length(map, start, goal, 200000), d, 1e-3);
+}
+
+TEST(SafePathField, KeepsTheBodyMarginAndRespectsUnknownSpace) {
+  TestGrid map;
+  room_with_wall(map);
+  map.set(V(2.9, 3.0, 0), V(3.1, 4.0, 2.5), VoxelState::unknown);  // the gap is unseen
+  SafePathOptions o = options();
+  SafePathField blocked(o);
+  const V start(1.05, 1.05, 1.05), goal(5.05, 1.05, 1.05);
+  blocked.update(map, start, {goal});
+  EXPECT_FALSE(std::isfinite(blocked.distance(goal)));
+  EXPECT_FALSE(blocked.passable(map, V(2.85, 1.0, 1.0)));  // 0.1 m from the wall: the body does not fit
+  EXPECT_TRUE(blocked.passable(map, V(2.55, 1.05, 1.05)));
+  o.unknown_blocked = false;
+  o.unknown_cost = 4.0;
+  SafePathField costly(o);
+  costly.update(map, start, {goal});
+  const double d = costly.distance(goal);
+  ASSERT_TRUE(std::isfinite(d));
+  EXPECT_GT(d, 6.2);  // the unknown stretch costs more than its length
+}
+
+TEST(SafePathField, SeesMapChangesAfterTheFirstUpdate) {
+  TestGrid map;
+  room_with_wall(map);
+  SafePathField f(options());
+  const V start(1.05, 1.05, 1.05), goal(5.05, 1.05, 1.05);
+  f.update(map, start, {goal});
+  ASSERT_TRUE(std::isfinite(f.distance(goal)));
+  map.set(V(2.9, 3.0, 0), V(3.1, 4.0, 2.5), VoxelState::occupied);  // the gap closes
+  f.update(map, start, {goal});
+  EXPECT_FALSE(std::isfinite(f.distance(goal)));
+  EXPECT_FALSE(std::isfinite(f.astar_length(map, start, goal)));
+}
+
+}  // namespace
+}  // namespace qnav::exploration
