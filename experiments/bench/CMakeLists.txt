@@ -1,7 +1,8 @@
-# Stage micro-benchmarks (Google Benchmark). Run: build/release/bin/qnav_bench
-#   --benchmark_filter=render   to pick stages; counters report items_per_second.
-add_executable(qnav_bench simulator_bench.cpp)
-target_link_libraries(qnav_bench PRIVATE qnav_simulator qnav benchmark::benchmark qnav_warnings)
-add_dependencies(qnav_bench qnav_plugin_apartment)
+# Stage micro-benchmarks (Google Benchmark), one binary. Run: build/release/bin/qnav_bench
+#   --benchmark_filter=map_integrate   to pick stages; counters report items_per_second and,
+#   for per-decision stages, median_ms.
+add_executable(qnav_bench bench_main.cpp bench_scene.cpp simulator_bench.cpp exploration_bench.cpp)
+target_link_libraries(qnav_bench PRIVATE qnav_simulator qnav_exploration qnav qnav_octomap benchmark::benchmark qnav_warnings)
+add_dependencies(qnav_bench qnav_plugin_apartment qnav_plugin_octomap_map qnav_plugin_voxel_grid_map)
 target_compile_definitions(qnav_bench PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}"
   QNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

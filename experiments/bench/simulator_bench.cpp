@@ -13,26 +13,15 @@
 #include "qnav/sim/flight.hpp"
 #include "qnav/sim/renderer.hpp"
 #include "qnav/sim/sim_environment.hpp"
+#include "bench_scene.hpp"
 
 using namespace qnav;
 using namespace qnav::sim;
+using qnav::bench::catalog;
+using qnav::bench::renderer;
+using qnav::bench::scene;
 
 namespace {
-
-const FurnitureCatalog& catalog() {
-  static const FurnitureCatalog c = FurnitureCatalog::load(FurnitureCatalog::default_files());
-  return c;
-}
-
-const Scene& scene() {
-  static const Scene s = build_apartment("bench", 900000, ApartmentOptions{}, catalog(), default_textures_jar());
-  return s;
-}
-
-const Renderer& renderer() {
-  static const Renderer r(std::make_shared<TriMesh>(scene().mesh), scene().lights, RenderOptions{});
-  return r;
-}
 
 // Camera poses in the middle of each room, turning, at 1.2 m.
 std::vector<Pose> poses() {
@@ -165,4 +154,3 @@ BENCHMARK(episode_generation)->Name("episodes/generate_6_one_scene")->Unit(bench
 
 }  // namespace
 
-BENCHMARK_MAIN();

@@ -21,7 +21,7 @@ class FrontierCentroidsPlugin final : public qnav::NodeGenerator {
                param<double>("search_radius", 1.0, "a centroid moves at most this far to where the body fits, m")
                    .range(0.0, 10),
                param<double>("min_distance", 0.5, "centroids nearer than this to the drone give no node, m").range(0.0, 10),
-               param<double>("ray_step_deg", 6.0, "spacing of the rays that count visible unknown voxels (IG)")
+               param<double>("ray_step_deg", 8.0, "spacing of the rays that count visible unknown voxels (IG)")
                    .range(0.5, 45),
                param<bool>("connect_observation_nodes", true,
                            "connect each node to its nearest observation node (safe A* edge weight)"),

@@ -23,7 +23,10 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
                param<double>("radius_max", 2.0, "outermost ring, m").range(0.0, 20),
                param<double>("height_span", 0.5, "candidate heights from the cluster's z - span to z + span, m")
                    .range(0.0, 5),
-               param<double>("ray_step_deg", 6.0, "spacing of the rays that count visible unknown voxels (IG)")
+               param<int>("max_positions", 8,
+                          "per cluster, only the positions that see most of its cells are scored (IG is the costly part)")
+                   .range(1, 10000),
+               param<double>("ray_step_deg", 10.0, "spacing of the rays that count visible unknown voxels (IG)")
                    .range(0.5, 45),
                param<double>("coverage_fraction", 0.8,
                              "greedy selection stops once this fraction of a cluster's cells is covered")
@@ -62,6 +65,7 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
     o.yaw_step = s.viewpoints.yaw_step_deg * M_PI / 180.0;
     o.frustum = camera_frustum(s);
     o.ray_step = p.get_double("ray_step_deg") * M_PI / 180.0;
+    o.max_positions = p.get_int("max_positions");
     o.coverage_fraction = p.get_double("coverage_fraction");
     o.max_per_cluster = p.get_int("max_per_cluster");
     o.min_gain = p.get_int("min_gain");

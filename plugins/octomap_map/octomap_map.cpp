@@ -14,6 +14,7 @@
 #include "qnav/error.hpp"
 #include "qnav/mapping/depth_endpoints.hpp"
 #include "qnav/mapping/update_history.hpp"
+#include "qnav/mapping/voxel_traversal.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/occupancy_map.hpp"
 
@@ -30,7 +31,10 @@ class OctomapMap final : public qnav::OccupancyMap {
         qnav::param<double>("clamp_min", 0.12, "lower clamping probability").range(0.0, 0.5),
         qnav::param<double>("clamp_max", 0.97, "upper clamping probability").range(0.5, 1.0),
         qnav::param<int>("pixel_stride", 1, "use every n-th pixel in each direction").range(1, 16),
-        qnav::param<std::vector<double>>("mirror_extent", std::vector<double>{40.0, 40.0, 8.0},
+        qnav::param<int>("inner_update_interval", 10,
+                         "frames between refreshes of the tree's inner-node occupancy (for exports; queries read leaves)")
+            .range(1, 1000),
+        qnav::param<std::vector<double>>("mirror_extent", std::vector<double>{30.0, 30.0, 6.0},
                                          "size of the dense state mirror centred on the first pose, m (x, y, z)")
             .at_least(0.0),
     };
@@ -39,7 +43,8 @@ class OctomapMap final : public qnav::OccupancyMap {
   OctomapMap(const qnav::Params& p, const qnav::PluginContext&)
       : tree_(p.get_double("resolution")),
         max_range_(p.get_double("max_range")),
-        stride_(p.get_int("pixel_stride")) {
+        stride_(p.get_int("pixel_stride")),
+        inner_interval_(p.get_int("inner_update_interval")) {
     const auto& e = p.get<std::vector<double>>("mirror_extent");
     if (e.size() != 3) throw qnav::ConfigError(p.key_path() + ".mirror_extent: expected three sizes [x, y, z]");
     extent_ = Eigen::Vector3d(e[0], e[1], e[2]);
@@ -52,7 +57,10 @@ class OctomapMap final : public qnav::OccupancyMap {
   void reset() override {
     tree_.clear();
     mirror_.clear();
+    stamp_.clear();
     history_.clear();
+    frames_since_inner_ = 0;
+    outside_mirror_ = false;
   }
 
   void integrate(const qnav::DepthImage& depth, const qnav::Pose& pose, const qnav::CameraModel& cam) override {
@@ -62,34 +70,41 @@ class OctomapMap final : public qnav::OccupancyMap {
     if (!tree_.coordToKeyChecked(origin, origin_key)) return;
     if (mirror_.empty()) allocate_mirror(o);
     qnav::depth_endpoints(depth, pose, cam, max_range_, stride_, rays_);
-    // Distinct endpoint voxels: hits (a surface within range) and clears (no valid reading).
-    hits_.clear();
-    ends_.clear();
-    auto keys = [&](const std::vector<Eigen::Vector3d>& points, KeySet& out) {
-      octomap::OcTreeKey key;
-      for (const auto& e : points)
-        if (tree_.coordToKeyChecked(octomap::point3d(static_cast<float>(e.x()), static_cast<float>(e.y()),
-                                                     static_cast<float>(e.z())), key))
-          out.insert(key);
+    new_frame();
+    // Distinct endpoint voxels: hits (a surface within range), then clears (no valid reading).
+    hit_keys_.clear();
+    end_keys_.clear();
+    free_keys_.clear();
+    octomap::OcTreeKey key;
+    auto to_key = [&](const Eigen::Vector3d& e) {
+      return tree_.coordToKeyChecked(
+          octomap::point3d(static_cast<float>(e.x()), static_cast<float>(e.y()), static_cast<float>(e.z())), key);
     };
-    keys(rays_.hits, hits_);
-    keys(rays_.clears, ends_);
-    // One ray per distinct endpoint; free keys collected once.
-    free_.clear();
+    for (const auto& e : rays_.hits)
+      if (to_key(e) && mark(key, kHit)) hit_keys_.push_back(key);
+    for (const auto& e : rays_.clears)
+      if (to_key(e) && !has(key, kHit) && mark(key, kEnd)) end_keys_.push_back(key);
+    // One ray per distinct endpoint (OctoMap's own ray keys); each free key collected once,
+    // never one hit in this frame.
     auto trace = [&](const octomap::OcTreeKey& k, bool include_end) {
-      const octomap::point3d end = tree_.keyToCoord(k);
-      if (!tree_.computeRayKeys(origin, end, ray_)) return;
-      for (const auto& f : ray_) free_.insert(f);
-      if (include_end) free_.insert(k);
+      if (!tree_.computeRayKeys(origin, tree_.keyToCoord(k), ray_)) return;
+      for (const auto& f : ray_)
+        if (!has(f, kHit) && mark(f, kFree)) free_keys_.push_back(f);
+      if (include_end && mark(k, kFree)) free_keys_.push_back(k);
     };
-    for (const auto& k : hits_) trace(k, false);
-    for (const auto& k : ends_) trace(k, true);
-    // A voxel hit in this frame is not also cleared by it; inner nodes are updated once, below.
-    for (const auto& k : free_)
-      if (!hits_.count(k)) mirror(k, tree_.updateNode(k, false, true));
-    for (const auto& k : hits_) mirror(k, tree_.updateNode(k, true, true));
-    tree_.updateInnerOccupancy();
-    history_.record(rays_.bounds);
+    for (const auto& k : hit_keys_) trace(k, false);
+    for (const auto& k : end_keys_) trace(k, true);
+    // Lazy updates: inner nodes are refreshed below, every inner_update_interval frames. Queries
+    // read leaves (the mirror, or OcTree::search, which never returns a stale inner node of a
+    // tree that is not pruned), so only exports of the tree need them.
+    for (const auto& k : free_keys_) mirror(k, tree_.updateNode(k, false, true));
+    for (const auto& k : hit_keys_) mirror(k, tree_.updateNode(k, true, true));
+    if (++frames_since_inner_ >= inner_interval_) {
+      tree_.updateInnerOccupancy();
+      frames_since_inner_ = 0;
+    }
+    history_.record(rays_.bounds, std::move(changed_));
+    changed_.clear();
   }
 
   qnav::VoxelState state(const Eigen::Vector3d& p) const override {
@@ -104,10 +119,25 @@ class OctomapMap final : public qnav::OccupancyMap {
     return tree_.isNodeOccupied(n) ? qnav::VoxelState::occupied : qnav::VoxelState::free;
   }
 
+  qnav::VoxelState voxel_state(const Eigen::Vector3i& key) const override {
+    if (!mirror_.empty()) {
+      const Eigen::Vector3i c(key.x() + 32768 - mirror_key0_[0], key.y() + 32768 - mirror_key0_[1],
+                              key.z() + 32768 - mirror_key0_[2]);
+      if ((c.array() >= 0).all() && (c.array() < mirror_dims_.array()).all())
+        return static_cast<qnav::VoxelState>(mirror_[index(c)]);
+    }
+    return state(qnav::voxel_center(key, tree_.getResolution()));
+  }
+
   double resolution() const override { return tree_.getResolution(); }
   Eigen::AlignedBox3d known_bounds() const override { return history_.known(); }
   std::uint64_t update_count() const override { return history_.count(); }
   Eigen::AlignedBox3d changed_region(std::uint64_t since) const override { return history_.changed_since(since); }
+  // Exact inside the dense mirror; changes outside it are reported by changed_region() only,
+  // so the list is offered only while nothing was integrated outside the mirror.
+  bool changed_voxels(std::uint64_t since, std::vector<Eigen::Vector3i>& out) const override {
+    return !outside_mirror_ && history_.changed_voxels_since(since, out);
+  }
 
  private:
   void allocate_mirror(const Eigen::Vector3d& centre) {
@@ -121,6 +151,40 @@ class OctomapMap final : public qnav::OccupancyMap {
     mirror_origin_ = Eigen::Vector3d(c0.x(), c0.y(), c0.z()) - Eigen::Vector3d::Constant(0.5 * res);
     mirror_dims_ = (extent_ / res).array().ceil().cast<int>().max(1);
     mirror_.assign(static_cast<size_t>(mirror_dims_.prod()), static_cast<std::uint8_t>(qnav::VoxelState::unknown));
+    stamp_.assign(mirror_.size(), 0u);
+    tag_ = 0;
+  }
+  using KeySet = std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash>;
+  // Per-frame flags of a key: a stamp array beside the mirror, hash sets outside it.
+  static constexpr std::uint32_t kHit = 1, kEnd = 2, kFree = 4, kFlagBits = 3;
+  void new_frame() {
+    if (++tag_ >= (1u << (32 - kFlagBits))) {
+      std::fill(stamp_.begin(), stamp_.end(), 0u);
+      tag_ = 1;
+    }
+    for (auto& f : outside_flags_) f.clear();
+  }
+  std::uint32_t* stamp_of(const octomap::OcTreeKey& k) {
+    const Eigen::Vector3i c(static_cast<int>(k[0]) - mirror_key0_[0], static_cast<int>(k[1]) - mirror_key0_[1],
+                            static_cast<int>(k[2]) - mirror_key0_[2]);
+    if ((c.array() < 0).any() || (c.array() >= mirror_dims_.array()).any()) return nullptr;
+    std::uint32_t& s = stamp_[index(c)];
+    if ((s >> kFlagBits) != tag_) s = tag_ << kFlagBits;
+    return &s;
+  }
+  KeySet& outside(std::uint32_t flag) { return outside_flags_[flag == kHit ? 0 : flag == kEnd ? 1 : 2]; }
+  bool has(const octomap::OcTreeKey& k, std::uint32_t flag) {
+    if (std::uint32_t* s = stamp_of(k)) return (*s & flag) != 0;
+    return outside(flag).count(k) > 0;
+  }
+  // Sets the flag; true if it was not set yet.
+  bool mark(const octomap::OcTreeKey& k, std::uint32_t flag) {
+    if (std::uint32_t* s = stamp_of(k)) {
+      if (*s & flag) return false;
+      *s |= flag;
+      return true;
+    }
+    return outside(flag).insert(k).second;
   }
   size_t index(const Eigen::Vector3i& c) const {
     return (static_cast<size_t>(c.z()) * mirror_dims_.y() + c.y()) * mirror_dims_.x() + c.x();
@@ -129,23 +193,37 @@ class OctomapMap final : public qnav::OccupancyMap {
     if (!n) return;
     const Eigen::Vector3i c(static_cast<int>(k[0]) - mirror_key0_[0], static_cast<int>(k[1]) - mirror_key0_[1],
                             static_cast<int>(k[2]) - mirror_key0_[2]);
-    if ((c.array() < 0).any() || (c.array() >= mirror_dims_.array()).any()) return;
-    mirror_[index(c)] = static_cast<std::uint8_t>(tree_.isNodeOccupied(n) ? qnav::VoxelState::occupied : qnav::VoxelState::free);
+    if ((c.array() < 0).any() || (c.array() >= mirror_dims_.array()).any()) {
+      outside_mirror_ = true;
+      return;
+    }
+    const auto s = static_cast<std::uint8_t>(tree_.isNodeOccupied(n) ? qnav::VoxelState::occupied : qnav::VoxelState::free);
+    std::uint8_t& m = mirror_[index(c)];
+    if (m != s) {
+      m = s;
+      // Keys as floor(p / resolution): OctoMap's keys are offset by 2^15.
+      changed_.emplace_back(static_cast<int>(k[0]) - 32768, static_cast<int>(k[1]) - 32768, static_cast<int>(k[2]) - 32768);
+    }
   }
 
   octomap::OcTree tree_;
   double max_range_;
   int stride_;
+  int inner_interval_, frames_since_inner_ = 0;
   Eigen::Vector3d extent_;
   std::vector<std::uint8_t> mirror_;
   octomap::OcTreeKey mirror_key0_;
   Eigen::Vector3d mirror_origin_ = Eigen::Vector3d::Zero();
   Eigen::Vector3i mirror_dims_ = Eigen::Vector3i::Zero();
   qnav::UpdateHistory history_;
+  bool outside_mirror_ = false;
+  std::vector<Eigen::Vector3i> changed_;
   // Per-frame scratch, kept to avoid reallocating.
-  using KeySet = std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash>;
   qnav::DepthEndpoints rays_;
-  KeySet hits_, ends_, free_;
+  std::vector<octomap::OcTreeKey> hit_keys_, end_keys_, free_keys_;
+  std::vector<std::uint32_t> stamp_;  // (frame tag << kFlagBits) | flags, beside the mirror
+  std::uint32_t tag_ = 0;
+  KeySet outside_flags_[3];
   octomap::KeyRay ray_;
 };
 

@@ -112,13 +112,20 @@ class VoxelGridMap final : public qnav::OccupancyMap {
       });
     }
     for (const size_t i : hit_cells_) update(i, hit_);
-    history_.record(rays_.bounds);
+    history_.record(rays_.bounds, std::move(changed_));
+    changed_.clear();
   }
 
   qnav::VoxelState state(const Eigen::Vector3d& p) const override {
     if (state_.empty()) return qnav::VoxelState::unknown;
     const Eigen::Vector3i c = qnav::voxel_key(p, res_) - key0_;
     if (!inside(c)) return qnav::VoxelState::unknown;
+    return static_cast<qnav::VoxelState>(state_[index(c)]);
+  }
+
+  qnav::VoxelState voxel_state(const Eigen::Vector3i& key) const override {
+    const Eigen::Vector3i c = key - key0_;
+    if (state_.empty() || !inside(c)) return qnav::VoxelState::unknown;
     return static_cast<qnav::VoxelState>(state_[index(c)]);
   }
 
@@ -154,6 +161,9 @@ class VoxelGridMap final : public qnav::OccupancyMap {
   Eigen::AlignedBox3d known_bounds() const override { return history_.known(); }
   std::uint64_t update_count() const override { return history_.count(); }
   Eigen::AlignedBox3d changed_region(std::uint64_t since) const override { return history_.changed_since(since); }
+  bool changed_voxels(std::uint64_t since, std::vector<Eigen::Vector3i>& out) const override {
+    return history_.changed_voxels_since(since, out);
+  }
 
  private:
   static constexpr std::uint32_t kHit = 1, kFree = 2, kEnd = 4, kFlagBits = 3;
@@ -174,7 +184,17 @@ class VoxelGridMap final : public qnav::OccupancyMap {
   void update(size_t i, float delta) {
     const float l = std::clamp(logodds_[i] + delta, lo_, hi_);
     logodds_[i] = l;
-    state_[i] = static_cast<std::uint8_t>(l >= 0.0f ? qnav::VoxelState::occupied : qnav::VoxelState::free);
+    const auto s = static_cast<std::uint8_t>(l >= 0.0f ? qnav::VoxelState::occupied : qnav::VoxelState::free);
+    if (state_[i] != s) {
+      state_[i] = s;
+      changed_.push_back(key_of(i));
+    }
+  }
+  Eigen::Vector3i key_of(size_t i) const {
+    const int x = static_cast<int>(i % dims_.x());
+    const int y = static_cast<int>((i / dims_.x()) % dims_.y());
+    const int z = static_cast<int>(i / (static_cast<size_t>(dims_.x()) * dims_.y()));
+    return key0_ + Eigen::Vector3i(x, y, z);
   }
 
   double res_, max_range_;
@@ -188,6 +208,7 @@ class VoxelGridMap final : public qnav::OccupancyMap {
   qnav::UpdateHistory history_;
   qnav::DepthEndpoints rays_;
   std::vector<size_t> hit_cells_;
+  std::vector<Eigen::Vector3i> changed_;  // voxels whose state this frame changed
   std::vector<std::pair<Eigen::Vector3i, bool>> end_keys_;
 };
 

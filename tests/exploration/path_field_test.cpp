@@ -25,6 +25,7 @@ SafePathOptions options() {
   o.min_z = 0.5;
   o.max_z = 2.0;
   o.extent = Eigen::Vector2d(20, 20);
+  o.cell = 0.1;
   return o;
 }
 

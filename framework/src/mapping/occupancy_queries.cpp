@@ -15,7 +15,7 @@ MapRayHit OccupancyMap::cast_ray(const Eigen::Vector3d& origin, const Eigen::Vec
   const Eigen::Vector3d dir = direction / n;
   const double res = resolution();
   traverse_voxels(origin, origin + dir * max_range, res, true, [&](const Eigen::Vector3i& k) {
-    const VoxelState s = state(voxel_center(k, res));
+    const VoxelState s = voxel_state(k);
     if (s == VoxelState::occupied) {
       out.hit = true;
       out.voxel = k;
@@ -35,6 +35,10 @@ MapRayHit OccupancyMap::cast_ray(const Eigen::Vector3d& origin, const Eigen::Vec
   return out;
 }
 
+VoxelState OccupancyMap::voxel_state(const Eigen::Vector3i& key) const { return state(voxel_center(key, resolution())); }
+
+bool OccupancyMap::changed_voxels(std::uint64_t, std::vector<Eigen::Vector3i>&) const { return false; }
+
 double OccupancyMap::clearance(const Eigen::Vector3d& p, double max_distance, bool unknown_is_obstacle) const {
   const double res = resolution();
   const Eigen::Vector3i c = voxel_key(p, res);
@@ -46,7 +50,7 @@ double OccupancyMap::clearance(const Eigen::Vector3d& p, double max_distance, bo
         const Eigen::Vector3d q = voxel_center(c + Eigen::Vector3i(dx, dy, dz), res);
         const double d2 = (q - p).squaredNorm();
         if (d2 >= best2) continue;
-        const VoxelState s = state(q);
+        const VoxelState s = voxel_state(c + Eigen::Vector3i(dx, dy, dz));
         if (s == VoxelState::occupied || (unknown_is_obstacle && s == VoxelState::unknown)) best2 = d2;
       }
   return std::sqrt(best2);

@@ -15,9 +15,9 @@ BodyClass body_class(const OccupancyMap& map, const Eigen::Vector3d& p, double r
   for (int dz = -n; dz <= n; ++dz)
     for (int dy = -n; dy <= n; ++dy)
       for (int dx = -n; dx <= n; ++dx) {
-        const Eigen::Vector3d q = voxel_center(c + Eigen::Vector3i(dx, dy, dz), res);
-        if ((q - p).squaredNorm() > r2 && !(dx == 0 && dy == 0 && dz == 0)) continue;
-        const VoxelState v = map.state(q);
+        const Eigen::Vector3i k = c + Eigen::Vector3i(dx, dy, dz);
+        if ((voxel_center(k, res) - p).squaredNorm() > r2 && !(dx == 0 && dy == 0 && dz == 0)) continue;
+        const VoxelState v = map.voxel_state(k);
         if (v == VoxelState::occupied) return BodyClass::blocked;
         unknown |= v == VoxelState::unknown;
       }

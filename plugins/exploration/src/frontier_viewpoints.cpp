@@ -27,31 +27,43 @@ size_t FrontierViewpoints::candidate_count() const {
 
 std::vector<ViewpointCandidate> FrontierViewpoints::make_candidates(const OccupancyMap& map,
                                                                      const FrontierCluster& cluster) {
-  std::vector<ViewpointCandidate> out;
-  const std::vector<double> yaws = yaw_candidates(0.0, options_.yaw_step);
-  std::vector<char> visible(cluster.samples.size());
+  // Positions: cylinder samples in the band, snapped to the safe-A* lattice, where the body
+  // fits in known-free space and some of the cluster's cells are in range and line of sight.
+  struct Position {
+    Eigen::Vector3d p;
+    std::vector<char> visible;
+    int count;
+  };
+  std::vector<Position> positions;
   for (const Eigen::Vector3d& sample : cylinder_samples(cluster.centroid, options_.sampling)) {
     if (sample.z() < options_.path.min_z || sample.z() > options_.path.max_z) continue;
     const Eigen::Vector3d p = field_.snap(sample);
-    // Known-free with clearance: the body sphere touches neither occupied nor unknown voxels.
     if (field_.cell_class_at(map, p) != CellClass::clear) continue;
-    // Which of the cluster's cells are in range and in line of sight from here.
-    bool any = false;
+    Position pos{p, std::vector<char>(cluster.samples.size(), 0), 0};
     for (size_t i = 0; i < cluster.samples.size(); ++i) {
-      const Eigen::Vector3d d = cluster.samples[i] - p;
-      visible[i] = d.norm() <= options_.frustum.range && line_of_sight(map, p, cluster.samples[i], false);
-      any |= visible[i] != 0;
+      pos.visible[i] = (cluster.samples[i] - p).norm() <= options_.frustum.range &&
+                       line_of_sight(map, p, cluster.samples[i], false);
+      pos.count += pos.visible[i];
     }
-    if (!any) continue;
-    const std::vector<int> gains = gain_.evaluate(map, p, yaws);
+    if (pos.count > 0) positions.push_back(std::move(pos));
+  }
+  // IG is the expensive part: only for the positions that see most of the cluster.
+  std::stable_sort(positions.begin(), positions.end(),
+                   [](const Position& a, const Position& b) { return a.count > b.count; });
+  if (static_cast<int>(positions.size()) > options_.max_positions) positions.resize(options_.max_positions);
+  std::vector<ViewpointCandidate> out;
+  const std::vector<double> yaws = yaw_candidates(0.0, options_.yaw_step);
+  for (const auto& pos : positions) {
+    const std::vector<int> gains = gain_.evaluate(map, pos.p, yaws);
     for (size_t y = 0; y < yaws.size(); ++y) {
       if (gains[y] < options_.min_gain) continue;
       ViewpointCandidate c;
-      c.position = p;
+      c.position = pos.p;
       c.yaw = yaws[y];
       c.gain = gains[y];
       for (size_t i = 0; i < cluster.samples.size(); ++i)
-        if (visible[i] && options_.frustum.contains(cluster.samples[i] - p, yaws[y])) c.covers.push_back(static_cast<int>(i));
+        if (pos.visible[i] && options_.frustum.contains(cluster.samples[i] - pos.p, yaws[y]))
+          c.covers.push_back(static_cast<int>(i));
       if (!c.covers.empty()) out.push_back(std::move(c));
     }
   }

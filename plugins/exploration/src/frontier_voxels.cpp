@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "qnav/exploration/frontier.hpp"
 #include "qnav/mapping/voxel_traversal.hpp"
@@ -11,33 +12,64 @@ void FrontierVoxels::reset() {
   seen_ = 0;
 }
 
+namespace {
+struct KeyVectorLess {
+  bool operator()(const std::vector<Eigen::Vector3i>& a, const std::vector<Eigen::Vector3i>& b) const {
+    return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), [](const Eigen::Vector3i& x, const Eigen::Vector3i& y) {
+      return std::lexicographical_compare(x.data(), x.data() + 3, y.data(), y.data() + 3);
+    });
+  }
+};
+const Eigen::Vector3i kN6[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+}  // namespace
+
+void FrontierVoxels::examine(const OccupancyMap& map, const Eigen::Vector3i& k, double res) {
+  bool frontier = false;
+  (void)res;
+  if (map.voxel_state(k) == VoxelState::free)
+    for (const auto& d : kN6)
+      if (map.voxel_state(k + d) == VoxelState::unknown) {
+        frontier = true;
+        break;
+      }
+  if (frontier) cells_.insert(k);
+  else cells_.erase(k);
+}
+
 Eigen::AlignedBox3d FrontierVoxels::update(const OccupancyMap& map) {
   const double res = map.resolution();
-  Eigen::AlignedBox3d region = map.changed_region(seen_);
+  const std::uint64_t since = seen_;
   seen_ = map.update_count();
+  const int zlo = static_cast<int>(std::floor(min_z_ / res)), zhi = static_cast<int>(std::floor(max_z_ / res));
+  // Preferred: only the voxels whose state changed, and their 6-neighbours (whose frontier
+  // status depends on them).
+  changed_.clear();
+  if (map.changed_voxels(since, changed_)) {
+    Eigen::AlignedBox3d box;
+    box.setEmpty();
+    todo_.clear();
+    for (const auto& k : changed_) {
+      todo_.push_back(k);
+      for (const auto& d : kN6) todo_.push_back(k + d);
+    }
+    // Examining a voxel twice gives the same answer: no need to deduplicate.
+    for (const auto& k : todo_) {
+      if (k.z() < zlo || k.z() > zhi) continue;
+      examine(map, k, res);
+      box.extend(voxel_center(k, res));
+    }
+    return box;
+  }
+  // Otherwise every voxel of the changed region, one voxel beyond it.
+  Eigen::AlignedBox3d region = map.changed_region(since);
   if (region.isEmpty()) return region;
-  // A voxel's frontier status depends on its 6-neighbours: look one voxel beyond the region.
   const Eigen::Vector3i lo = voxel_key(region.min(), res) - Eigen::Vector3i::Ones();
   const Eigen::Vector3i hi = voxel_key(region.max(), res) + Eigen::Vector3i::Ones();
-  const int zlo = std::max(lo.z(), static_cast<int>(std::floor(min_z_ / res)));
-  const int zhi = std::min(hi.z(), static_cast<int>(std::floor(max_z_ / res)));
-  static const Eigen::Vector3i n6[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  for (int z = zlo; z <= zhi; ++z)
+  for (int z = std::max(lo.z(), zlo); z <= std::min(hi.z(), zhi); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y)
-      for (int x = lo.x(); x <= hi.x(); ++x) {
-        const Eigen::Vector3i k(x, y, z);
-        bool frontier = false;
-        if (map.state(voxel_center(k, res)) == VoxelState::free)
-          for (const auto& d : n6)
-            if (map.state(voxel_center(k + d, res)) == VoxelState::unknown) {
-              frontier = true;
-              break;
-            }
-        if (frontier) cells_.insert(k);
-        else cells_.erase(k);
-      }
-  return Eigen::AlignedBox3d(voxel_center(Eigen::Vector3i(lo.x(), lo.y(), zlo), res),
-                             voxel_center(Eigen::Vector3i(hi.x(), hi.y(), zhi), res));
+      for (int x = lo.x(); x <= hi.x(); ++x) examine(map, Eigen::Vector3i(x, y, z), res);
+  return Eigen::AlignedBox3d(voxel_center(Eigen::Vector3i(lo.x(), lo.y(), std::max(lo.z(), zlo)), res),
+                             voxel_center(Eigen::Vector3i(hi.x(), hi.y(), std::min(hi.z(), zhi)), res));
 }
 
 void FrontierTracker::reset() {
@@ -56,10 +88,12 @@ std::vector<std::uint64_t> FrontierTracker::update(const OccupancyMap& map) {
   reach.min().array() -= options_.tolerance + res;
   reach.max().array() += options_.tolerance + res;
   std::vector<Eigen::Vector3i> pool;
+  std::map<std::vector<Eigen::Vector3i>, std::uint64_t, KeyVectorLess> dissolved;  // cells -> old id
   for (auto it = clusters_.begin(); it != clusters_.end();) {
     if (it->second.box.intersects(reach)) {
       for (const auto& k : it->second.cells)
         if (voxels_.contains(k)) pool.push_back(k);
+      dissolved.emplace(it->second.cells, it->first);
       it = clusters_.erase(it);
     } else {
       ++it;
@@ -74,8 +108,15 @@ std::vector<std::uint64_t> FrontierTracker::update(const OccupancyMap& map) {
   });
   pool.erase(std::unique(pool.begin(), pool.end()), pool.end());
   for (auto& c : cluster_frontier(std::move(pool), res, options_)) {
-    c.id = next_id_++;
-    created.push_back(c.id);
+    // A cluster that came out with exactly the cells it had keeps its id (and what generators
+    // cached for it): only clusters whose cells changed count as created.
+    auto same = dissolved.find(c.cells);
+    if (same != dissolved.end()) {
+      c.id = same->second;
+    } else {
+      c.id = next_id_++;
+      created.push_back(c.id);
+    }
     clusters_.emplace(c.id, std::move(c));
   }
   return created;

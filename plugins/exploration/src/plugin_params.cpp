@@ -38,7 +38,8 @@ ParamList path_params() {
       param<std::string>("unknown_space", "blocked", "unknown space in the safe A*: blocked, or costly (unknown_cost per m)")
           .one_of({"blocked", "costly"}),
       param<double>("unknown_cost", 4.0, "cost factor of a step whose body sphere touches unknown space").range(1.0, 1000),
-      param<double>("path_cell", 0.1, "lattice of the safe A*, m (rounded to a multiple of the map resolution)")
+      param<double>("path_cell", 0.2,
+                    "lattice of the safe A* and of viewpoint positions, m (a multiple of the map resolution)")
           .range(0.01, 2),
       param<double>("max_path_length", 40.0, "the safe A* field stops growing here, m").range(0.5, 1000),
       param<std::vector<double>>("path_extent", std::vector<double>{30.0, 30.0},

@@ -56,7 +56,9 @@ void SafePathField::allocate(const OccupancyMap& map, const Eigen::Vector3d& cen
   const double c = options_.cell;
   const Eigen::Vector3d lo(centre.x() - 0.5 * options_.extent.x(), centre.y() - 0.5 * options_.extent.y(),
                            options_.min_z);
-  origin_ = (lo.array() / res).floor().matrix() * res;
+  // Cell centres on voxel centres: the lattice starts half a cell minus half a voxel before a
+  // voxel boundary.
+  origin_ = (lo.array() / res).floor().matrix() * res - Eigen::Vector3d::Constant(0.5 * (c - res));
   dims_ = Eigen::Vector3i(static_cast<int>(std::ceil(options_.extent.x() / c)),
                           static_cast<int>(std::ceil(options_.extent.y() / c)),
                           static_cast<int>(std::floor((options_.max_z - origin_.z()) / c)) + 1)

@@ -7,17 +7,21 @@
 
 namespace qnav::exploration {
 
-bool Frustum::contains(const Eigen::Vector3d& d, double yaw) const {
-  const double r = d.norm();
-  if (!(r > 0) || r > range) return false;
+bool Frustum::contains(const Eigen::Vector3d& d, double yaw) const { return contains(d, std::cos(yaw), std::sin(yaw)); }
+
+bool Frustum::contains(const Eigen::Vector3d& d, double c, double s) const {
+  const double r2 = d.squaredNorm();
+  if (!(r2 > 0) || r2 > range * range) return false;
   // Camera frame: x forward, y left, z up.
-  const double c = std::cos(yaw), s = std::sin(yaw);
   const double x = c * d.x() + s * d.y(), y = -s * d.x() + c * d.y();
   if (x <= 0) return false;
-  return std::abs(y) <= x * std::tan(0.5 * hfov) && std::abs(d.z()) <= x * std::tan(0.5 * vfov);
+  // tan(45°) is the common case; the general one costs two tangents.
+  const double th = hfov == M_PI / 2 ? 1.0 : std::tan(0.5 * hfov), tv = vfov == M_PI / 2 ? 1.0 : std::tan(0.5 * vfov);
+  return std::abs(y) <= x * th && std::abs(d.z()) <= x * tv;
 }
 
-InformationGain::InformationGain(const Frustum& frustum, double ray_step) : frustum_(frustum) {
+InformationGain::InformationGain(const Frustum& frustum, double ray_step)
+    : frustum_(frustum), ray_step_(std::max(ray_step, 1e-3)) {
   const double step = std::max(ray_step, 1e-3);
   const int n_az = std::max(4, static_cast<int>(std::round(2 * M_PI / step)));
   const int n_el = std::max(1, static_cast<int>(std::floor(frustum.vfov / step)) + 1);
@@ -34,7 +38,10 @@ InformationGain::InformationGain(const Frustum& frustum, double ray_step) : frus
 std::vector<int> InformationGain::evaluate(const OccupancyMap& map, const Eigen::Vector3d& position,
                                            const std::vector<double>& yaws) {
   const double res = map.resolution();
-  const int half = static_cast<int>(std::ceil(frustum_.range / res)) + 1;
+  // Rays share voxels only near the position (at the ray spacing they are a voxel apart from
+  // about res / ray_step metres on): voxels are deduplicated inside that cube and counted
+  // once per ray beyond it, which keeps the stamp cube small enough to stay in cache.
+  const int half = static_cast<int>(std::ceil(std::min(frustum_.range, 1.5 * res / ray_step_) / res)) + 1;
   if (side_ != 2 * half + 1) {
     side_ = 2 * half + 1;
     stamp_.assign(static_cast<size_t>(side_) * side_ * side_, 0u);
@@ -48,11 +55,14 @@ std::vector<int> InformationGain::evaluate(const OccupancyMap& map, const Eigen:
   for (size_t r = 0; r < dirs_.size(); ++r) {
     int count = 0;
     traverse_voxels(position, position + dirs_[r] * frustum_.range, res, true, [&](const Eigen::Vector3i& k) {
-      const VoxelState s = map.state(voxel_center(k, res));
+      const VoxelState s = map.voxel_state(k);
       if (s == VoxelState::occupied) return false;  // occluded from here on
       if (s == VoxelState::unknown) {
         const Eigen::Vector3i l = k - c0;
-        if ((l.array() < 0).any() || (l.array() >= side_).any()) return true;
+        if ((l.array() < 0).any() || (l.array() >= side_).any()) {
+          ++count;
+          return true;
+        }
         std::uint32_t& st = stamp_[(static_cast<size_t>(l.z()) * side_ + l.y()) * side_ + l.x()];
         if (st != tag_) {
           st = tag_;
@@ -64,9 +74,11 @@ std::vector<int> InformationGain::evaluate(const OccupancyMap& map, const Eigen:
     counts_[r] = count;
   }
   std::vector<int> gains(yaws.size(), 0);
-  for (size_t y = 0; y < yaws.size(); ++y)
+  for (size_t y = 0; y < yaws.size(); ++y) {
+    const double c = std::cos(yaws[y]), s = std::sin(yaws[y]);
     for (size_t r = 0; r < dirs_.size(); ++r)
-      if (counts_[r] && frustum_.contains(dirs_[r] * (0.5 * frustum_.range), yaws[y])) gains[y] += counts_[r];
+      if (counts_[r] && frustum_.contains(dirs_[r] * (0.5 * frustum_.range), c, s)) gains[y] += counts_[r];
+  }
   return gains;
 }
 
@@ -99,9 +111,8 @@ bool line_of_sight(const OccupancyMap& map, const Eigen::Vector3d& a, const Eige
   const Eigen::Vector3i first = voxel_key(a, res);
   return traverse_voxels(a, b, res, false, [&](const Eigen::Vector3i& k) {
     if (k == first) return true;  // the camera is there
-    const Eigen::Vector3d c = voxel_center(k, res);
-    if (ignore && ignore->contains(c)) return true;
-    const VoxelState s = map.state(c);
+    if (ignore && ignore->contains(voxel_center(k, res))) return true;
+    const VoxelState s = map.voxel_state(k);
     return !(s == VoxelState::occupied || (unknown_occludes && s == VoxelState::unknown));
   });
 }

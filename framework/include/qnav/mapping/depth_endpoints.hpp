@@ -19,6 +19,11 @@ struct DepthEndpoints {
   std::vector<Eigen::Vector3d> hits;    // surfaces within range
   std::vector<Eigen::Vector3d> clears;  // free up to here (max_range along the pixel's ray)
   Eigen::AlignedBox3d bounds;           // origin and every endpoint
+  // Unit ray directions per pixel in the body frame, kept between frames of one camera.
+  std::vector<Eigen::Vector3d> unit_rays;
+  std::vector<double> ray_norms;  // |(1, -(u-cx)/fx, -(v-cy)/fy)|: z-depth to range
+  CameraModel rays_camera;
+  int rays_stride = 0;
 };
 
 // The camera looks along body x (y left, z up); pixel (u, v) looks along (1, -(u-cx)/fx, -(v-cy)/fy).

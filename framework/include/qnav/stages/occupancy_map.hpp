@@ -1,6 +1,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 #include <Eigen/Geometry>
 
 #include "qnav/plugin/plugin.hpp"
@@ -30,6 +31,9 @@ class OccupancyMap : public Plugin {
   // Integrates one depth frame taken by `camera` at `camera_pose` (camera looks along body x).
   virtual void integrate(const DepthImage& depth, const Pose& camera_pose, const CameraModel& camera) = 0;
   virtual VoxelState state(const Eigen::Vector3d& point) const = 0;
+  // The state of voxel `key` (floor(p / resolution)): what the visibility and frontier code
+  // asks millions of times; backends answer it without converting to metres and back.
+  virtual VoxelState voxel_state(const Eigen::Vector3i& key) const;
   virtual double resolution() const = 0;
   // Bounds of everything observed so far (empty box before the first frame).
   virtual Eigen::AlignedBox3d known_bounds() const = 0;
@@ -39,6 +43,11 @@ class OccupancyMap : public Plugin {
   // The union of the regions changed by the integrations after `since` (an update_count()
   // value); all of known_bounds() when `since` is too old for the map to tell.
   virtual Eigen::AlignedBox3d changed_region(std::uint64_t since) const = 0;
+  // The voxels (keys: floor(p / resolution)) whose state changed in the integrations after
+  // `since`, appended to `out` (a voxel may appear more than once). False when the map cannot
+  // tell (`since` too old, or not kept by this backend): use changed_region() then. Frontier
+  // detection re-examines only these voxels and their neighbours.
+  virtual bool changed_voxels(std::uint64_t since, std::vector<Eigen::Vector3i>& out) const;
 
   // Ray casting (occlusion tests of viewpoints): walks the voxels from `origin` along
   // `direction` up to `max_range`. The default walks state(); backends may do better.

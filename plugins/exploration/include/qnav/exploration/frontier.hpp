@@ -29,15 +29,18 @@ class FrontierVoxels {
  public:
   FrontierVoxels(double min_z, double max_z) : min_z_(min_z), max_z_(max_z) {}
   void reset();
-  // Re-examines the voxels changed since the last call; returns the box examined (empty: none).
+  // Re-examines the voxels changed since the last call (the map's changed voxels and their
+  // neighbours, or its whole changed region); returns the box examined (empty: none).
   Eigen::AlignedBox3d update(const OccupancyMap& map);
   const KeySet& cells() const { return cells_; }
   bool contains(const Eigen::Vector3i& k) const { return cells_.count(k) > 0; }
 
  private:
+  void examine(const OccupancyMap& map, const Eigen::Vector3i& k, double res);
   double min_z_, max_z_;
   KeySet cells_;
   std::uint64_t seen_ = 0;
+  std::vector<Eigen::Vector3i> changed_, todo_;
 };
 
 struct ClusteringOptions {
@@ -69,7 +72,8 @@ class FrontierTracker {
   FrontierTracker(double min_z, double max_z, const ClusteringOptions& options)
       : voxels_(min_z, max_z), options_(options) {}
   void reset();
-  // Returns the ids of the clusters created by this update.
+  // Returns the ids of the clusters created by this update (a re-clustered cluster whose cells
+  // did not change keeps its id and is not among them).
   std::vector<std::uint64_t> update(const OccupancyMap& map);
   const std::map<std::uint64_t, FrontierCluster>& clusters() const { return clusters_; }
   const FrontierVoxels& voxels() const { return voxels_; }

@@ -20,7 +20,7 @@ struct FrontierCentroidOptions {
   double search_radius = 1.0;  // how far a centroid may move to a cell where the body fits, m
   double min_distance = 0.5;   // centroids nearer than this to the drone give no node, m
   Frustum frustum;
-  double ray_step = 6.0 * M_PI / 180;
+  double ray_step = 8.0 * M_PI / 180;
   bool connect_observation_nodes = true;
   SafePathOptions path;
   ViewpointWeights weights;

@@ -28,7 +28,8 @@ struct FrontierViewpointOptions {
   double frontier_margin = 1.0;   // frontiers count this far below and above the flight band, m
   double yaw_step = M_PI / 6;     // paper: 30°
   Frustum frustum;                // the camera: 90°x90°, max range
-  double ray_step = 6.0 * M_PI / 180;  // IG ray spacing
+  double ray_step = 10.0 * M_PI / 180;  // IG ray spacing
+  int max_positions = 8;          // per cluster, the positions seeing most of it get an IG
   double coverage_fraction = 0.8; // greedy selection stops once this much of a cluster is covered
   int max_per_cluster = 3;
   int min_gain = 10;              // viewpoints that would see fewer unknown voxels are dropped

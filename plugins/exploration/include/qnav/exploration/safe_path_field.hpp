@@ -19,7 +19,7 @@ namespace qnav::exploration {
 
 struct SafePathOptions {
   double radius = 0.3;          // body radius + margin, m
-  double cell = 0.1;            // lattice spacing, m (a multiple of the map resolution)
+  double cell = 0.2;            // lattice spacing, m (a multiple of the map resolution)
   double min_z = 0.4, max_z = 2.2;  // flying band, world z
   bool unknown_blocked = true;  // false: cells touching unknown space cost unknown_cost per metre
   double unknown_cost = 4.0;

@@ -19,11 +19,15 @@ struct Frustum {
   double range = 4.5;                        // metres
   // `d` (world) seen by a level camera with heading `yaw`.
   bool contains(const Eigen::Vector3d& d, double yaw) const;
+  // The same with cos(yaw), sin(yaw) given (loops over many directions for one yaw).
+  bool contains(const Eigen::Vector3d& d, double cos_yaw, double sin_yaw) const;
 };
 
 // IG for several yaws of one position from one casting of rays around the full circle: rays
-// every `ray_step` radians in azimuth and elevation (|elevation| <= vfov/2); each unknown
-// voxel is counted once; for a yaw, the counts of the rays inside its frustum are summed.
+// every `ray_step` radians in azimuth and elevation (|elevation| <= vfov/2); an unknown voxel
+// counts once (near the position, where rays overlap) or once per ray crossing it (farther,
+// where rays are more than a voxel apart); for a yaw, the counts of the rays inside its
+// frustum are summed.
 class InformationGain {
  public:
   InformationGain(const Frustum& frustum, double ray_step);
@@ -32,6 +36,7 @@ class InformationGain {
 
  private:
   Frustum frustum_;
+  double ray_step_;
   std::vector<Eigen::Vector3d> dirs_;
   std::vector<int> counts_;
   // Voxels already counted in this evaluation: a cube of stamps around the position.
