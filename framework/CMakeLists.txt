@@ -18,6 +18,8 @@ add_library(qnav SHARED
   src/evaluation/results_folder.cpp
   src/evaluation/evaluator.cpp
   src/evaluation/topdown_picture.cpp
+  src/evaluation/map_picture.cpp
+  src/evaluation/exploration.cpp
   src/planning/grid_search.cpp
   src/planning/time_parametrization.cpp
   src/planning/map_safety.cpp

@@ -2,12 +2,17 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "commands.hpp"
 #include "qnav/config/config.hpp"
 #include "qnav/episode_io.hpp"
 #include "qnav/evaluation/evaluator.hpp"
+#include "qnav/evaluation/exploration.hpp"
+#include "qnav/image_io.hpp"
 #include "qnav/pipeline.hpp"
 
 namespace fs = std::filesystem;
@@ -31,6 +36,12 @@ Args take_options(const Args& args, std::vector<std::pair<std::string, std::stri
     }
   }
   return rest;
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+  std::ofstream f(file);
+  f << text;
+  if (!f) throw Error(file.string() + ": cannot write");
 }
 
 std::string option(const std::vector<std::pair<std::string, std::string>>& opts, const std::string& name, bool* present = nullptr) {
@@ -110,8 +121,101 @@ void help_eval() {
                "Runs the configured pipeline on every episode of the dataset named by dataset.split\n"
                "and writes a results folder: config.yaml, episodes.jsonl (one line per finished\n"
                "episode; rerunning into the same folder resumes), summary.json, summary.md and\n"
-               "pictures/<episode>.png. Default folder: eval.out, else results/<config file name>.\n"
+               "pictures/<episode>.png (top-down) with pictures/<episode>_map.png (the 3D occupancy\n"
+               "map and the last decision's action nodes; eval.map_pictures=decisions adds\n"
+               "pictures/<episode>/decision_NNN.png). Default folder: eval.out, else\n"
+               "results/<config file name>.\n"
                "Filter with eval.max_episodes=N and eval.difficulties=[easy].\n";
+}
+
+void help_explore() {
+  std::cout << "usage: qnav explore CONFIG [CONFIG ...] [--out DIR] [key.path=value ...]\n\n"
+               "The exploration benchmark. For each config, from the first episode's start of every\n"
+               "scene of the dataset split, the pipeline flies with no goal (stop_criterion may be\n"
+               "null) until explore.max_path_length metres are flown, and the fraction of the scene's\n"
+               "reachable free space that its occupancy map knows is recorded after every frame.\n"
+               "Writes DIR/curves.csv (config, scene, metres, fraction), DIR/exploration.png (mean\n"
+               "curves) and DIR/summary.md (normalised area under each mean curve, fractions at a\n"
+               "quarter, half and all of the distance, how the runs ended). Overrides apply to every config.\n"
+               "Default folder: explore.out, else results/explore_<config names>.\n";
+}
+
+int run_explore(const Args& args) {
+  std::vector<std::pair<std::string, std::string>> opts;
+  const Args rest = take_options(args, opts, {"--out"}, {});
+  std::vector<std::string> files, overrides;
+  for (const auto& a : rest) (a.find('=') != std::string::npos ? overrides : files).push_back(a);
+  if (files.empty()) return usage_error("explore: no config given", help_explore);
+  std::vector<LabelledCurves> methods;
+  double max_distance = 0.0;
+  std::string out = option(opts, "--out");
+  std::ostringstream table;
+  bool header = false;
+  std::ostringstream csv;
+  csv << "config,scene,metres,fraction\n";
+  std::ostringstream endings;
+  for (const auto& file : files) {
+    const Config config = Config::load(file, overrides);
+    const auto owned = Pipeline::build(config, PluginRegistry::global());
+    Pipeline& pipeline = *owned;
+    if (!pipeline.environment) return fail("pipeline.environment: 'qnav explore' needs an environment");
+    const Settings& s = pipeline.settings;
+    const fs::path dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), s.dataset.split);
+    const Dataset dataset = read_dataset(dir);
+    if (dataset.seed != static_cast<std::uint64_t>(s.seed))
+      return fail(dir.string() + ": generated with seed " + std::to_string(dataset.seed) + " but the config says seed " +
+                  std::to_string(s.seed) + "; run 'qnav dataset " + file + " --force'");
+    if (!dataset.environment_config.empty() && dataset.environment_config != environment_yaml(config))
+      return fail(dir.string() + ": generated with another environment config; regenerate it with 'qnav dataset " + file +
+                  " --force'");
+    if (out.empty()) out = s.explore.out;
+    ExplorationOptions eo;
+    eo.max_path_length = s.explore.max_path_length;
+    eo.max_decisions = s.explore.max_decisions;
+    eo.max_scenes = s.explore.max_scenes;
+    if (max_distance > 0 && max_distance != eo.max_path_length)
+      return fail(file + ": explore.max_path_length differs between the configs; curves must share one axis");
+    max_distance = eo.max_path_length;
+    const std::string label = fs::path(file).stem().string();
+    LabelledCurves m{label, run_exploration(pipeline, dataset, eo)};
+    const auto mean = mean_curve(m.curves, max_distance, 0.1);
+    int collisions = 0, errors = 0;
+    for (const auto& c : m.curves) {
+      collisions += c.termination.rfind("collision", 0) == 0;
+      errors += c.termination.rfind("error", 0) == 0;
+      for (const auto& [d, f] : c.points) csv << label << "," << c.scene_id << "," << d << "," << f << "\n";
+      endings << "- " << label << " / " << c.scene_id << ": " << c.termination << " (" << c.explorable_voxels
+              << " free voxels, " << std::fixed << std::setprecision(1) << c.wall_seconds << " s)\n";
+    }
+    if (!header) {
+      table << "| config | scenes | AUC | explored at " << max_distance / 4 << " m | at " << max_distance / 2 << " m | at "
+            << max_distance << " m | collisions | errors |\n|---|---|---|---|---|---|---|---|\n";
+      header = true;
+    }
+    auto at = [&](double d) { return mean.empty() ? 0.0 : mean[std::min(mean.size() - 1, static_cast<size_t>(std::lround(d / 0.1)))]; };
+    table << "| " << label << " | " << m.curves.size() << " | " << std::fixed << std::setprecision(3)
+          << area_under_curve(mean, 0.1) << " | " << at(max_distance / 4) << " | " << at(max_distance / 2) << " | "
+          << at(max_distance) << " | "
+          << collisions << " | " << errors << " |\n";
+    methods.push_back(std::move(m));
+  }
+  if (out.empty()) {
+    std::string name = "explore";
+    for (const auto& f : files) name += "_" + fs::path(f).stem().string();
+    out = (fs::path("results") / name).string();
+  }
+  fs::create_directories(out);
+  write_text(fs::path(out) / "curves.csv", csv.str());
+  write_png(fs::path(out) / "exploration.png", plot_exploration(methods, max_distance));
+  std::ostringstream md;
+  md << "# qnav explore\n\nExplored fraction of each scene's reachable free space (ground truth voxels at the map\n"
+        "resolution) known to the online map, against metres flown; AUC: normalised area under the mean\n"
+        "curve over [0, " << max_distance << "] m (a run that ended early keeps its last value).\n\n"
+     << table.str() << "\n## How the runs ended\n\n" << endings.str();
+  write_text(fs::path(out) / "summary.md", md.str());
+  std::cout << table.str() << "\nresults: " << out << "/summary.md, " << out << "/curves.csv, " << out
+            << "/exploration.png\n";
+  return 0;
 }
 
 int run_eval(const Args& args) {
@@ -146,6 +250,7 @@ int run_eval(const Args& args) {
   opt.difficulties.clear();
   for (const auto& d : s.eval.difficulties) opt.difficulties.push_back(difficulty_from_string(d));
   opt.pictures = s.eval.pictures;
+  opt.map_pictures = s.eval.map_pictures;
   opt.title = "qnav eval " + file;
   const EvaluationReport r = evaluate(pipeline, config.to_yaml(), dataset, opt);
   std::cout << summary_markdown(r.summary, opt.title) << "\n"

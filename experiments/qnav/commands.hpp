@@ -26,6 +26,8 @@ void help_dataset();
 int run_dataset(const Args& args);
 void help_eval();
 int run_eval(const Args& args);
+void help_explore();
+int run_explore(const Args& args);
 void help_docs();
 
 // Helpers shared by the subcommands.

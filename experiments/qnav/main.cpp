@@ -21,6 +21,8 @@ const Command kCommands[] = {
      qnav::cli::help_dataset},
     {"eval", "run the pipeline on a dataset: SR / SPL / CFR per difficulty, pictures", qnav::cli::run_eval,
      qnav::cli::help_eval},
+    {"explore", "exploration benchmark: explored fraction against distance flown, AUC", qnav::cli::run_explore,
+     qnav::cli::help_explore},
     {"docs", "generate reference documentation from the parameter declarations", qnav::cli::run_docs,
      qnav::cli::help_docs},
 };

@@ -39,6 +39,8 @@ StopCriterion::~StopCriterion() = default;
 
 GroundTruth::~GroundTruth() = default;
 
+std::vector<Eigen::Vector3d> GroundTruth::explorable_space(const Eigen::Vector3d&) const { return {}; }
+
 const ObjectInstance* GroundTruth::instance(int id) const {
   for (const auto& i : instances())
     if (i.id == id) return &i;

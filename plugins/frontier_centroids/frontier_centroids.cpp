@@ -23,6 +23,8 @@ class FrontierCentroidsPlugin final : public qnav::NodeGenerator {
                param<double>("min_distance", 0.5, "centroids nearer than this to the drone give no node, m").range(0.0, 10),
                param<double>("ray_step_deg", 8.0, "spacing of the rays that count visible unknown voxels (IG)")
                    .range(0.5, 45),
+               param<int>("spins", 4, "when no cluster gives a node, turn 90 degrees in place up to this many times")
+                   .range(0, 100),
                param<bool>("connect_observation_nodes", true,
                            "connect each node to its nearest observation node (safe A* edge weight)"),
            };
@@ -46,6 +48,7 @@ class FrontierCentroidsPlugin final : public qnav::NodeGenerator {
     o.frustum = camera_frustum(*ctx.settings);
     o.ray_step = p.get_double("ray_step_deg") * M_PI / 180.0;
     o.connect_observation_nodes = p.get<bool>("connect_observation_nodes");
+    o.spins = p.get_int("spins");
     o.weights = viewpoint_weights(*ctx.settings);
     return o;
   }

@@ -47,6 +47,10 @@ class GroundTruth {
   virtual TopDownMap top_down_map() const = 0;
   // Minimum visible pixels for "the instance appears in the observation".
   virtual int min_visible_pixels() const = 0;
+  // The free space of the current scene that `from` can reach (voxel centres at the map
+  // resolution, between the floor and the ceiling): the denominator of the exploration
+  // benchmark's explored fraction. Empty when the environment cannot tell.
+  virtual std::vector<Eigen::Vector3d> explorable_space(const Eigen::Vector3d& from) const;
 };
 
 }  // namespace qnav

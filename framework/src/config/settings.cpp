@@ -58,8 +58,16 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
                                         "difficulties to evaluate")
             .one_of({"easy", "medium", "hard"}),
         param<bool>("pictures", true, "write a top-down picture per episode"),
+        param<std::string>("map_pictures", "episode",
+                           "3D occupancy map with the action nodes (Fig. 2 middle): per episode, per decision, or none")
+            .one_of({"episode", "decisions", "none"}),
         param<int>("max_planning_failures", 5, "end an episode after this many decisions without a trajectory")
             .range(1, 1000)}},
+      {"explore",
+       {param<std::string>("out", "", "results folder of `qnav explore` ('' = results/explore_<config names>)"),
+        param<double>("max_path_length", 40.0, "each exploration run ends once this far has been flown, m").range(0.5, 10000),
+        param<int>("max_decisions", 300, "... or after this many decisions").range(1, 100000),
+        param<int>("max_scenes", 0, "explore at most this many scenes (0 = every scene of the split)").at_least(0)}},
   };
   return schema;
 }
@@ -150,7 +158,13 @@ Settings Settings::from_config(const Config& config) {
   s.eval.max_episodes = ev.get_int("max_episodes");
   s.eval.difficulties = ev.get<std::vector<std::string>>("difficulties");
   s.eval.pictures = ev.get<bool>("pictures");
+  s.eval.map_pictures = ev.get<std::string>("map_pictures");
   s.eval.max_planning_failures = ev.get_int("max_planning_failures");
+  const Params ex = section("explore");
+  s.explore.out = ex.get<std::string>("out");
+  s.explore.max_path_length = ex.get_double("max_path_length");
+  s.explore.max_decisions = ex.get_int("max_decisions");
+  s.explore.max_scenes = ex.get_int("max_scenes");
   if (s.policy.hidden_size % s.policy.heads != 0)
     throw ConfigError(config.origin("policy.heads") + ": policy.heads: " + std::to_string(s.policy.heads) +
                       " must divide policy.hidden_size (" + std::to_string(s.policy.hidden_size) + ")");

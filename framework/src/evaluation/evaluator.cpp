@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
 
 #include "qnav/error.hpp"
+#include "qnav/evaluation/map_picture.hpp"
 #include "qnav/evaluation/topdown_picture.hpp"
 #include "qnav/ground_truth.hpp"
 #include "qnav/image_io.hpp"
@@ -23,6 +26,37 @@ EpisodeRecord base_record(const Episode& e) {
   r.final_pose = e.start;
   return r;
 }
+// Keeps each decision's action nodes for the map pictures, and writes one picture per
+// decision when asked to.
+class MapPictureRecorder final : public NavigationObserver {
+ public:
+  MapPictureRecorder(std::filesystem::path decisions_dir, bool per_decision)
+      : dir_(std::move(decisions_dir)), per_decision_(per_decision) {}
+  void on_decision(int step, const Observation& obs, const OccupancyMap* map, const std::vector<ActionNode>& nodes,
+                   int chosen) override {
+    nodes_ = nodes;
+    chosen_ = chosen;
+    path_.push_back(obs.pose.position);
+    if (!per_decision_ || !map) return;
+    std::filesystem::create_directories(dir_);
+    char name[32];
+    std::snprintf(name, sizeof(name), "decision_%03d.png", step);
+    write_png(dir_ / name, draw_map_picture(*map, nodes, chosen, trail_, obs.pose));
+  }
+  void on_frame(const Observation& obs, const OccupancyMap*, double) override { trail_.push_back(obs.pose.position); }
+  // The map at the end of the episode with the last decision's nodes.
+  void write_final(const std::filesystem::path& file, const OccupancyMap& map, const Pose& pose) const {
+    write_png(file, draw_map_picture(map, nodes_, chosen_, trail_, pose));
+  }
+
+ private:
+  std::filesystem::path dir_;
+  bool per_decision_;
+  std::vector<ActionNode> nodes_;
+  int chosen_ = -1;
+  std::vector<Eigen::Vector3d> path_, trail_;
+};
+
 }  // namespace
 
 EpisodeRecord judge_episode(const Episode& episode, const NavigationOutcome& o, const GroundTruth& truth,
@@ -71,9 +105,12 @@ EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dat
     const auto t0 = std::chrono::steady_clock::now();
     EpisodeRecord record;
     ImageRGB goal, final_view;
+    const bool map_pictures = opt.pictures && opt.map_pictures != "none" && p.occupancy_map;
+    const std::filesystem::path picture = results.picture_path(ep->episode_id);
+    MapPictureRecorder recorder(picture.parent_path() / ep->episode_id, opt.map_pictures == "decisions");
     try {
       goal = p.environment->goal_image(*ep, opt.dataset_dir);
-      const NavigationOutcome outcome = navigate(p, *ep, goal, nav);
+      const NavigationOutcome outcome = navigate(p, *ep, goal, nav, map_pictures ? &recorder : nullptr);
       final_view = outcome.final_observation.rgb;
       const GroundTruth* truth = p.environment->ground_truth();
       if (!truth) throw Error("environment '" + p.environment->dataset_name() + "' has no ground truth to judge episodes");
@@ -90,9 +127,11 @@ EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dat
     if (opt.pictures && record.termination != Termination::error) {  // the scene may not have loaded
       try {
         if (const GroundTruth* truth = p.environment->ground_truth())
-          write_png(results.picture_path(ep->episode_id),
-                    draw_topdown_picture(truth->top_down_map(), record, truth->instance(ep->goal_object_id), *ep,
-                                         goal, final_view));
+          write_png(picture, draw_topdown_picture(truth->top_down_map(), record, truth->instance(ep->goal_object_id),
+                                                  *ep, goal, final_view));
+        if (map_pictures)
+          recorder.write_final(picture.parent_path() / (ep->episode_id + "_map.png"), *p.occupancy_map,
+                               record.final_pose);
       } catch (const std::exception& e) {
         record.reason += std::string(record.reason.empty() ? "" : "; ") + "picture failed: " + e.what();
       }

@@ -10,13 +10,15 @@ void require(bool ok, const char* slot) {
 }
 }  // namespace
 
+NavigationObserver::~NavigationObserver() = default;
+
 NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& goal_image,
-                           const NavigatorOptions& options) {
+                           const NavigatorOptions& options, NavigationObserver* observer) {
   require(p.environment != nullptr, "environment");
   require(!p.node_generators.empty(), "node_generators");
   require(p.selection_policy != nullptr, "selection_policy");
   require(p.trajectory_planner != nullptr, "trajectory_planner");
-  require(p.stop_criterion != nullptr, "stop_criterion");
+  if (options.require_stop_criterion) require(p.stop_criterion != nullptr, "stop_criterion");
   const CameraModel camera = p.settings.camera.model();
 
   NavigationOutcome out;
@@ -24,13 +26,14 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
   for (auto& [name, gen] : p.node_generators) gen->reset();
   p.selection_policy->reset();
   p.trajectory_planner->reset();
-  p.stop_criterion->reset(goal_image);
+  if (p.stop_criterion) p.stop_criterion->reset(goal_image);
 
   Observation obs = p.environment->reset(episode);
   auto integrate = [&](const Observation& o) {
     if (p.occupancy_map) p.occupancy_map->integrate(o.depth, o.pose, camera);
     out.trajectory.push_back(o.pose.position);
     ++out.frames;
+    if (observer) observer->on_frame(o, p.occupancy_map.get(), out.path_length);
   };
   integrate(obs);
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
@@ -38,7 +41,7 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
 
   for (int step = 0; step < options.step_limit; ++step) {
     // Stop criterion(goal, observation) -> stop, or the next decision.
-    const StopDecision stop = p.stop_criterion->decide(obs);
+    const StopDecision stop = p.stop_criterion ? p.stop_criterion->decide(obs) : StopDecision{};
     if (stop.stop) {
       out.termination = Termination::stopped;
       out.reason = stop.reason;
@@ -66,6 +69,8 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     }
     // Policy -> one action node; planner -> trajectory. A node the planner cannot reach is
     // dropped and the policy chooses again among the rest (a few times per decision).
+    const std::vector<ActionNode> generated = observer ? nodes : std::vector<ActionNode>{};
+    int flown = -1;
     Trajectory traj;
     for (int attempt = 0; attempt < options.reselections && !nodes.empty(); ++attempt) {
       SelectionInput sin;
@@ -80,9 +85,19 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       pin.goal = nodes[chosen].viewpoint;
       pin.map = p.occupancy_map.get();
       traj = p.trajectory_planner->plan(pin);
-      if (traj.samples.size() >= 2) break;
+      if (traj.samples.size() >= 2) {
+        // The generated node it was (nodes dropped earlier shift the indices).
+        for (int i = 0; observer && i < static_cast<int>(generated.size()); ++i)
+          if (generated[i].viewpoint.position == nodes[chosen].viewpoint.position &&
+              generated[i].viewpoint.yaw == nodes[chosen].viewpoint.yaw) {
+            flown = i;
+            break;
+          }
+        break;
+      }
       nodes.erase(nodes.begin() + chosen);
     }
+    if (observer) observer->on_decision(step, obs, p.occupancy_map.get(), generated, flown);
     if (traj.samples.size() < 2) {
       if (++planning_failures >= options.max_planning_failures) {
         out.termination = Termination::planning_failed;
@@ -96,8 +111,13 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     planning_failures = 0;
     // Environment executes; each frame along the way is integrated.
     const ExecutionResult res = p.environment->execute(traj);
-    for (const auto& f : res.frames) integrate(f);
-    out.path_length += res.path_length;
+    const double before = out.path_length;
+    for (size_t i = 0; i < res.frames.size(); ++i) {
+      // Distance along the flight at each frame, for observers' curves.
+      out.path_length = before + res.path_length * static_cast<double>(i + 1) / static_cast<double>(res.frames.size());
+      integrate(res.frames[i]);
+    }
+    out.path_length = before + res.path_length;
     velocity = res.velocity;
     if (!res.frames.empty()) obs = res.frames.back();
     if (res.collided) {
@@ -107,9 +127,16 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       out.final_observation = obs;
       return out;
     }
+    if (options.max_path_length > 0 && out.path_length >= options.max_path_length) {
+      out.termination = Termination::step_limit;
+      out.reason = "distance budget reached";
+      out.steps = step + 1;
+      out.final_observation = obs;
+      return out;
+    }
   }
   // The last decision's flight may have ended with the goal in view.
-  const StopDecision last = p.stop_criterion->decide(obs);
+  const StopDecision last = p.stop_criterion ? p.stop_criterion->decide(obs) : StopDecision{};
   out.termination = last.stop ? Termination::stopped : Termination::step_limit;
   out.reason = last.stop ? last.reason : "step limit reached";
   out.steps = options.step_limit;

@@ -17,6 +17,7 @@ void FrontierCentroids::reset() {
   tracker_.reset();
   field_.reset();
   observations_.reset();
+  spins_ = 0;
 }
 
 std::vector<ActionNode> FrontierCentroids::generate(const OccupancyMap& map, const Pose& pose) {
@@ -64,6 +65,18 @@ std::vector<ActionNode> FrontierCentroids::generate(const OccupancyMap& map, con
     n.viewpoint.score =
         options_.weights.exploration(n.information, yaw_change(pose.yaw(), n.viewpoint.yaw), n.path_length);
     kept.push_back(n);
+  }
+  // Nothing reachable yet (a narrow first view): turn in place to see more.
+  if (kept.empty() && spins_ < options_.spins) {
+    ++spins_;
+    ActionNode n;
+    n.viewpoint.position = here;
+    n.viewpoint.yaw = pose.yaw() + M_PI / 2;
+    n.path_length = 0.0;
+    n.viewpoint.score = -1e6;
+    kept.push_back(n);
+  } else if (!kept.empty()) {
+    spins_ = 0;
   }
   if (options_.connect_observation_nodes) observations_.connect(kept, map, field_);
   return kept;

@@ -155,6 +155,10 @@ double SimGroundTruth::success_yaw(const Eigen::Vector3d& p) const {
   return std::atan2(d.y(), d.x());
 }
 
+std::vector<Eigen::Vector3d> SimGroundTruth::explorable_space(const Eigen::Vector3d& from) const {
+  return env_.current().true_map(env_.options_.true_map).free_space_from(from);
+}
+
 TopDownMap SimGroundTruth::top_down_map() const {
   return env_.current().true_map(env_.options_.true_map).top_down();
 }

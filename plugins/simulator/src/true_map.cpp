@@ -62,6 +62,31 @@ TrueMap::TrueMap(const Scene& scene, const Renderer& renderer, const TrueMapOpti
     }
 }
 
+std::vector<Eigen::Vector3d> TrueMap::free_space_from(const Eigen::Vector3d& from) const {
+  std::vector<Eigen::Vector3d> out;
+  // A voxel is free space when no surface is within half its diagonal of its centre.
+  const float inside = static_cast<float>(0.5 * grid_.resolution * std::sqrt(3.0));
+  Eigen::Vector3i start = grid_.cell_of(from);
+  if (!grid_.contains(start)) return out;
+  std::vector<char> seen(grid_.size(), 0);
+  std::vector<Eigen::Vector3i> stack{start};
+  seen[grid_.index(start)] = 1;
+  static const Eigen::Vector3i n6[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  while (!stack.empty()) {
+    const Eigen::Vector3i c = stack.back();
+    stack.pop_back();
+    if (clearance_[grid_.index(c)] < inside && c != start) continue;
+    if (clearance_[grid_.index(c)] >= inside) out.push_back(grid_.center(c));
+    for (const auto& d : n6) {
+      const Eigen::Vector3i n = c + d;
+      if (!grid_.contains(n) || seen[grid_.index(n)]) continue;
+      seen[grid_.index(n)] = 1;
+      stack.push_back(n);
+    }
+  }
+  return out;
+}
+
 size_t TrueMap::free_count() const {
   size_t n = 0;
   for (float c : clearance_) n += c >= min_clearance_;

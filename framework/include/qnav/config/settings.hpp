@@ -72,7 +72,16 @@ struct EvalSettings {
   int max_episodes = 0;       // 0 = all
   std::vector<std::string> difficulties{"easy", "medium", "hard"};
   bool pictures = true;
+  std::string map_pictures = "episode";  // "episode", "decisions" or "none"
   int max_planning_failures = 5;
+};
+
+// `qnav explore`: the exploration benchmark (explored fraction against distance flown).
+struct ExploreSettings {
+  std::string out;
+  double max_path_length = 40.0;
+  int max_decisions = 300;
+  int max_scenes = 0;
 };
 
 struct Settings {
@@ -86,6 +95,7 @@ struct Settings {
   PolicySettings policy;
   DatasetSettings dataset;
   EvalSettings eval;
+  ExploreSettings explore;
 
   // Validates every top-level section of `config` (unknown sections and keys are errors).
   static Settings from_config(const Config& config);

@@ -21,6 +21,9 @@ struct EvaluationOptions {
   int max_episodes = 0;               // 0 = all
   std::vector<Difficulty> difficulties{Difficulty::easy, Difficulty::medium, Difficulty::hard};
   bool pictures = true;
+  // The occupancy map with the action nodes: "episode" (the last decision, beside the top-down
+  // picture), "decisions" (also pictures/<episode>/decision_NNN.png) or "none".
+  std::string map_pictures = "episode";
   bool progress = true;
   std::string title = "qnav evaluation";
 };

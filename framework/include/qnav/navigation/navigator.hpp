@@ -24,11 +24,26 @@ struct NavigatorOptions {
   int step_limit = 150;
   int max_planning_failures = 5;  // consecutive decisions without a trajectory
   int reselections = 5;           // nodes tried per decision when the planner finds no path
+  double max_path_length = 0.0;   // metres; the episode ends once flown (0: no limit)
+  bool require_stop_criterion = true;  // false: run without one (exploration runs)
+};
+
+// Sees what the loop does, for pictures and exploration curves. It gets the loop's own data
+// (observations, the map, the nodes): never ground truth.
+class NavigationObserver {
+ public:
+  virtual ~NavigationObserver();
+  // One decision: the nodes the generators gave (before any was dropped for want of a path)
+  // and the index of the one the planner flew to (-1: none).
+  virtual void on_decision(int /*step*/, const Observation& /*observation*/, const OccupancyMap* /*map*/,
+                           const std::vector<ActionNode>& /*nodes*/, int /*chosen*/) {}
+  // After each frame was integrated; `path_length` flown so far.
+  virtual void on_frame(const Observation& /*observation*/, const OccupancyMap* /*map*/, double /*path_length*/) {}
 };
 
 // Runs one episode with the pipeline's stages. Exceptions from plugins propagate (the
 // evaluator records them and goes on).
 NavigationOutcome navigate(Pipeline& pipeline, const Episode& episode, const ImageRGB& goal_image,
-                           const NavigatorOptions& options);
+                           const NavigatorOptions& options, NavigationObserver* observer = nullptr);
 
 }  // namespace qnav

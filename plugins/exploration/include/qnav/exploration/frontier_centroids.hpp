@@ -22,6 +22,7 @@ struct FrontierCentroidOptions {
   Frustum frustum;
   double ray_step = 8.0 * M_PI / 180;
   bool connect_observation_nodes = true;
+  int spins = 4;               // with no node, turn 90° in place up to this many decisions in a row
   SafePathOptions path;
   ViewpointWeights weights;
 };
@@ -40,6 +41,7 @@ class FrontierCentroids {
   InformationGain gain_;
   ObservationNodes observations_;
   std::vector<Eigen::Vector3d> offsets_;  // search offsets, nearest first
+  int spins_ = 0;
 };
 
 }  // namespace qnav::exploration

@@ -73,6 +73,7 @@ class SimGroundTruth final : public GroundTruth {
   double success_yaw(const Eigen::Vector3d& p) const override;
   TopDownMap top_down_map() const override;
   int min_visible_pixels() const override;
+  std::vector<Eigen::Vector3d> explorable_space(const Eigen::Vector3d& from) const override;
 
  private:
   const SimEnvironment& env_;

@@ -31,6 +31,9 @@ class TrueMap {
   }
   TopDownMap top_down() const { return top_down_; }
   size_t free_count() const;
+  // Voxel centres of the free space (not inside any surface, between the floor and the ceiling
+  // margins) 6-connected to `from`'s voxel: what an explorer could observe.
+  std::vector<Eigen::Vector3d> free_space_from(const Eigen::Vector3d& from) const;
 
  private:
   GridShape grid_;
