@@ -24,7 +24,8 @@ add_library(qnav SHARED
   src/planning/time_parametrization.cpp
   src/planning/map_safety.cpp
   src/mapping/depth_endpoints.cpp
-  src/mapping/occupancy_queries.cpp)
+  src/mapping/occupancy_queries.cpp
+  src/mapping/log_odds.cpp)
 add_library(qnav::qnav ALIAS qnav)
 target_include_directories(qnav PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

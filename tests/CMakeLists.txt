@@ -55,7 +55,8 @@ target_compile_definitions(qnav_sim_tests PRIVATE
   QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
 add_dependencies(qnav_sim_tests qnav_plugin_apartment qnav_plugin_scene_file qnav_plugin_oracle
   qnav_plugin_greedy_score qnav_plugin_octomap_map qnav_plugin_nearest_frontier qnav_plugin_astar_follower
-  qnav_plugin_orb_matcher qnav_plugin_feature_match_stop qnav_plugin_match_approach)
+  qnav_plugin_orb_matcher qnav_plugin_feature_match_stop qnav_plugin_match_approach qnav_plugin_voxel_grid_map
+  qnav_plugin_frontier_viewpoints qnav_plugin_frontier_centroids qnav_plugin_nearest_node)
 gtest_discover_tests(qnav_sim_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
 add_executable(qnav_sim_fast_tests test_util.cpp sim/fast/renderer_test.cpp sim/fast/collision_test.cpp sim/fast/scene_io_test.cpp sim/fast/grid_search_test.cpp)
 target_link_libraries(qnav_sim_fast_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)
@@ -68,9 +69,10 @@ add_executable(qnav_exploration_tests
   exploration/frontier_test.cpp
   exploration/visibility_test.cpp
   exploration/path_field_test.cpp
-  exploration/generators_test.cpp)
+  exploration/generators_test.cpp
+  exploration/pictures_test.cpp)
 target_link_libraries(qnav_exploration_tests PRIVATE qnav_exploration qnav_simulator qnav qnav_warnings GTest::gtest_main)
 target_compile_definitions(qnav_exploration_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
 add_dependencies(qnav_exploration_tests qnav_plugin_octomap_map qnav_plugin_voxel_grid_map qnav_plugin_frontier_viewpoints
-  qnav_plugin_frontier_centroids qnav_plugin_object_viewpoints qnav_plugin_nearest_frontier)
+  qnav_plugin_frontier_centroids qnav_plugin_object_viewpoints qnav_plugin_nearest_frontier qnav_plugin_nearest_node)
 gtest_discover_tests(qnav_exploration_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)

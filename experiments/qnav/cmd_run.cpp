@@ -128,6 +128,24 @@ void help_eval() {
                "Filter with eval.max_episodes=N and eval.difficulties=[easy].\n";
 }
 
+// Reads the dataset an eval or explore run needs and checks it was made with this config's
+// seed, episode count and environment; returns why not ("" when it matches).
+std::string load_matching_dataset(const fs::path& dir, const std::string& file, const Config& config, const Settings& s,
+                                  Dataset& dataset) {
+  dataset = read_dataset(dir);
+  if (dataset.seed != static_cast<std::uint64_t>(s.seed))
+    return dir.string() + ": generated with seed " + std::to_string(dataset.seed) + " but the config says seed " +
+           std::to_string(s.seed) + "; run 'qnav dataset " + file + " --force'";
+  if (dataset.episodes_per_difficulty != s.dataset.episodes_per_difficulty)
+    return dir.string() + ": holds " + std::to_string(dataset.episodes_per_difficulty) +
+           " episodes per difficulty but the config asks for " + std::to_string(s.dataset.episodes_per_difficulty) +
+           "; run 'qnav dataset " + file + " --force' with the same settings";
+  if (!dataset.environment_config.empty() && dataset.environment_config != environment_yaml(config))
+    return dir.string() + ": generated with another environment config; regenerate it with 'qnav dataset " + file +
+           " --force' or point dataset.root elsewhere";
+  return "";
+}
+
 void help_explore() {
   std::cout << "usage: qnav explore CONFIG [CONFIG ...] [--out DIR] [key.path=value ...]\n\n"
                "The exploration benchmark. For each config, from the first episode's start of every\n"
@@ -161,13 +179,9 @@ int run_explore(const Args& args) {
     if (!pipeline.environment) return fail("pipeline.environment: 'qnav explore' needs an environment");
     const Settings& s = pipeline.settings;
     const fs::path dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), s.dataset.split);
-    const Dataset dataset = read_dataset(dir);
-    if (dataset.seed != static_cast<std::uint64_t>(s.seed))
-      return fail(dir.string() + ": generated with seed " + std::to_string(dataset.seed) + " but the config says seed " +
-                  std::to_string(s.seed) + "; run 'qnav dataset " + file + " --force'");
-    if (!dataset.environment_config.empty() && dataset.environment_config != environment_yaml(config))
-      return fail(dir.string() + ": generated with another environment config; regenerate it with 'qnav dataset " + file +
-                  " --force'");
+    Dataset dataset;
+    const std::string why = load_matching_dataset(dir, file, config, s, dataset);
+    if (!why.empty()) return fail(why);
     if (out.empty()) out = s.explore.out;
     ExplorationOptions eo;
     eo.max_path_length = s.explore.max_path_length;
@@ -231,17 +245,9 @@ int run_eval(const Args& args) {
   const Settings& s = pipeline.settings;
   EvaluationOptions opt;
   opt.dataset_dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), s.dataset.split);
-  const Dataset dataset = read_dataset(opt.dataset_dir);
-  if (dataset.seed != static_cast<std::uint64_t>(s.seed))
-    return fail(opt.dataset_dir.string() + ": generated with seed " + std::to_string(dataset.seed) +
-                " but the config says seed " + std::to_string(s.seed) + "; run 'qnav dataset " + file + " --force'");
-  if (dataset.episodes_per_difficulty != s.dataset.episodes_per_difficulty)
-    return fail(opt.dataset_dir.string() + ": holds " + std::to_string(dataset.episodes_per_difficulty) +
-                " episodes per difficulty but the config asks for " + std::to_string(s.dataset.episodes_per_difficulty) +
-                "; run 'qnav dataset " + file + " --force' with the same settings");
-  if (!dataset.environment_config.empty() && dataset.environment_config != environment_yaml(config))
-    return fail(opt.dataset_dir.string() + ": generated with another environment config; regenerate it with 'qnav "
-                "dataset " + file + " --force' or point dataset.root elsewhere");
+  Dataset dataset;
+  const std::string why = load_matching_dataset(opt.dataset_dir, file, config, s, dataset);
+  if (!why.empty()) return fail(why);
   std::string out = option(opts, "--out");
   if (out.empty()) out = s.eval.out;
   if (out.empty()) out = (fs::path("results") / fs::path(file).stem()).string();

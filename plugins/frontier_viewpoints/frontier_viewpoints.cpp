@@ -55,13 +55,7 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
     o.clustering = clustering_options(p);
     o.frontier_margin = p.get_double("frontier_margin");
     o.path = path_options(p, ctx);
-    o.sampling.r_min = p.get_double("radius_min");
-    o.sampling.r_max = p.get_double("radius_max");
-    if (o.sampling.r_min > o.sampling.r_max)
-      throw qnav::ConfigError(p.key_path() + ".radius_min: " + std::to_string(o.sampling.r_min) +
-                              " is above radius_max " + std::to_string(o.sampling.r_max));
-    o.sampling.spacing = s.viewpoints.spacing;
-    o.sampling.height_span = p.get_double("height_span");
+    o.sampling = cylinder_options(p, s);
     o.yaw_step = s.viewpoints.yaw_step_deg * M_PI / 180.0;
     o.frustum = camera_frustum(s);
     o.ray_step = p.get_double("ray_step_deg") * M_PI / 180.0;

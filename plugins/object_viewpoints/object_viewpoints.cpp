@@ -44,13 +44,7 @@ class ObjectViewpointsPlugin final : public qnav::NodeGenerator {
     const qnav::Settings& s = *ctx.settings;
     ObjectViewpointOptions o;
     o.path = path_options(p, ctx);
-    o.sampling.r_min = p.get_double("radius_min");
-    o.sampling.r_max = p.get_double("radius_max");
-    if (o.sampling.r_min > o.sampling.r_max)
-      throw qnav::ConfigError(p.key_path() + ".radius_min: " + std::to_string(o.sampling.r_min) +
-                              " is above radius_max " + std::to_string(o.sampling.r_max));
-    o.sampling.spacing = s.viewpoints.spacing;
-    o.sampling.height_span = p.get_double("height_span");
+    o.sampling = cylinder_options(p, s);
     o.safety_margin = p.get_double("object_margin");
     o.surface_spacing = p.get_double("surface_spacing");
     o.unknown_occludes = p.get<bool>("unknown_occludes");

@@ -13,6 +13,7 @@
 #include "qnav/config/settings.hpp"
 #include "qnav/error.hpp"
 #include "qnav/mapping/depth_endpoints.hpp"
+#include "qnav/mapping/log_odds.hpp"
 #include "qnav/mapping/update_history.hpp"
 #include "qnav/mapping/voxel_traversal.hpp"
 #include "qnav/plugin/register.hpp"
@@ -23,21 +24,16 @@ namespace {
 class OctomapMap final : public qnav::OccupancyMap {
  public:
   static qnav::ParamList parameters() {
-    return {
-        qnav::param<double>("resolution", 0.1, "voxel size, m (base.yaml: ${map.resolution})").range(0.01, 2.0),
-        qnav::param<double>("max_range", 4.5, "readings are integrated up to this range, m").range(0.1, 50),
-        qnav::param<double>("p_hit", 0.65, "occupancy probability of a hit").range(0.5, 1.0),
-        qnav::param<double>("p_miss", 0.35, "occupancy probability of a pass-through").range(0.0, 0.5),
-        qnav::param<double>("clamp_min", 0.12, "lower clamping probability").range(0.0, 0.5),
-        qnav::param<double>("clamp_max", 0.97, "upper clamping probability").range(0.5, 1.0),
-        qnav::param<int>("pixel_stride", 1, "use every n-th pixel in each direction").range(1, 16),
+    qnav::ParamList list = qnav::occupancy_model_params();
+    list.insert(list.end(), {
         qnav::param<int>("inner_update_interval", 10,
                          "frames between refreshes of the tree's inner-node occupancy (for exports; queries read leaves)")
             .range(1, 1000),
         qnav::param<std::vector<double>>("mirror_extent", std::vector<double>{30.0, 30.0, 6.0},
                                          "size of the dense state mirror centred on the first pose, m (x, y, z)")
             .at_least(0.0),
-    };
+    });
+    return list;
   }
 
   OctomapMap(const qnav::Params& p, const qnav::PluginContext&)

@@ -12,6 +12,7 @@
 #include "qnav/config/settings.hpp"
 #include "qnav/error.hpp"
 #include "qnav/mapping/depth_endpoints.hpp"
+#include "qnav/mapping/log_odds.hpp"
 #include "qnav/mapping/update_history.hpp"
 #include "qnav/mapping/voxel_traversal.hpp"
 #include "qnav/plugin/register.hpp"
@@ -24,18 +25,12 @@ double logit(double p) { return std::log(p / (1.0 - p)); }
 class VoxelGridMap final : public qnav::OccupancyMap {
  public:
   static qnav::ParamList parameters() {
-    return {
-        qnav::param<double>("resolution", 0.1, "voxel size, m (base.yaml: ${map.resolution})").range(0.01, 2.0),
-        qnav::param<double>("max_range", 4.5, "readings are integrated up to this range, m").range(0.1, 50),
-        qnav::param<double>("p_hit", 0.65, "occupancy probability of a hit").range(0.5, 1.0),
-        qnav::param<double>("p_miss", 0.35, "occupancy probability of a pass-through").range(0.0, 0.5),
-        qnav::param<double>("clamp_min", 0.12, "lower clamping probability").range(0.0, 0.5),
-        qnav::param<double>("clamp_max", 0.97, "upper clamping probability").range(0.5, 1.0),
-        qnav::param<int>("pixel_stride", 1, "use every n-th pixel in each direction").range(1, 16),
+    qnav::ParamList list = qnav::occupancy_model_params();
+    list.push_back(
         qnav::param<std::vector<double>>("extent", std::vector<double>{30.0, 30.0, 6.0},
                                          "size of the grid centred on the first pose, m (x, y, z)")
-            .at_least(0.1),
-    };
+            .at_least(0.1));
+    return list;
   }
 
   VoxelGridMap(const qnav::Params& p, const qnav::PluginContext&)
@@ -142,13 +137,7 @@ class VoxelGridMap final : public qnav::OccupancyMap {
       if (s == qnav::VoxelState::occupied) {
         out.hit = true;
         out.voxel = k;
-        double t0 = 0.0;
-        for (int a = 0; a < 3; ++a)
-          if (dir[a] != 0) {
-            const double t1 = (k[a] * res_ - origin[a]) / dir[a], t2 = ((k[a] + 1) * res_ - origin[a]) / dir[a];
-            t0 = std::max(t0, std::min(t1, t2));
-          }
-        out.distance = t0;
+        out.distance = qnav::voxel_entry_distance(origin, dir, k, res_);
         return false;
       }
       if (s == qnav::VoxelState::unknown) ++out.unknown_crossed;

@@ -12,6 +12,7 @@
 #include "qnav/exploration/object_viewpoints.hpp"
 #include "qnav/plugin/registry.hpp"
 #include "qnav/stages/node_generator.hpp"
+#include "qnav/stages/selection_policy.hpp"
 #include "test_grid.hpp"
 
 namespace qnav::exploration {
@@ -176,6 +177,29 @@ TEST(ExplorationPlugins, AreCreatedFromConfigsAndCheckTheirBand) {
       EXPECT_NE(std::string(e.what()).find("pipeline.node_generators.x.min_height"), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(NearestPolicy, ChoosesTheShortestSafePathAndPrefersShortcuts) {
+  const Settings settings;
+  StageConfig sc = StageConfig::of_type("nearest");
+  sc.key_path = "pipeline.selection_policy";
+  auto policy = registry().create<SelectionPolicy>(sc, settings);
+  std::vector<ActionNode> nodes(3);
+  nodes[0].path_length = 4.0;
+  nodes[1].path_length = 2.5;
+  nodes[2].path_length = -1.0;  // none given: the straight line from the pose counts
+  nodes[2].viewpoint.position = V(3, 0, 0);
+  SelectionInput in;
+  in.nodes = &nodes;
+  in.pose = Pose::from_position_yaw(V(0, 0, 0), 0);
+  EXPECT_EQ(policy->select(in), 1);
+  nodes[2].viewpoint.position = V(1, 0, 0);
+  EXPECT_EQ(policy->select(in), 2);
+  nodes[0].kind = ActionNode::Kind::shortcut;
+  EXPECT_EQ(policy->select(in), 0);
+  std::vector<ActionNode> none;
+  in.nodes = &none;
+  EXPECT_EQ(policy->select(in), -1);
 }
 
 }  // namespace

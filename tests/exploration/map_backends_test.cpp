@@ -12,24 +12,12 @@
 #include "qnav/plugin/registry.hpp"
 #include "qnav/sim/renderer.hpp"
 #include "qnav/stages/occupancy_map.hpp"
+#include "../mesh_util.hpp"
 
 namespace qnav {
 namespace {
 
-void add_box(sim::TriMesh& m, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
-  const int base = static_cast<int>(m.positions.size());
-  for (int k = 0; k < 8; ++k)
-    m.positions.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
-  const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
-  for (const auto& f : faces) {
-    m.triangles.emplace_back(base + f[0], base + f[1], base + f[2]);
-    m.triangles.emplace_back(base + f[0], base + f[2], base + f[3]);
-    for (int t = 0; t < 2; ++t) {
-      m.triangle_material.push_back(0);
-      m.triangle_instance.push_back(-1);
-    }
-  }
-}
+using qnav::test::add_box;
 
 // A 7 x 5 x 2.7 m room with a doorway-less partition, a table and a cabinet.
 std::shared_ptr<sim::TriMesh> room() {

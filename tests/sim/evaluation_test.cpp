@@ -17,6 +17,7 @@
 #include "qnav/config/settings.hpp"
 #include "qnav/episode_io.hpp"
 #include "qnav/evaluation/evaluator.hpp"
+#include "qnav/evaluation/exploration.hpp"
 #include "qnav/pipeline.hpp"
 #include "qnav/plugin/registry.hpp"
 #include "qnav/stages/environment.hpp"
@@ -230,6 +231,55 @@ TEST(Evaluation, FrontierBaselineIsDeterministic) {
   const auto rl = records_without_time(t.root / "results_frontier_last" / "episodes.jsonl");
   ASSERT_EQ(rl.size(), 1u);
   EXPECT_EQ(rl[0], ra.back()) << rl[0].dump() << "\n" << ra.back().dump();
+}
+
+TEST(Evaluation, ViewpointBaselineWritesMapPicturesPerDecision) {
+  TinyDataset& t = tiny();
+  Built b(compose("baselines/frontier_viewpoints.yaml", t.root, "task:\n  step_limit: 4\n"));
+  EvaluationOptions o;
+  o.dataset_dir = t.dir;
+  o.out_dir = t.root / "results_viewpoints";
+  o.pictures = true;
+  o.map_pictures = "decisions";
+  o.progress = false;
+  Dataset one = t.dataset;
+  one.episodes.resize(1);
+  const EvaluationReport r = evaluate(*b.pipeline, b.yaml, one, o);
+  ASSERT_EQ(r.run, 1);
+  EXPECT_EQ(r.errors, 0);
+  const std::string id = one.episodes[0].episode_id;
+  EXPECT_TRUE(fs::exists(o.out_dir / "pictures" / (id + ".png")));
+  EXPECT_TRUE(fs::exists(o.out_dir / "pictures" / (id + "_map.png")));
+  EXPECT_TRUE(fs::exists(o.out_dir / "pictures" / id / "decision_000.png"));
+  const auto records = records_without_time(o.out_dir / "episodes.jsonl");
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_GT(records[0].at("path_length").get<double>(), 0.0) << records[0].dump();
+}
+
+TEST(Exploration, CurvesGrowWithDistanceAndRepeat) {
+  TinyDataset& t = tiny();
+  ExplorationOptions o;
+  o.max_path_length = 6.0;
+  o.progress = false;
+  std::vector<ExplorationCurve> runs[2];
+  for (auto& run : runs) {
+    Built b(compose("exploration/viewpoints.yaml", t.root));
+    run = run_exploration(*b.pipeline, t.dataset, o);
+  }
+  ASSERT_EQ(runs[0].size(), 1u);  // one scene
+  const ExplorationCurve& c = runs[0][0];
+  ASSERT_GT(c.points.size(), 5u);
+  EXPECT_GT(c.explorable_voxels, 20000u);  // an apartment's free space at 0.1 m
+  for (size_t i = 1; i < c.points.size(); ++i) {
+    EXPECT_GE(c.points[i].first, c.points[i - 1].first - 1e-9);
+    EXPECT_GE(c.points[i].second, c.points[i - 1].second - 0.02);  // known space only grows (decay is rare)
+  }
+  EXPECT_GT(c.points.back().second, c.points.front().second + 0.05) << c.termination;
+  EXPECT_LE(c.points.back().second, 1.0);
+  EXPECT_EQ(c.termination.rfind("error", 0), std::string::npos) << c.termination;
+  // Deterministic: the same config gives the same curve.
+  ASSERT_EQ(runs[1][0].points.size(), c.points.size());
+  for (size_t i = 0; i < c.points.size(); ++i) EXPECT_EQ(runs[1][0].points[i], c.points[i]);
 }
 
 TEST(Evaluation, EnvironmentErrorIsRecordedAndTheRestFinish) {

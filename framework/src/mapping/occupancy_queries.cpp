@@ -19,14 +19,7 @@ MapRayHit OccupancyMap::cast_ray(const Eigen::Vector3d& origin, const Eigen::Vec
     if (s == VoxelState::occupied) {
       out.hit = true;
       out.voxel = k;
-      // Entry distance into the voxel's box (slab test).
-      double t0 = 0.0;
-      for (int i = 0; i < 3; ++i)
-        if (dir[i] != 0) {
-          const double a = (k[i] * res - origin[i]) / dir[i], b = ((k[i] + 1) * res - origin[i]) / dir[i];
-          t0 = std::max(t0, std::min(a, b));
-        }
-      out.distance = t0;
+      out.distance = voxel_entry_distance(origin, dir, k, res);
       return false;
     }
     if (s == VoxelState::unknown) ++out.unknown_crossed;

@@ -57,6 +57,18 @@ ClusteringOptions clustering_options(const Params& p) {
   return o;
 }
 
+CylinderSampling cylinder_options(const Params& p, const Settings& s) {
+  CylinderSampling c;
+  c.r_min = p.get_double("radius_min");
+  c.r_max = p.get_double("radius_max");
+  if (c.r_min > c.r_max)
+    throw ConfigError(p.key_path() + ".radius_min: " + std::to_string(c.r_min) + " is above radius_max " +
+                      std::to_string(c.r_max));
+  c.spacing = s.viewpoints.spacing;
+  c.height_span = p.get_double("height_span");
+  return c;
+}
+
 SafePathOptions path_options(const Params& p, const PluginContext& ctx) {
   SafePathOptions o;
   const double floor = p.get_double("floor_z");

@@ -7,26 +7,12 @@
 #include <random>
 
 #include "qnav/sim/renderer.hpp"
+#include "../../mesh_util.hpp"
 
 namespace qnav::sim {
 namespace {
 
-// Appends an axis-aligned box (12 triangles) tagged `instance` with material `material`.
-void add_box(TriMesh& m, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, int instance, int material) {
-  const int base = static_cast<int>(m.positions.size());
-  for (int k = 0; k < 8; ++k)
-    m.positions.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
-  // Two triangles per face, as corner indices (bit 0 = x, bit 1 = y, bit 2 = z).
-  const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
-  for (const auto& f : faces) {
-    m.triangles.emplace_back(base + f[0], base + f[1], base + f[2]);
-    m.triangles.emplace_back(base + f[0], base + f[2], base + f[3]);
-    for (int t = 0; t < 2; ++t) {
-      m.triangle_material.push_back(material);
-      m.triangle_instance.push_back(instance);
-    }
-  }
-}
+using qnav::test::add_box;
 
 // A horizontal quad at height z (two triangles).
 void add_floor(TriMesh& m, float x0, float y0, float x1, float y1, float z, int instance, int material) {

@@ -4,6 +4,7 @@
 // same cells shifted by 2^15). Used to clear free space during integration, and for the
 // occlusion-aware visibility of viewpoints (IG of Eq. 3, Cov of Eq. 4).
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -14,6 +15,18 @@ inline Eigen::Vector3i voxel_key(const Eigen::Vector3d& p, double res) {
 }
 inline Eigen::Vector3d voxel_center(const Eigen::Vector3i& k, double res) {
   return (k.cast<double>().array() + 0.5).matrix() * res;
+}
+
+// Where a ray from `origin` along unit `dir` enters voxel `k` (slab test; 0 if it starts inside).
+inline double voxel_entry_distance(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const Eigen::Vector3i& k,
+                                   double res) {
+  double t0 = 0.0;
+  for (int i = 0; i < 3; ++i)
+    if (dir[i] != 0) {
+      const double a = (k[i] * res - origin[i]) / dir[i], b = ((k[i] + 1) * res - origin[i]) / dir[i];
+      t0 = std::max(t0, std::min(a, b));
+    }
+  return t0;
 }
 
 // Visits the voxels the segment from `a` to `b` crosses, in order, starting with a's voxel.

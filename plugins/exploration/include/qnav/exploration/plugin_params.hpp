@@ -4,6 +4,7 @@
 // paper's settings from base.yaml: body radius, camera FOV, map range, Eq. 3 / Eq. 4 weights).
 #include "qnav/config/params.hpp"
 #include "qnav/config/settings.hpp"
+#include "qnav/exploration/cylinder_sampling.hpp"
 #include "qnav/exploration/frontier.hpp"
 #include "qnav/exploration/safe_path_field.hpp"
 #include "qnav/exploration/viewpoint_scoring.hpp"
@@ -20,6 +21,9 @@ ParamList clustering_params();
 ParamList path_params();
 
 ClusteringOptions clustering_options(const Params& p);
+// radius_min, radius_max, height_span with the spacing of base.yaml's viewpoints section;
+// checks radius_min <= radius_max.
+CylinderSampling cylinder_options(const Params& p, const Settings& s);
 // Checks the band (min_height < max_height) and names the key path when it is wrong.
 SafePathOptions path_options(const Params& p, const PluginContext& ctx);
 Frustum camera_frustum(const Settings& s);

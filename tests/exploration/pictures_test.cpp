@@ -1,0 +1,80 @@
+// The map picture (Fig. 2 middle row) and the exploration benchmark's curve arithmetic.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "qnav/evaluation/exploration.hpp"
+#include "qnav/evaluation/map_picture.hpp"
+#include "test_grid.hpp"
+
+namespace qnav {
+namespace {
+
+using qnav::test::TestGrid;
+using V = Eigen::Vector3d;
+
+int count_pixels(const ImageRGB& img, bool (*pred)(const std::uint8_t*)) {
+  int n = 0;
+  for (int v = 0; v < img.height; ++v)
+    for (int u = 0; u < img.width; ++u) n += pred(img.at(u, v));
+  return n;
+}
+bool reddish(const std::uint8_t* p) { return p[0] > 150 && p[1] < 60 && p[2] < 60; }
+bool white(const std::uint8_t* p) { return p[0] == 255 && p[1] == 255 && p[2] == 255; }
+
+TEST(MapPicture, DrawsOccupiedVoxelsAndTheActionNodes) {
+  TestGrid map;
+  map.set(V(0, 0, 0), V(4, 3, 2.5), VoxelState::free);
+  map.set(V(0, 0, 0), V(4, 3, 0.05), VoxelState::occupied);      // floor
+  map.set(V(0, 2.95, 0), V(4, 3.0, 2.5), VoxelState::occupied);  // a wall
+  const Pose pose = Pose::from_position_yaw(V(1, 1, 1.2), 0.3);
+  MapPictureOptions o;
+  o.width = 320;
+  o.height = 240;
+  const ImageRGB empty_nodes = draw_map_picture(map, {}, -1, {}, pose, o);
+  ASSERT_EQ(empty_nodes.width, 320);
+  ASSERT_EQ(empty_nodes.height, 240);
+  const int background = count_pixels(empty_nodes, white);
+  EXPECT_LT(background, 320 * 240 * 0.8);  // the voxels cover much of the frame
+  std::vector<ActionNode> nodes(2);
+  nodes[0].viewpoint.position = V(2.5, 1.5, 1.2);
+  nodes[1].viewpoint.position = V(3.5, 0.8, 1.2);
+  const ImageRGB with_nodes = draw_map_picture(map, nodes, 1, {V(1, 1, 1.2), V(2, 1.2, 1.2)}, pose, o);
+  // The spheres: pixels that became red (the top of the wall is red already, by height).
+  int became_red = 0;
+  for (int v = 0; v < o.height; ++v)
+    for (int u = 0; u < o.width; ++u) became_red += reddish(with_nodes.at(u, v)) && !reddish(empty_nodes.at(u, v));
+  EXPECT_GT(became_red, 30);
+  // A map with nothing in it gives a blank picture rather than failing.
+  TestGrid blank;
+  const ImageRGB nothing = draw_map_picture(blank, {}, -1, {}, pose, o);
+  EXPECT_GT(count_pixels(nothing, white), 320 * 240 * 0.9);
+}
+
+ExplorationCurve curve(std::vector<std::pair<double, double>> pts) {
+  ExplorationCurve c;
+  c.points = std::move(pts);
+  return c;
+}
+
+TEST(ExplorationCurves, StepwiseFractionsMeansAndArea) {
+  const ExplorationCurve a = curve({{0.0, 0.1}, {1.0, 0.3}, {2.0, 0.5}});
+  EXPECT_DOUBLE_EQ(fraction_at(a, 0.5), 0.1);
+  EXPECT_DOUBLE_EQ(fraction_at(a, 1.0), 0.3);
+  EXPECT_DOUBLE_EQ(fraction_at(a, 10.0), 0.5);  // ended early: keeps its last value
+  const ExplorationCurve b = curve({{0.0, 0.3}, {2.0, 0.7}});
+  const auto mean = mean_curve({a, b}, 2.0, 1.0);
+  ASSERT_EQ(mean.size(), 3u);
+  EXPECT_DOUBLE_EQ(mean[0], 0.2);
+  EXPECT_DOUBLE_EQ(mean[1], 0.3);
+  EXPECT_DOUBLE_EQ(mean[2], 0.6);
+  // Trapezoids over [0, 2]: (0.2 + 0.3) / 2 + (0.3 + 0.6) / 2 = 0.7, normalised by 2 m.
+  EXPECT_DOUBLE_EQ(area_under_curve(mean, 1.0), 0.35);
+  EXPECT_DOUBLE_EQ(area_under_curve(std::vector<double>(5, 1.0), 0.5), 1.0);
+  const ImageRGB plot = plot_exploration({{"a", {a}}, {"b", {b}}}, 2.0);
+  EXPECT_EQ(plot.width, 800);
+  EXPECT_GT(count_pixels(plot, reddish), 100);  // the first method's curve and label
+}
+
+}  // namespace
+}  // namespace qnav
