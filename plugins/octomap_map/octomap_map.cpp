@@ -44,6 +44,10 @@ class OctomapMap final : public qnav::OccupancyMap {
     const auto& e = p.get<std::vector<double>>("mirror_extent");
     if (e.size() != 3) throw qnav::ConfigError(p.key_path() + ".mirror_extent: expected three sizes [x, y, z]");
     extent_ = Eigen::Vector3d(e[0], e[1], e[2]);
+    const double cells = (extent_ / p.get_double("resolution")).array().ceil().prod();
+    if (cells > 2e8)
+      throw qnav::ConfigError(p.key_path() + ".mirror_extent: " + std::to_string(static_cast<long long>(cells)) +
+                              " voxels is more than the 2e8 the state mirror should hold; lower it or raise resolution");
     tree_.setProbHit(p.get_double("p_hit"));
     tree_.setProbMiss(p.get_double("p_miss"));
     tree_.setClampingThresMin(p.get_double("clamp_min"));
@@ -146,7 +150,9 @@ class OctomapMap final : public qnav::OccupancyMap {
     mirror_key0_ = k0;
     mirror_origin_ = Eigen::Vector3d(c0.x(), c0.y(), c0.z()) - Eigen::Vector3d::Constant(0.5 * res);
     mirror_dims_ = (extent_ / res).array().ceil().cast<int>().max(1);
-    mirror_.assign(static_cast<size_t>(mirror_dims_.prod()), static_cast<std::uint8_t>(qnav::VoxelState::unknown));
+    mirror_.assign(static_cast<size_t>(mirror_dims_.x()) * static_cast<size_t>(mirror_dims_.y()) *
+                       static_cast<size_t>(mirror_dims_.z()),
+                   static_cast<std::uint8_t>(qnav::VoxelState::unknown));
     stamp_.assign(mirror_.size(), 0u);
     tag_ = 0;
   }

@@ -3,7 +3,8 @@
 // frame, a voxel hit in a frame not cleared by it, the shared depth cleaning) in a dense
 // array of voxels over a fixed extent centred on the first pose. No tree to walk or rebalance:
 // updates and queries are array accesses, which is what the planning loop asks for millions
-// of times per decision. Space outside the extent stays unknown (rays are cut at its border).
+// of times per decision. Space outside the extent stays unknown: rays ending beyond it clear
+// what they cross inside and stop at its border.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -70,9 +71,14 @@ class VoxelGridMap final : public qnav::OccupancyMap {
     // Distinct endpoint voxels of this frame.
     hit_cells_.clear();
     end_keys_.clear();
+    // Rays ending outside the grid still clear what they cross inside it: they are traced
+    // (without an end update) until they leave it.
     for (const auto& p : rays_.hits) {
       const Eigen::Vector3i k = qnav::voxel_key(p, res_);
-      if (!inside(k - key0_)) continue;
+      if (!inside(k - key0_)) {
+        end_keys_.push_back({k, false});
+        continue;
+      }
       std::uint32_t& s = stamp_[index(k - key0_)];
       if ((s >> kFlagBits) != tag_) s = mark;
       if (s & kHit) continue;
@@ -82,7 +88,10 @@ class VoxelGridMap final : public qnav::OccupancyMap {
     }
     for (const auto& p : rays_.clears) {
       const Eigen::Vector3i k = qnav::voxel_key(p, res_);
-      if (!inside(k - key0_)) continue;
+      if (!inside(k - key0_)) {
+        end_keys_.push_back({k, false});
+        continue;
+      }
       std::uint32_t& s = stamp_[index(k - key0_)];
       if ((s >> kFlagBits) != tag_) s = mark;
       if (s & (kHit | kEnd)) continue;

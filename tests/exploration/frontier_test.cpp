@@ -3,6 +3,9 @@
 // clusters.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <set>
+
 #include "qnav/exploration/frontier.hpp"
 #include "test_grid.hpp"
 
@@ -92,6 +95,29 @@ TEST(FrontierTracker, KeepsClustersTheUpdateDoesNotReach) {
   EXPECT_FALSE(created.empty());
   for (auto id : created) EXPECT_NE(id, far_id);
   for (auto id : created) EXPECT_LT(t.clusters().at(id).centroid.x(), 3.0);
+}
+
+TEST(FrontierTracker, ReclustersWholeComponentsAndNeverSharesACell) {
+  TestGrid map;
+  map.set(V(0, 0, 1), V(10, 0.5, 1.5), VoxelState::free);  // a corridor: split into four parts
+  ClusteringOptions o;
+  o.min_size = 30;
+  FrontierTracker t(-10, 10, o);
+  t.update(map);
+  ASSERT_EQ(t.clusters().size(), 4u);
+  // Observe a little of one part: walls over 0.6 m of its side.
+  map.set(V(1.0, -0.1, 1.0), V(1.6, -0.01, 1.5), VoxelState::occupied);
+  t.update(map);
+  std::set<std::array<int, 3>> seen;
+  size_t in_clusters = 0;
+  for (const auto& [id, c] : t.clusters())
+    for (const auto& k : c.cells) {
+      EXPECT_TRUE(seen.insert({k.x(), k.y(), k.z()}).second) << "a cell in two clusters";
+      EXPECT_TRUE(t.voxels().contains(k));
+      ++in_clusters;
+    }
+  // Nothing of the long frontier was dropped for being a small leftover of one part.
+  EXPECT_EQ(in_clusters, t.voxels().cells().size());
 }
 
 TEST(FrontierClusters, DoNotDependOnTheOrderOfCells) {

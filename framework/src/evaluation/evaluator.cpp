@@ -37,12 +37,17 @@ class MapPictureRecorder final : public NavigationObserver {
     nodes_ = nodes;
     chosen_ = chosen;
     path_.push_back(obs.pose.position);
-    if (!per_decision_ || !map) return;
-    std::filesystem::create_directories(dir_);
-    char name[32];
-    std::snprintf(name, sizeof(name), "decision_%03d.png", step);
-    write_png(dir_ / name, draw_map_picture(*map, nodes, chosen, trail_, obs.pose));
+    if (!per_decision_ || !map || !error_.empty()) return;
+    try {  // a picture that cannot be written must not end the episode
+      std::filesystem::create_directories(dir_);
+      char name[32];
+      std::snprintf(name, sizeof(name), "decision_%03d.png", step);
+      write_png(dir_ / name, draw_map_picture(*map, nodes, chosen, trail_, obs.pose));
+    } catch (const std::exception& e) {
+      error_ = e.what();
+    }
   }
+  const std::string& error() const { return error_; }
   void on_frame(const Observation& obs, const OccupancyMap*, double) override { trail_.push_back(obs.pose.position); }
   // The map at the end of the episode with the last decision's nodes.
   void write_final(const std::filesystem::path& file, const OccupancyMap& map, const Pose& pose) const {
@@ -55,6 +60,7 @@ class MapPictureRecorder final : public NavigationObserver {
   std::vector<ActionNode> nodes_;
   int chosen_ = -1;
   std::vector<Eigen::Vector3d> path_, trail_;
+  std::string error_;
 };
 
 }  // namespace
@@ -132,6 +138,7 @@ EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dat
         if (map_pictures)
           recorder.write_final(picture.parent_path() / (ep->episode_id + "_map.png"), *p.occupancy_map,
                                record.final_pose);
+        if (!recorder.error().empty()) throw Error("decision pictures: " + recorder.error());
       } catch (const std::exception& e) {
         record.reason += std::string(record.reason.empty() ? "" : "; ") + "picture failed: " + e.what();
       }

@@ -47,7 +47,8 @@ ImageRGB draw_map_picture(const OccupancyMap& map, const std::vector<ActionNode>
   for (const auto& n : nodes) box.extend(n.viewpoint.position);
   box.extend(pose.position);
   if (box.isEmpty()) return img;
-  box.max().z() = std::min(box.max().z(), o.cut_height);
+  // The ceiling cut (world z) applies only when it leaves something to see.
+  if (o.cut_height > box.min().z() + 0.3) box.max().z() = std::min(box.max().z(), o.cut_height);
   const double res = map.resolution();
   // Orthographic camera looking along `d`, framing the box.
   const double el = o.elevation_deg * M_PI / 180, az = o.azimuth_deg * M_PI / 180;

@@ -70,6 +70,8 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     // Policy -> one action node; planner -> trajectory. A node the planner cannot reach is
     // dropped and the policy chooses again among the rest (a few times per decision).
     const std::vector<ActionNode> generated = observer ? nodes : std::vector<ActionNode>{};
+    std::vector<int> origin(nodes.size());  // index in `generated` of each node still offered
+    for (int i = 0; i < static_cast<int>(origin.size()); ++i) origin[i] = i;
     int flown = -1;
     Trajectory traj;
     for (int attempt = 0; attempt < options.reselections && !nodes.empty(); ++attempt) {
@@ -86,16 +88,11 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       pin.map = p.occupancy_map.get();
       traj = p.trajectory_planner->plan(pin);
       if (traj.samples.size() >= 2) {
-        // The generated node it was (nodes dropped earlier shift the indices).
-        for (int i = 0; observer && i < static_cast<int>(generated.size()); ++i)
-          if (generated[i].viewpoint.position == nodes[chosen].viewpoint.position &&
-              generated[i].viewpoint.yaw == nodes[chosen].viewpoint.yaw) {
-            flown = i;
-            break;
-          }
+        flown = origin[chosen];
         break;
       }
       nodes.erase(nodes.begin() + chosen);
+      origin.erase(origin.begin() + chosen);
     }
     if (observer) observer->on_decision(step, obs, p.occupancy_map.get(), generated, flown);
     if (traj.samples.size() < 2) {

@@ -10,14 +10,14 @@ std::vector<Eigen::Vector3d> cylinder_samples(const Eigen::Vector3d& c, const Cy
   const double step = std::max(s.spacing, 0.05);
   const int heights = static_cast<int>(std::floor(s.height_span / step + 1e-9));
   for (double r = s.r_min; r <= s.r_max + 1e-9; r += step) {
-    // Samples `spacing` apart along the ring (at least four per ring).
-    const int n = std::max(4, static_cast<int>(std::round(2 * M_PI * r / step)));
+    // Samples `spacing` apart along the ring (at least four per ring); a ring of radius 0 is
+    // the axis itself, one sample per height.
+    const int n = r <= 1e-9 ? 1 : std::max(4, static_cast<int>(std::round(2 * M_PI * r / step)));
     for (int h = -heights; h <= heights; ++h)
       for (int i = 0; i < n; ++i) {
         const double a = 2 * M_PI * i / n;
         out.emplace_back(c.x() + r * std::cos(a), c.y() + r * std::sin(a), c.z() + h * step);
       }
-    if (r <= 0) break;
   }
   return out;
 }

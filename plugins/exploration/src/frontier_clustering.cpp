@@ -191,14 +191,21 @@ std::vector<FrontierCluster> cluster_frontier(std::vector<Eigen::Vector3i> cells
   ec.setSearchMethod(tree);
   ec.setInputCloud(cloud);
   ec.extract(groups);
-  std::vector<std::vector<Eigen::Vector3i>> parts;
-  for (const auto& g : groups) {
-    std::vector<Eigen::Vector3i> members;
-    members.reserve(g.indices.size());
-    for (int i : g.indices) members.push_back(cells[static_cast<size_t>(i)]);
-    split_by_pca(std::move(members), res, options.max_extent, 0, parts);
+  // Components numbered by their smallest cell, so the numbering does not follow PCL's order.
+  std::vector<std::vector<Eigen::Vector3i>> members(groups.size());
+  for (size_t g = 0; g < groups.size(); ++g) {
+    for (int i : groups[g].indices) members[g].push_back(cells[static_cast<size_t>(i)]);
+    std::sort(members[g].begin(), members[g].end(), key_less);
   }
-  for (auto& p : parts) out.push_back(finish(std::move(p), res, options.sample_cell));
+  std::sort(members.begin(), members.end(), [](const auto& a, const auto& b) { return key_less(a.front(), b.front()); });
+  for (size_t g = 0; g < members.size(); ++g) {
+    std::vector<std::vector<Eigen::Vector3i>> parts;
+    split_by_pca(std::move(members[g]), res, options.max_extent, 0, parts);
+    for (auto& p : parts) {
+      out.push_back(finish(std::move(p), res, options.sample_cell));
+      out.back().component = g;
+    }
+  }
   // The order of PCL's groups follows its seeds; sort by the smallest cell for determinism.
   std::sort(out.begin(), out.end(),
             [](const FrontierCluster& a, const FrontierCluster& b) { return key_less(a.cells.front(), b.cells.front()); });

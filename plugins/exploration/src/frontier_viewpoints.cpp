@@ -61,6 +61,7 @@ std::vector<ViewpointCandidate> FrontierViewpoints::make_candidates(const Occupa
       c.position = pos.p;
       c.yaw = yaws[y];
       c.gain = gains[y];
+      c.evaluated_at = map.update_count();
       for (size_t i = 0; i < cluster.samples.size(); ++i)
         if (pos.visible[i] && options_.frustum.contains(cluster.samples[i] - pos.p, yaws[y]))
           c.covers.push_back(static_cast<int>(i));
@@ -90,13 +91,14 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
 
   std::vector<ActionNode> nodes;
   struct Scored {
-    const ViewpointCandidate* c;
+    ViewpointCandidate* c;
     double d, s;
   };
-  for (const auto& [id, cs] : candidates_) {
+  std::vector<ViewpointCandidate*> sources;  // the candidate behind each exploration node
+  for (auto& [id, cs] : candidates_) {
     const FrontierCluster& cluster = tracker_.clusters().at(id);
     std::vector<Scored> scored;
-    for (const auto& c : cs) {
+    for (auto& c : cs) {
       const double d = field_.distance(c.position);
       if (!std::isfinite(d)) continue;
       scored.push_back({&c, d, options_.weights.exploration(c.gain, yaw_change(yaw_now, c.yaw), d)});
@@ -123,9 +125,34 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
       n.path_length = sc.d;
       n.cluster = static_cast<int>(id);
       nodes.push_back(n);
+      sources.push_back(sc.c);
       if (++picked >= static_cast<size_t>(options_.max_per_cluster) ||
           n_covered >= options_.coverage_fraction * static_cast<double>(cluster.samples.size()))
         break;
+    }
+  }
+  // A cached IG goes stale as the map around the viewpoint fills in. The policy is about to
+  // look at the best nodes: their IG is recomputed (and the cache updated) until the best
+  // few are fresh, so a viewpoint whose unknown space was seen from elsewhere stops winning.
+  const std::uint64_t now = map.update_count();
+  for (int refreshed = 0; refreshed < options_.refresh_top;) {
+    int best = -1;
+    for (int i = 0; i < static_cast<int>(nodes.size()); ++i)
+      if (sources[i] && (best < 0 || nodes[i].viewpoint.score > nodes[best].viewpoint.score)) best = i;
+    if (best < 0) break;
+    ViewpointCandidate* c = sources[best];
+    if (c->evaluated_at == now) {
+      sources[best] = nullptr;  // fresh: keep it, look at the next best
+      ++refreshed;
+      continue;
+    }
+    c->gain = gain_.evaluate(map, c->position, {c->yaw}).front();
+    c->evaluated_at = now;
+    nodes[best].information = c->gain;
+    nodes[best].viewpoint.score = options_.weights.exploration(c->gain, yaw_change(yaw_now, c->yaw), nodes[best].path_length);
+    if (c->gain < options_.min_gain) {
+      nodes.erase(nodes.begin() + best);
+      sources.erase(sources.begin() + best);
     }
   }
   if (options_.turn_in_place) {

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "qnav/exploration/frontier.hpp"
 #include "qnav/mapping/voxel_traversal.hpp"
@@ -76,6 +77,7 @@ void FrontierTracker::reset() {
   voxels_.reset();
   clusters_.clear();
   next_id_ = 1;
+  next_component_ = 1;
 }
 
 std::vector<std::uint64_t> FrontierTracker::update(const OccupancyMap& map) {
@@ -87,10 +89,15 @@ std::vector<std::uint64_t> FrontierTracker::update(const OccupancyMap& map) {
   Eigen::AlignedBox3d reach = examined;
   reach.min().array() -= options_.tolerance + res;
   reach.max().array() += options_.tolerance + res;
+  // A touched cluster takes the other parts of its Euclidean component (PCA siblings) with it,
+  // so that the component is re-clustered whole and min_size applies to all of it.
+  std::set<std::uint64_t> components;
+  for (const auto& [id, c] : clusters_)
+    if (c.box.intersects(reach)) components.insert(c.component);
   std::vector<Eigen::Vector3i> pool;
   std::map<std::vector<Eigen::Vector3i>, std::uint64_t, KeyVectorLess> dissolved;  // cells -> old id
   for (auto it = clusters_.begin(); it != clusters_.end();) {
-    if (it->second.box.intersects(reach)) {
+    if (components.count(it->second.component)) {
       for (const auto& k : it->second.cells)
         if (voxels_.contains(k)) pool.push_back(k);
       dissolved.emplace(it->second.cells, it->first);
@@ -100,14 +107,17 @@ std::vector<std::uint64_t> FrontierTracker::update(const OccupancyMap& map) {
     }
   }
   // ... and re-clustered with every frontier cell of the region.
-  const Eigen::Vector3i lo = voxel_key(reach.min(), res), hi = voxel_key(reach.max(), res);
   for (const auto& k : voxels_.cells())
-    if ((k.array() >= lo.array()).all() && (k.array() <= hi.array()).all()) pool.push_back(k);
+    if (reach.contains(voxel_center(k, res))) pool.push_back(k);
   std::sort(pool.begin(), pool.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
     return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
   });
   pool.erase(std::unique(pool.begin(), pool.end()), pool.end());
+  std::map<std::uint64_t, std::uint64_t> component_ids;  // this clustering's -> the tracker's
   for (auto& c : cluster_frontier(std::move(pool), res, options_)) {
+    auto [slot, fresh] = component_ids.emplace(c.component, 0);
+    if (fresh) slot->second = next_component_++;
+    c.component = slot->second;
     // A cluster that came out with exactly the cells it had keeps its id (and what generators
     // cached for it): only clusters whose cells changed count as created.
     auto same = dissolved.find(c.cells);

@@ -154,11 +154,17 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
     if (target_cells.emplace(static_cast<std::uint32_t>(index(c)), 1).second) ++pending;
   }
   const bool all = targets.empty();
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   const size_t si = index(s);
   dist_[si] = 0.0f;
   run_of_[si] = run_;
+  done_of_[si] = run_;
   parent_[si] = -1;
+  if (!all && pending == 0) {  // no target can ever settle: nothing to grow
+    settled_ = 1;
+    return;
+  }
+  done_of_[si] = 0;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   open.push({0.0f, static_cast<std::uint32_t>(si)});
   const float cell = static_cast<float>(options_.cell);
   const float max_d = static_cast<float>(options_.max_distance);

@@ -15,7 +15,7 @@ namespace qnav {
 
 struct MapPictureOptions {
   int width = 720, height = 540;
-  double cut_height = 2.4;       // voxels above this z are not drawn (the ceiling), m
+  double cut_height = 2.4;       // voxels above this world z are not drawn (the ceiling), m
   double elevation_deg = 55.0;   // view direction above the horizontal
   double azimuth_deg = -60.0;    // view direction around z
   double node_radius = 0.12;     // spheres, m

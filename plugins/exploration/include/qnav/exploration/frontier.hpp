@@ -52,6 +52,7 @@ struct ClusteringOptions {
 
 struct FrontierCluster {
   std::uint64_t id = 0;                 // stable while the cluster is unchanged
+  std::uint64_t component = 0;          // the Euclidean cluster it is a PCA part of
   std::vector<Eigen::Vector3i> cells;   // voxel keys
   std::vector<Eigen::Vector3d> samples; // down-sampled cell centres
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -60,7 +61,7 @@ struct FrontierCluster {
 
 // Clusters `cells` (voxel keys of a map with resolution `res`): PCL Euclidean clustering, then
 // the PCA split, then down-sampling. Deterministic: the result does not depend on the order of
-// `cells`. Ids are left 0.
+// `cells`. Ids are left 0; parts of one Euclidean cluster share `component` (0, 1, ...).
 std::vector<FrontierCluster> cluster_frontier(std::vector<Eigen::Vector3i> cells, double res,
                                               const ClusteringOptions& options);
 
@@ -82,7 +83,7 @@ class FrontierTracker {
   FrontierVoxels voxels_;
   ClusteringOptions options_;
   std::map<std::uint64_t, FrontierCluster> clusters_;
-  std::uint64_t next_id_ = 1;
+  std::uint64_t next_id_ = 1, next_component_ = 1;
 };
 
 }  // namespace qnav::exploration

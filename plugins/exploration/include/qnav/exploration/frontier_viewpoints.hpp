@@ -6,7 +6,8 @@
 // unknown voxels visible in the frustum (occlusion-aware) and D the safe A* length from the
 // current pose; selected greedily by descending S until the configured fraction of the
 // cluster's cells is covered. Candidates of a cluster are kept while the cluster is unchanged;
-// D and Δψ are re-evaluated every decision.
+// D and Δψ are re-evaluated every decision, and the IG of the best few nodes is recomputed
+// before they are offered.
 #include <cstdint>
 #include <map>
 #include <vector>
@@ -33,6 +34,7 @@ struct FrontierViewpointOptions {
   double coverage_fraction = 0.8; // greedy selection stops once this much of a cluster is covered
   int max_per_cluster = 3;
   int min_gain = 10;              // viewpoints that would see fewer unknown voxels are dropped
+  int refresh_top = 3;            // the best nodes get a fresh IG before they are offered
   bool turn_in_place = true;      // also offer the current position with its best new yaw
   bool connect_observation_nodes = true;
   SafePathOptions path;           // also gives the flight band (min_z, max_z)
@@ -43,6 +45,7 @@ struct ViewpointCandidate {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double yaw = 0.0;
   int gain = 0;                   // IG
+  std::uint64_t evaluated_at = 0; // the map's update_count() when IG was computed
   std::vector<int> covers;        // indices into the cluster's samples
 };
 
