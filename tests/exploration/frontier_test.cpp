@@ -97,7 +97,7 @@ TEST(FrontierTracker, KeepsClustersTheUpdateDoesNotReach) {
   for (auto id : created) EXPECT_LT(t.clusters().at(id).centroid.x(), 3.0);
 }
 
-TEST(FrontierTracker, ReclustersWholeComponentsAndNeverSharesACell) {
+TEST(FrontierTracker, KeepsFragmentsOfLargeFrontiersAndNeverSharesACell) {
   TestGrid map;
   map.set(V(0, 0, 1), V(10, 0.5, 1.5), VoxelState::free);  // a corridor: split into four parts
   ClusteringOptions o;

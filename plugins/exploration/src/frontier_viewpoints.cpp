@@ -54,18 +54,28 @@ std::vector<ViewpointCandidate> FrontierViewpoints::make_candidates(const Occupa
   std::vector<ViewpointCandidate> out;
   const std::vector<double> yaws = yaw_candidates(0.0, options_.yaw_step);
   for (const auto& pos : positions) {
-    const std::vector<int> gains = gain_.evaluate(map, pos.p, yaws);
-    for (size_t y = 0; y < yaws.size(); ++y) {
+    // The yaws whose frustum holds some of the cluster's visible cells; IG only for those.
+    std::vector<double> seeing;
+    std::vector<std::vector<int>> covers;
+    for (double yaw : yaws) {
+      std::vector<int> cov;
+      for (size_t i = 0; i < cluster.samples.size(); ++i)
+        if (pos.visible[i] && options_.frustum.contains(cluster.samples[i] - pos.p, yaw)) cov.push_back(static_cast<int>(i));
+      if (cov.empty()) continue;
+      seeing.push_back(yaw);
+      covers.push_back(std::move(cov));
+    }
+    if (seeing.empty()) continue;
+    const std::vector<int> gains = gain_.evaluate(map, pos.p, seeing);
+    for (size_t y = 0; y < seeing.size(); ++y) {
       if (gains[y] < options_.min_gain) continue;
       ViewpointCandidate c;
       c.position = pos.p;
-      c.yaw = yaws[y];
+      c.yaw = seeing[y];
       c.gain = gains[y];
       c.evaluated_at = map.update_count();
-      for (size_t i = 0; i < cluster.samples.size(); ++i)
-        if (pos.visible[i] && options_.frustum.contains(cluster.samples[i] - pos.p, yaws[y]))
-          c.covers.push_back(static_cast<int>(i));
-      if (!c.covers.empty()) out.push_back(std::move(c));
+      c.covers = std::move(covers[y]);
+      out.push_back(std::move(c));
     }
   }
   return out;

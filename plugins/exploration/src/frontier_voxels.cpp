@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <set>
 
 #include "qnav/exploration/frontier.hpp"
 #include "qnav/mapping/voxel_traversal.hpp"
@@ -89,17 +88,22 @@ std::vector<std::uint64_t> FrontierTracker::update(const OccupancyMap& map) {
   Eigen::AlignedBox3d reach = examined;
   reach.min().array() -= options_.tolerance + res;
   reach.max().array() += options_.tolerance + res;
-  // A touched cluster takes the other parts of its Euclidean component (PCA siblings) with it,
-  // so that the component is re-clustered whole and min_size applies to all of it.
-  std::set<std::uint64_t> components;
-  for (const auto& [id, c] : clusters_)
-    if (c.box.intersects(reach)) components.insert(c.component);
+  // Touched clusters are dissolved. A part of a large component (a PCA split) may leave a
+  // fragment smaller than min_size: it still belongs to a large frontier, so cells inherited
+  // from such parts are kept whatever the size of the cluster they end up in.
+  std::map<std::uint64_t, size_t> component_size;
+  for (const auto& [id, c] : clusters_) component_size[c.component] += c.cells.size();
   std::vector<Eigen::Vector3i> pool;
+  KeySet inherited;
   std::map<std::vector<Eigen::Vector3i>, std::uint64_t, KeyVectorLess> dissolved;  // cells -> old id
   for (auto it = clusters_.begin(); it != clusters_.end();) {
-    if (components.count(it->second.component)) {
+    if (it->second.box.intersects(reach)) {
+      const bool large = component_size[it->second.component] >= static_cast<size_t>(options_.min_size);
       for (const auto& k : it->second.cells)
-        if (voxels_.contains(k)) pool.push_back(k);
+        if (voxels_.contains(k)) {
+          pool.push_back(k);
+          if (large) inherited.insert(k);
+        }
       dissolved.emplace(it->second.cells, it->first);
       it = clusters_.erase(it);
     } else {
@@ -114,7 +118,12 @@ std::vector<std::uint64_t> FrontierTracker::update(const OccupancyMap& map) {
   });
   pool.erase(std::unique(pool.begin(), pool.end()), pool.end());
   std::map<std::uint64_t, std::uint64_t> component_ids;  // this clustering's -> the tracker's
-  for (auto& c : cluster_frontier(std::move(pool), res, options_)) {
+  ClusteringOptions all = options_;
+  all.min_size = 1;  // min_size is applied below, where inherited cells are known
+  for (auto& c : cluster_frontier(std::move(pool), res, all)) {
+    if (static_cast<int>(c.cells.size()) < options_.min_size &&
+        std::none_of(c.cells.begin(), c.cells.end(), [&](const Eigen::Vector3i& k) { return inherited.count(k) > 0; }))
+      continue;
     auto [slot, fresh] = component_ids.emplace(c.component, 0);
     if (fresh) slot->second = next_component_++;
     c.component = slot->second;

@@ -52,7 +52,14 @@ std::vector<int> InformationGain::evaluate(const OccupancyMap& map, const Eigen:
     tag_ = 1;
   }
   const Eigen::Vector3i c0 = voxel_key(position, res) - Eigen::Vector3i::Constant(half);
+  // Only rays inside some requested frustum are cast.
+  std::vector<std::pair<double, double>> cs;
+  for (double y : yaws) cs.emplace_back(std::cos(y), std::sin(y));
   for (size_t r = 0; r < dirs_.size(); ++r) {
+    counts_[r] = 0;
+    bool wanted = false;
+    for (const auto& [c, s] : cs) wanted |= frustum_.contains(dirs_[r] * (0.5 * frustum_.range), c, s);
+    if (!wanted) continue;
     int count = 0;
     traverse_voxels(position, position + dirs_[r] * frustum_.range, res, true, [&](const Eigen::Vector3i& k) {
       const VoxelState s = map.voxel_state(k);
