@@ -48,7 +48,8 @@ add_executable(qnav_sim_tests
   sim/furniture_catalog_test.cpp
   sim/apartment_test.cpp
   sim/episodes_test.cpp
-  sim/evaluation_test.cpp)
+  sim/evaluation_test.cpp
+  sim/map_agreement_test.cpp)
 target_link_libraries(qnav_sim_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)
 target_compile_definitions(qnav_sim_tests PRIVATE
   QNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <memory>
 
@@ -83,6 +84,9 @@ TEST(MapBackends, ClassifyTheObservedVoxelsAlike) {
   EXPECT_GT(observed, 50000u);
   EXPECT_GT(occupied, 3000u);
   const double agreement = static_cast<double>(same) / static_cast<double>(observed);
+  RecordProperty("agreement", std::to_string(agreement));
+  std::cout << "octomap and voxel_grid agree on " << same << " of " << observed << " observed voxels (" << agreement
+            << ")\n";
   EXPECT_GE(agreement, 0.99) << same << " of " << observed << "; octomap unknown/free/occupied vs voxel_grid: "
                               << confusion[0][1] << " " << confusion[0][2] << " | " << confusion[1][0] << " "
                               << confusion[1][2] << " | " << confusion[2][0] << " " << confusion[2][1];
