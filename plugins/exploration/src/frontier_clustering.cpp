@@ -144,7 +144,10 @@ FrontierCluster finish(std::vector<Eigen::Vector3i> cells, double res, double sa
   for (const auto& k : cells) {
     const Eigen::Vector3d p = voxel_center(k, res);
     const Eigen::Vector3i b = voxel_key(p, std::max(sample_cell, res));
-    auto& bin = bins[{b.x(), b.y(), b.z()}];
+    // Eigen vectors are not zero-initialised: a new bin starts from an explicit zero sum.
+    auto [slot, fresh] = bins.try_emplace({b.x(), b.y(), b.z()});
+    auto& bin = slot->second;
+    if (fresh) bin.first.setZero();
     bin.first += p;
     bin.second.push_back(p);
   }
