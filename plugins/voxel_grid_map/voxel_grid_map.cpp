@@ -73,31 +73,22 @@ class VoxelGridMap final : public qnav::OccupancyMap {
     end_keys_.clear();
     // Rays ending outside the grid still clear what they cross inside it: they are traced
     // (without an end update) until they leave it.
-    for (const auto& p : rays_.hits) {
+    // A distinct endpoint voxel is kept once: hits first (a voxel hit is never also a clear end).
+    auto endpoint = [&](const Eigen::Vector3d& p, bool hit) {
       const Eigen::Vector3i k = qnav::voxel_key(p, res_);
       if (!inside(k - key0_)) {
         end_keys_.push_back({k, false});
-        continue;
+        return;
       }
       std::uint32_t& s = stamp_[index(k - key0_)];
       if ((s >> kFlagBits) != tag_) s = mark;
-      if (s & kHit) continue;
-      s |= kHit;
-      hit_cells_.push_back(index(k - key0_));
-      end_keys_.push_back({k, false});
-    }
-    for (const auto& p : rays_.clears) {
-      const Eigen::Vector3i k = qnav::voxel_key(p, res_);
-      if (!inside(k - key0_)) {
-        end_keys_.push_back({k, false});
-        continue;
-      }
-      std::uint32_t& s = stamp_[index(k - key0_)];
-      if ((s >> kFlagBits) != tag_) s = mark;
-      if (s & (kHit | kEnd)) continue;
-      s |= kEnd;
-      end_keys_.push_back({k, true});
-    }
+      if (s & (hit ? kHit : (kHit | kEnd))) return;
+      s |= hit ? kHit : kEnd;
+      if (hit) hit_cells_.push_back(index(k - key0_));
+      end_keys_.push_back({k, !hit});
+    };
+    for (const auto& p : rays_.hits) endpoint(p, true);
+    for (const auto& p : rays_.clears) endpoint(p, false);
     // One ray per distinct endpoint voxel, from the sensor to its centre; each free voxel is
     // updated once per frame.
     const Eigen::Vector3d o = pose.position;

@@ -36,7 +36,6 @@ class MapPictureRecorder final : public NavigationObserver {
                    int chosen) override {
     nodes_ = nodes;
     chosen_ = chosen;
-    path_.push_back(obs.pose.position);
     if (!per_decision_ || !map || !error_.empty()) return;
     try {  // a picture that cannot be written must not end the episode
       std::filesystem::create_directories(dir_);
@@ -59,7 +58,7 @@ class MapPictureRecorder final : public NavigationObserver {
   bool per_decision_;
   std::vector<ActionNode> nodes_;
   int chosen_ = -1;
-  std::vector<Eigen::Vector3d> path_, trail_;
+  std::vector<Eigen::Vector3d> trail_;  // every frame's position: the flown path
   std::string error_;
 };
 

@@ -47,13 +47,13 @@ Eigen::AlignedBox3d FrontierVoxels::update(const OccupancyMap& map) {
   if (map.changed_voxels(since, changed_)) {
     Eigen::AlignedBox3d box;
     box.setEmpty();
-    todo_.clear();
+    to_examine_.clear();
     for (const auto& k : changed_) {
-      todo_.push_back(k);
-      for (const auto& d : kN6) todo_.push_back(k + d);
+      to_examine_.push_back(k);
+      for (const auto& d : kN6) to_examine_.push_back(k + d);
     }
     // Examining a voxel twice gives the same answer: no need to deduplicate.
-    for (const auto& k : todo_) {
+    for (const auto& k : to_examine_) {
       if (k.z() < zlo || k.z() > zhi) continue;
       examine(map, k, res);
       box.extend(voxel_center(k, res));

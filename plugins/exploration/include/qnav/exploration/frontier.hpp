@@ -40,7 +40,7 @@ class FrontierVoxels {
   double min_z_, max_z_;
   KeySet cells_;
   std::uint64_t seen_ = 0;
-  std::vector<Eigen::Vector3i> changed_, todo_;
+  std::vector<Eigen::Vector3i> changed_, to_examine_;
 };
 
 struct ClusteringOptions {
