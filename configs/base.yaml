@@ -46,14 +46,27 @@ policy:                    # graph encoder + pointer-network decoder
   heads: 4
   decoder_layers: 2
 
-pipeline:
-  feature_matcher:
+memory:                    # the memory graph's update rules (Eq. 1, 2); defaults documented in docs/perception.md
+  observation_similarity: 0.9
+  merge_distance: 0.5
+  merge_similarity: 0.5
+
+shortcut:                  # shortcut action nodes: matcher count between I_g and the view
+  min_count: 20
+  count: inliers
+
+# Blocks kept only for ${...} interpolation: one matcher's settings shared by the stop, the
+# approach generator and (in the memory methods) pipeline.feature_matcher.
+templates:
+  matcher:
     type: orb
     features: 1000
     ratio: 0.8
     geometry: fundamental
+
+pipeline:
   stop_criterion:
     type: feature_match
-    matcher: ${pipeline.feature_matcher}   # the same matcher settings as above
+    matcher: ${templates.matcher}
     min_count: 25
     count: inliers

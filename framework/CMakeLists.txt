@@ -11,10 +11,15 @@ add_library(qnav SHARED
   src/reference.cpp
   src/image_io.cpp
   src/episode_io.cpp
+  src/dataset_check.cpp
   src/progress.cpp
   src/navigation/navigator.cpp
+  src/memory/memory_graph.cpp
+  src/memory/object_box.cpp
+  src/memory/perception.cpp
   src/evaluation/episode_record.cpp
   src/evaluation/metrics.cpp
+  src/evaluation/success.cpp
   src/evaluation/results_folder.cpp
   src/evaluation/evaluator.cpp
   src/evaluation/topdown_picture.cpp

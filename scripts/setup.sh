@@ -10,7 +10,7 @@ packages=(
   cmake ninja-build g++ pkg-config ccache
   libeigen3-dev liboctomap-dev libopencv-dev libyaml-cpp-dev libceres-dev libpcl-dev
   libtorch-dev libbenchmark-dev libgtest-dev libembree-dev libassimp-dev
-  nlohmann-json3-dev libzip-dev sweethome3d-furniture sweethome3d
+  nlohmann-json3-dev libzip-dev sweethome3d-furniture sweethome3d wordnet-base
 )
 
 missing=()
@@ -24,6 +24,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   "${sudo[@]}" apt-get update -qq
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
+
+bash scripts/models.sh  # pretrained models (CenterNet) into models/, checked by sha256
 
 # Configure (quietly; the log stays in build/), then build what changed.
 mkdir -p build

@@ -22,8 +22,11 @@ add_executable(qnav_tests
   cli_test.cpp
   docs_test.cpp
   orb_matcher_test.cpp
+  matchers_test.cpp
+  label_encoders_test.cpp
   metrics_test.cpp
   results_folder_test.cpp
+  success_test.cpp
   episode_io_test.cpp)
 target_link_libraries(qnav_tests PRIVATE qnav qnav_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(qnav_tests PRIVATE
@@ -31,7 +34,7 @@ target_compile_definitions(qnav_tests PRIVATE
   QNAV_TEST_PLUGIN_ROOT="${QNAV_TEST_PLUGIN_ROOT}"
   QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}"
   QNAV_CLI="$<TARGET_FILE:qnav_cli>")
-add_dependencies(qnav_tests ${QNAV_TEST_PLUGINS} qnav_cli qnav_plugin_orb_matcher qnav_plugin_feature_match_stop)
+add_dependencies(qnav_tests ${QNAV_TEST_PLUGINS} qnav_cli qnav_plugin_orb_matcher qnav_plugin_feature_match_stop qnav_plugin_wordnet_label qnav_plugin_label_id)
 gtest_discover_tests(qnav_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 
 # The out-of-tree plugin: install qnav into a scratch prefix, build examples/step_budget_stop
@@ -77,3 +80,15 @@ target_compile_definitions(qnav_exploration_tests PRIVATE QNAV_BUILD_PLUGIN_DIR=
 add_dependencies(qnav_exploration_tests qnav_plugin_octomap_map qnav_plugin_voxel_grid_map qnav_plugin_frontier_viewpoints
   qnav_plugin_frontier_centroids qnav_plugin_object_viewpoints qnav_plugin_nearest_frontier qnav_plugin_nearest_node)
 gtest_discover_tests(qnav_exploration_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+
+# CenterNet (plugins/centernet): the TF.js executor on tiny graphs the test writes, decoding,
+# masks and pooling (fast), and the real model from scripts/models.sh on simulator renders,
+# suite CenterNetRealModel (slow; fails, never skips, when the model is not installed).
+add_executable(qnav_centernet_tests perception/centernet_test.cpp)
+target_link_libraries(qnav_centernet_tests PRIVATE qnav_centernet qnav_simulator qnav qnav_warnings GTest::gtest_main
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(qnav_centernet_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
+add_dependencies(qnav_centernet_tests qnav_plugin_centernet)
+gtest_discover_tests(qnav_centernet_tests TEST_FILTER "-CenterNetRealModel.*" PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(qnav_centernet_tests TEST_FILTER "CenterNetRealModel.*" PROPERTIES LABELS slow TIMEOUT 600
+  DISCOVERY_TIMEOUT 60)

@@ -1,4 +1,5 @@
-// The results folder: appended records survive, a torn last line is dropped, configs never mix.
+// The results folder: appended records survive, a torn last line is dropped, configs and
+// datasets never mix.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -109,6 +110,108 @@ TEST(ResultsFolder, SummaryFilesAreWritten) {
   EXPECT_NE(test::read_file(d.path() / "r" / "summary.json").find("\"overall\""), std::string::npos);
   EXPECT_NE(test::read_file(d.path() / "r" / "summary.md").find("# title"), std::string::npos);
   EXPECT_EQ(test::read_file(d.path() / "r" / "config.yaml"), "cfg: 1\n");
+}
+
+}  // namespace
+
+namespace {
+
+Dataset two_episodes(std::uint64_t seed) {
+  Dataset d;
+  d.name = "apartment";
+  d.split = "test";
+  d.seed = seed;
+  d.episodes_per_difficulty = 1;
+  d.episode_settings = {{"camera.width", 256}, {"map.resolution", 0.1}};
+  for (const char* id : {"test_easy_000", "test_medium_000"}) {
+    Episode e;
+    e.episode_id = id;
+    e.scene_id = "apartment_test_000";
+    e.goal_image = std::string("goal_images/") + id + ".png";
+    d.episodes.push_back(e);
+  }
+  return d;
+}
+
+TEST(ResultsFolder, ResumesOnTheSameDataset) {
+  test::TempDir d;
+  const DatasetStamp stamp = dataset_stamp(two_episodes(0), d.path() / "data");
+  {
+    ResultsFolder f(d.path() / "r", "cfg: 1\n", &stamp);
+    f.append(record("test_easy_000"));
+  }
+  EXPECT_TRUE(std::filesystem::exists(d.path() / "r" / "dataset.json"));
+  // The same episodes read from another folder (a moved dataset) still resume.
+  const DatasetStamp moved = dataset_stamp(two_episodes(0), d.path() / "moved");
+  ResultsFolder again(d.path() / "r", "cfg: 1\n", &moved);
+  EXPECT_TRUE(again.is_finished("test_easy_000"));
+}
+
+TEST(ResultsFolder, RecordsOfAnotherDatasetAreRefusedNamingBothAndWhatDiffers) {
+  test::TempDir d;
+  const DatasetStamp first = dataset_stamp(two_episodes(0), d.path() / "data_a");
+  {
+    ResultsFolder f(d.path() / "r", "cfg: 1\n", &first);
+    f.append(record("test_easy_000"));
+  }
+  const std::string jsonl = test::read_file(d.path() / "r" / "episodes.jsonl");
+  Dataset other = two_episodes(1);
+  other.episode_settings["camera.width"] = 128;
+  const DatasetStamp second = dataset_stamp(other, d.path() / "data_b");
+  try {
+    ResultsFolder f(d.path() / "r", "cfg: 1\n", &second);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("holds 1 finished episode of another dataset"), std::string::npos) << m;
+    EXPECT_NE(m.find((d.path() / "data_a").string() + " (apartment/test, seed 0, 2 episodes"), std::string::npos) << m;
+    EXPECT_NE(m.find((d.path() / "data_b").string() + " (apartment/test, seed 1, 2 episodes"), std::string::npos) << m;
+    EXPECT_NE(m.find("what differs: seed 0 -> 1; camera.width 256 -> 128"), std::string::npos) << m;
+    EXPECT_NE(m.find("use another --out folder, or delete " + (d.path() / "r").string()), std::string::npos) << m;
+  }
+  EXPECT_EQ(test::read_file(d.path() / "r" / "episodes.jsonl"), jsonl);  // nothing deleted
+}
+
+TEST(ResultsFolder, ARegeneratedDatasetWithTheSameRequestIsRefused) {
+  test::TempDir d;
+  const DatasetStamp first = dataset_stamp(two_episodes(0), d.path() / "data");
+  {
+    ResultsFolder f(d.path() / "r", "cfg: 1\n", &first);
+    f.append(record("test_easy_000"));
+  }
+  Dataset regenerated = two_episodes(0);
+  regenerated.episodes[0].goal_object_id = 12;  // same ids, another goal
+  const DatasetStamp second = dataset_stamp(regenerated, d.path() / "data");
+  try {
+    ResultsFolder f(d.path() / "r", "cfg: 1\n", &second);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("what differs: the episodes themselves"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ResultsFolder, AFolderWithoutFinishedRecordsTakesTheNewDataset) {
+  test::TempDir d;
+  const DatasetStamp first = dataset_stamp(two_episodes(0), d.path() / "data");
+  { ResultsFolder f(d.path() / "r", "cfg: 1\n", &first); }
+  const DatasetStamp second = dataset_stamp(two_episodes(1), d.path() / "data");
+  { ResultsFolder f(d.path() / "r", "cfg: 1\n", &second); }
+  EXPECT_NE(test::read_file(d.path() / "r" / "dataset.json").find(second.fingerprint), std::string::npos);
+}
+
+TEST(ResultsFolder, RecordsWithoutADatasetStampAreRefused) {
+  test::TempDir d;
+  {
+    ResultsFolder f(d.path() / "r", "cfg: 1\n");  // as an older qnav wrote it
+    f.append(record("test_easy_000"));
+  }
+  const DatasetStamp stamp = dataset_stamp(two_episodes(0), d.path() / "data");
+  try {
+    ResultsFolder f(d.path() / "r", "cfg: 1\n", &stamp);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no dataset.json"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -13,12 +13,12 @@ pipeline:
     frontier: {type: nearest_frontier, min_cluster_size: 30, min_distance: 1.0}
     # Once ORB matching sees the goal, a node 1 m in front of the matched surface (greedy_score
     # prefers it to any frontier). Remove it with pipeline.node_generators.approach=null.
-    approach: {type: match_approach, matcher: '${pipeline.feature_matcher}', min_count: 20}
+    approach: {type: match_approach, matcher: '${templates.matcher}', min_count: 20}
   selection_policy: {type: greedy_score}
   # Plans only through known free space and replans every 3 m with fresh observations.
   trajectory_planner: {type: astar_follower, horizon: 3.0}
   stop_criterion:
     type: feature_match
-    matcher: ${pipeline.feature_matcher}
+    matcher: ${templates.matcher}
     min_count: 20
     max_depth: 1.5     # the success radius: stop once the recognised goal is that near

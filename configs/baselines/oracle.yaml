@@ -3,7 +3,6 @@
 # must reach SR >= 0.98 and SPL >= 0.95: the end-to-end check of the benchmark's metrics.
 defaults: [../benchmark.yaml]
 pipeline:
-  feature_matcher: null
   node_generators:
     oracle: {type: oracle_goal, oracle: true}
   selection_policy: {type: greedy_score}

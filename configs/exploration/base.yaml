@@ -4,6 +4,5 @@
 defaults: [../benchmark.yaml]
 pipeline:
   occupancy_map: {type: voxel_grid, resolution: '${map.resolution}', max_range: '${map.max_range}'}
-  feature_matcher: null
   stop_criterion: null
   trajectory_planner: {type: astar_follower, horizon: 3.0}

@@ -31,7 +31,8 @@ class StepBudgetStop final : public qnav::StopCriterion {
     last_ = qnav::ImageRGB();
   }
 
-  qnav::StopDecision decide(const qnav::Observation& observation) override {
+  qnav::StopDecision decide(const qnav::StopInput& input) override {
+    const qnav::Observation& observation = *input.observation;
     ++decisions_;
     if (!last_.empty() && last_.data.size() == observation.rgb.data.size()) {
       double change = 0.0;

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "qnav/config/config.hpp"
+#include "qnav/dataset_check.hpp"
 #include "qnav/episode_io.hpp"
 #include "qnav/evaluation/evaluator.hpp"
 #include "qnav/evaluation/exploration.hpp"
@@ -86,12 +87,9 @@ int run_dataset(const Args& args) {
   const fs::path dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), s.dataset.split);
   if (fs::exists(dir / "episodes.json") && !force) {
     const Dataset existing = read_dataset(dir);
-    if (existing.episodes_per_difficulty != s.dataset.episodes_per_difficulty ||
-        existing.seed != static_cast<std::uint64_t>(s.seed) || existing.environment_config != environment_yaml(config))
-      return fail((dir / "episodes.json").string() + " exists with another request (" +
-                  std::to_string(existing.episodes_per_difficulty) + " per difficulty, seed " +
-                  std::to_string(existing.seed) + ", or another environment config); regenerate it with --force or " +
-                  "set dataset.root elsewhere");
+    const std::string why =
+        dataset_mismatch_message(dir, file, dataset_mismatches(existing, s, environment_yaml(config)));
+    if (!why.empty()) return fail(why);
     std::cout << "dataset exists: " << (dir / "episodes.json").string() << " (" << existing.episodes.size()
               << " episodes); --force regenerates it\n";
     return 0;
@@ -107,6 +105,7 @@ int run_dataset(const Args& args) {
   d.seed = req.seed;
   d.environment_config = environment_yaml(config);
   d.episodes_per_difficulty = req.episodes_per_difficulty;
+  d.episode_settings = episode_settings(s);
   d.episodes = pipeline.environment->generate_episodes(req);
   write_dataset(dir, d);
   int count[3] = {0, 0, 0};
@@ -129,21 +128,12 @@ void help_eval() {
 }
 
 // Reads the dataset an eval or explore run needs and checks it was made with this config's
-// seed, episode count and environment; returns why not ("" when it matches).
+// seed, episode count, environment and every setting that shapes episodes; returns why not
+// ("" when it matches).
 std::string load_matching_dataset(const fs::path& dir, const std::string& file, const Config& config, const Settings& s,
                                   Dataset& dataset) {
   dataset = read_dataset(dir);
-  if (dataset.seed != static_cast<std::uint64_t>(s.seed))
-    return dir.string() + ": generated with seed " + std::to_string(dataset.seed) + " but the config says seed " +
-           std::to_string(s.seed) + "; run 'qnav dataset " + file + " --force'";
-  if (dataset.episodes_per_difficulty != s.dataset.episodes_per_difficulty)
-    return dir.string() + ": holds " + std::to_string(dataset.episodes_per_difficulty) +
-           " episodes per difficulty but the config asks for " + std::to_string(s.dataset.episodes_per_difficulty) +
-           "; run 'qnav dataset " + file + " --force' with the same settings";
-  if (!dataset.environment_config.empty() && dataset.environment_config != environment_yaml(config))
-    return dir.string() + ": generated with another environment config; regenerate it with 'qnav dataset " + file +
-           " --force' or point dataset.root elsewhere";
-  return "";
+  return dataset_mismatch_message(dir, file, dataset_mismatches(dataset, s, environment_yaml(config)));
 }
 
 void help_explore() {

@@ -1,5 +1,6 @@
 #include "qnav/episode_io.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -72,15 +73,64 @@ std::filesystem::path dataset_dir(const std::filesystem::path& root, const std::
   return root / name / split;
 }
 
-void write_dataset(const std::filesystem::path& dir, const Dataset& d) {
-  std::filesystem::create_directories(dir);
+namespace {
+json dataset_json(const Dataset& d) {
   json j{{"dataset", d.name},
          {"split", d.split},
          {"seed", d.seed},
          {"environment_config", d.environment_config},
          {"episodes_per_difficulty", d.episodes_per_difficulty},
+         {"episode_settings", json::object()},
          {"episodes", json::array()}};
+  for (const auto& [key, value] : d.episode_settings) j["episode_settings"][key] = value;
   for (const auto& e : d.episodes) j["episodes"].push_back(to_json(e));
+  return j;
+}
+
+// Numbers at 9 significant digits: a read normalises quaternions, which may move their last
+// bits, and the fingerprint of a dataset must not change by being written and read back.
+void canonical_text(const json& j, std::string& out) {
+  if (j.is_object()) {
+    out += '{';
+    for (const auto& [key, value] : j.items()) {  // nlohmann keeps object keys sorted
+      out += json(key).dump() + ':';
+      canonical_text(value, out);
+      out += ',';
+    }
+    out += '}';
+  } else if (j.is_array()) {
+    out += '[';
+    for (const auto& value : j) {
+      canonical_text(value, out);
+      out += ',';
+    }
+    out += ']';
+  } else if (j.is_number_float()) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.9g", j.get<double>());
+    out += text;
+  } else {
+    out += j.dump();
+  }
+}
+}  // namespace
+
+std::string dataset_fingerprint(const Dataset& d) {
+  std::string text;
+  canonical_text(dataset_json(d), text);
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a, 64 bit: stable across compilers and runs
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+void write_dataset(const std::filesystem::path& dir, const Dataset& d) {
+  std::filesystem::create_directories(dir);
+  const json j = dataset_json(d);
   const auto file = dir / "episodes.json";
   const auto tmp = dir / "episodes.json.tmp";
   {
@@ -108,6 +158,8 @@ Dataset read_dataset(const std::filesystem::path& dir) {
     d.seed = j.value("seed", std::uint64_t{0});
     d.environment_config = j.value("environment_config", std::string());
     d.episodes_per_difficulty = j.value("episodes_per_difficulty", 0);
+    if (j.contains("episode_settings"))
+      for (const auto& [key, value] : j.at("episode_settings").items()) d.episode_settings[key] = value.get<double>();
     const json& eps = j.at("episodes");
     for (size_t i = 0; i < eps.size(); ++i)
       d.episodes.push_back(from_json(eps[i], file.string() + ": episodes[" + std::to_string(i) + "]"));

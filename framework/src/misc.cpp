@@ -40,6 +40,8 @@ StopCriterion::~StopCriterion() = default;
 GroundTruth::~GroundTruth() = default;
 
 std::vector<Eigen::Vector3d> GroundTruth::explorable_space(const Eigen::Vector3d&) const { return {}; }
+InstanceImage GroundTruth::instance_image(const Pose&) const { return {}; }
+InstanceImage GroundTruth::goal_instance_image() const { return {}; }
 
 const ObjectInstance* GroundTruth::instance(int id) const {
   for (const auto& i : instances())

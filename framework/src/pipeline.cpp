@@ -65,6 +65,29 @@ std::vector<std::pair<const PipelineSlot*, std::string>> configured_stages(const
   return out;
 }
 
+// Every configured slot must be used by the navigation loop: a stage that is built and then
+// silently ignored would make an ablation measure nothing. The loop calls the encoders and the
+// feature matcher only for the memory graph's object layer and shortcut nodes, which need a
+// detector.
+void check_slots_used(const Config& config, const std::vector<PipelineEntry>& entries) {
+  auto has = [&](const std::string& key) {
+    return std::any_of(entries.begin(), entries.end(), [&](const PipelineEntry& e) { return e.key_path == "pipeline." + key; });
+  };
+  const bool detector = has("detector");
+  const std::pair<const char*, const char*> needs_detector[] = {
+      {"object_encoder", "encodes detected objects (r^obj)"},
+      {"label_encoder", "encodes detected labels (c^obj)"},
+      {"feature_matcher", "triggers shortcut nodes on objects of the memory graph's object layer"},
+  };
+  for (const auto& [key, what] : needs_detector) {
+    if (!has(key) || detector) continue;
+    const std::string path = std::string("pipeline.") + key;
+    throw ConfigError(config.origin(path) + ": " + path + ": configured but never used: the navigation loop " + what +
+                      ", which needs pipeline.detector. Add a detector, or remove it with " + path +
+                      "=null (a block shared by several stages belongs under templates:)");
+  }
+}
+
 }  // namespace
 
 std::vector<PipelineEntry> Pipeline::check(const Config& config, const PluginRegistry& registry) {
@@ -77,6 +100,7 @@ std::vector<PipelineEntry> Pipeline::check(const Config& config, const PluginReg
     e.params = registry.validate(slot->stage, config.stage(path), &e.info);
     entries.push_back(std::move(e));
   }
+  check_slots_used(config, entries);
   return entries;
 }
 

@@ -32,7 +32,8 @@ class FeatureMatchStop final : public qnav::StopCriterion {
 
   void reset(const qnav::ImageRGB& goal_image) override { goal_ = goal_image; }
 
-  qnav::StopDecision decide(const qnav::Observation& observation) override {
+  qnav::StopDecision decide(const qnav::StopInput& input) override {
+    const qnav::Observation& observation = *input.observation;
     qnav::StopDecision d;
     if (goal_.empty()) {
       d.reason = "no goal image (reset was not called)";

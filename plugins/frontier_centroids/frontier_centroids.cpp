@@ -5,6 +5,7 @@
 
 #include "qnav/exploration/frontier_centroids.hpp"
 #include "qnav/exploration/plugin_params.hpp"
+#include "qnav/memory/memory_graph.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/node_generator.hpp"
 
@@ -34,6 +35,7 @@ class FrontierCentroidsPlugin final : public qnav::NodeGenerator {
   void reset() override { gen_.reset(); }
   std::vector<qnav::ActionNode> generate(const qnav::NodeGenerationInput& in) override {
     if (!in.map || !in.observation) return {};
+    if (in.memory) gen_.observation_nodes().use_memory(*in.memory);
     return gen_.generate(*in.map, in.observation->pose);
   }
 

@@ -6,6 +6,7 @@
 
 #include "qnav/exploration/frontier_viewpoints.hpp"
 #include "qnav/exploration/plugin_params.hpp"
+#include "qnav/memory/memory_graph.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/node_generator.hpp"
 
@@ -46,6 +47,7 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
 
   std::vector<qnav::ActionNode> generate(const qnav::NodeGenerationInput& in) override {
     if (!in.map || !in.observation) return {};
+    if (in.memory) gen_.observation_nodes().use_memory(*in.memory);
     return gen_.generate(*in.map, in.observation->pose);
   }
 

@@ -5,6 +5,7 @@
 // retrieval that fill `objects` belong to the perception stages; with no objects it gives no node.
 #include "qnav/exploration/object_viewpoints.hpp"
 #include "qnav/exploration/plugin_params.hpp"
+#include "qnav/memory/memory_graph.hpp"
 #include "qnav/plugin/register.hpp"
 
 namespace {
@@ -36,6 +37,7 @@ class ObjectViewpointsPlugin final : public qnav::NodeGenerator {
   void reset() override { gen_.reset(); }
   std::vector<qnav::ActionNode> generate(const qnav::NodeGenerationInput& in) override {
     if (!in.map || !in.observation || !in.objects) return {};
+    if (in.memory) gen_.observation_nodes().use_memory(*in.memory);
     return gen_.generate(*in.map, in.observation->pose, *in.objects);
   }
 

@@ -1,7 +1,9 @@
 // stop_criterion "oracle_success" (oracle): stop exactly when the evaluator would count a
-// success: within the success distance of the goal instance with the instance in view.
+// success: within the success distance of the goal instance with the instance in view. Both
+// call qnav::judge_success, so the two cannot drift apart.
 #include "qnav/config/settings.hpp"
 #include "qnav/error.hpp"
+#include "qnav/evaluation/success.hpp"
 #include "qnav/ground_truth.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/stop_criterion.hpp"
@@ -16,18 +18,15 @@ class OracleSuccess final : public qnav::StopCriterion {
     if (!truth_) throw qnav::Error("oracle_success needs an environment with ground truth");
   }
   void reset(const qnav::ImageRGB&) override {}
-  qnav::StopDecision decide(const qnav::Observation& o) override {
-    const int goal = truth_->goal_instance();
-    const double d = truth_->distance_to_instance(goal, o.pose.position);
+  // Stops exactly when stopping here would be judged a success.
+  qnav::StopDecision decide(const qnav::StopInput& input) override {
+    const qnav::Observation& o = *input.observation;
+    const qnav::SuccessJudgement j =
+        qnav::judge_success(*truth_, truth_->goal_instance(), o.pose, /*stopped=*/true, success_distance_);
     qnav::StopDecision s;
-    if (d > success_distance_) {
-      s.reason = "goal " + std::to_string(d) + " m away";
-      return s;
-    }
-    const int px = truth_->visible_pixels(goal, o.pose);
-    s.stop = px >= truth_->min_visible_pixels();
-    s.confidence = px;
-    s.reason = std::to_string(px) + " goal pixels at " + std::to_string(d) + " m";
+    s.stop = j.success;
+    s.confidence = j.visible_pixels;
+    s.reason = j.reason;
     return s;
   }
 

@@ -11,7 +11,7 @@ class StaleStop final : public qnav::StopCriterion {
   static qnav::ParamList parameters() { return {}; }
   StaleStop(const qnav::Params&, const qnav::PluginContext&) {}
   void reset(const qnav::ImageRGB&) override {}
-  qnav::StopDecision decide(const qnav::Observation&) override { return {}; }
+  qnav::StopDecision decide(const qnav::StopInput&) override { return {}; }
 };
 }  // namespace
 

@@ -8,7 +8,7 @@ class OracleStop final : public qnav::StopCriterion {
   static qnav::ParamList parameters() { return {}; }
   OracleStop(const qnav::Params&, const qnav::PluginContext& ctx) : oracle_(ctx.oracle) {}
   void reset(const qnav::ImageRGB&) override {}
-  qnav::StopDecision decide(const qnav::Observation&) override {
+  qnav::StopDecision decide(const qnav::StopInput&) override {
     qnav::StopDecision d;
     d.stop = oracle_;
     return d;

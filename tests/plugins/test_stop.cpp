@@ -43,7 +43,8 @@ class CountingStop final : public qnav::StopCriterion {
     if (p.get<std::vector<double>>("weights").size() > 4) throw std::invalid_argument("at most 4 weights");
   }
   void reset(const qnav::ImageRGB&) override { count_ = 0; }
-  qnav::StopDecision decide(const qnav::Observation& o) override {
+  qnav::StopDecision decide(const qnav::StopInput& input) override {
+    const qnav::Observation& o = *input.observation;
     qnav::StopDecision d;
     ++count_;
     const int value = match_mode_ ? matcher_->match(o.rgb, o.rgb).inliers : count_;
@@ -66,7 +67,7 @@ class TruthProbe final : public qnav::StopCriterion {
   static qnav::ParamList parameters() { return {}; }
   TruthProbe(const qnav::Params&, const qnav::PluginContext& ctx) : has_truth_(ctx.ground_truth != nullptr) {}
   void reset(const qnav::ImageRGB&) override {}
-  qnav::StopDecision decide(const qnav::Observation&) override {
+  qnav::StopDecision decide(const qnav::StopInput&) override {
     qnav::StopDecision d;
     d.stop = has_truth_;
     return d;

@@ -189,6 +189,11 @@ TEST(Evaluation, ResumesAfterAKilledRun) {
   // A folder holding another config's results is refused.
   Built other(compose("baselines/oracle.yaml", t.root, "task:\n  step_limit: 7\n"));
   EXPECT_THROW(run(other, t.dataset, out), Error);
+  // So is a dataset with the same episode ids but other episodes (one regenerated since).
+  Dataset regenerated = t.dataset;
+  regenerated.episodes[0].start.position.x() += 0.1;
+  EXPECT_THROW(run(oracle, regenerated, out), Error);
+  EXPECT_EQ(slurp(jsonl), after);
 }
 
 // episodes.jsonl records without the wall-clock time.

@@ -35,6 +35,12 @@ class GroundTruth {
   virtual int goal_instance() const = 0;
   // Pixels of instance `id` in the camera image taken at `pose` (occlusion-aware).
   virtual int visible_pixels(int id, const Pose& pose) const = 0;
+  // The instance id of every pixel of the camera image taken at `pose` (-1: background), the
+  // size of the camera image: what a simulated detector turns into detections. Empty when the
+  // environment cannot render one (the default).
+  virtual InstanceImage instance_image(const Pose& pose) const;
+  // The same for the current episode's goal image I_g. Empty by default.
+  virtual InstanceImage goal_instance_image() const;
   // Distance from `p` to the nearest surface of the scene, metres.
   virtual double clearance(const Eigen::Vector3d& p) const = 0;
   // Distance from `p` to the goal instance's box, metres (the success distance's measure).

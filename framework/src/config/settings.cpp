@@ -62,18 +62,65 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
                            "3D occupancy map with the action nodes (Fig. 2 middle): per episode, per decision, or none")
             .one_of({"episode", "decisions", "none"}),
         param<int>("max_planning_failures", 5, "end an episode after this many decisions without a trajectory")
-            .range(1, 1000)}},
+            .range(1, 1000),
+        param<bool>("memory_json", false,
+                    "write the memory graph after every decision as <out>/memory/<episode>/decision_NNN.json")}},
       {"explore",
        {param<std::string>("out", "", "results folder of `qnav explore` ('' = results/explore_<config names>)"),
         param<double>("max_path_length", 40.0, "each exploration run ends once this far has been flown, m").range(0.5, 10000),
         param<int>("max_decisions", 300, "... or after this many decisions").range(1, 100000),
         param<int>("max_scenes", 0, "explore at most this many scenes (0 = every scene of the split)").at_least(0)}},
+      {"memory",
+       {param<int>("frame_stride", MemoryOptions{}.frame_stride,
+                   "also perceive every n-th frame along a flight (0: only the frame of each decision)")
+            .range(0, 1000),
+        param<double>("observation_similarity", MemoryOptions{}.observation_similarity,
+                      "a frame less similar (cosine of r^obs) than this to every nearby observation node becomes a new one")
+            .range(-1.0, 1.0),
+        param<double>("observation_radius", MemoryOptions{}.observation_radius,
+                      "only observation nodes this close to the frame are compared, m")
+            .range(0.0, 1000),
+        param<double>("min_detection_score", MemoryOptions{}.min_detection_score,
+                      "detections below this score do not enter the object layer")
+            .range(0.0, 1.0),
+        param<int>("min_object_pixels", MemoryOptions{}.min_object_pixels,
+                   "valid depth pixels a detection needs for its 3D box")
+            .range(1, 1000000),
+        param<double>("max_object_depth", MemoryOptions{}.max_object_depth, "farther detections are ignored, m")
+            .range(0.1, 100),
+        param<double>("depth_band", MemoryOptions{}.depth_band,
+                      "mask pixels farther than this from the median depth are outliers, m")
+            .range(0.01, 100),
+        param<double>("box_percentile", MemoryOptions{}.box_percentile,
+                      "the 3D box spans this..(1 - this) percentile of the back-projected points per axis")
+            .range(0.0, 0.49),
+        param<double>("merge_distance", MemoryOptions{}.merge_distance,
+                      "a detection merges into an object node whose box overlaps it or whose centre is this close, m")
+            .range(0.0, 100),
+        param<double>("merge_similarity", MemoryOptions{}.merge_similarity,
+                      "... and whose visual feature is at least this similar (cosine)")
+            .range(-1.0, 1.0),
+        param<double>("max_edge_distance", MemoryOptions{}.max_edge_distance,
+                      "object-observation edges longer than this are not kept, m")
+            .range(0.0, 1000)}},
+      {"shortcut",
+       {param<int>("min_count", ShortcutOptions{}.min_count,
+                   "goal-matcher correspondences that trigger a shortcut (the matcher is pipeline.feature_matcher)")
+            .range(1, 100000),
+        param<std::string>("count", "inliers", "which count of the matcher to threshold").one_of({"inliers", "matches"}),
+        param<double>("min_similarity", ShortcutOptions{}.min_similarity,
+                      "the retrieved object node must be at least this similar to the goal object")
+            .range(-1.0, 1.0),
+        param<int>("max_inspections", ShortcutOptions{}.max_inspections,
+                   "a suspect inspected this often without the stop firing is dropped")
+            .range(1, 1000),
+        param<int>("max_suspects", ShortcutOptions{}.max_suspects, "suspected objects kept at once").range(1, 1000)}},
   };
   return schema;
 }
 
 const std::vector<std::string>& reserved_top_level_keys() {
-  static const std::vector<std::string> keys = {"seed", "pipeline"};
+  static const std::vector<std::string> keys = {"seed", "pipeline", "templates"};
   return keys;
 }
 
@@ -160,11 +207,30 @@ Settings Settings::from_config(const Config& config) {
   s.eval.pictures = ev.get<bool>("pictures");
   s.eval.map_pictures = ev.get<std::string>("map_pictures");
   s.eval.max_planning_failures = ev.get_int("max_planning_failures");
+  s.eval.memory_json = ev.get<bool>("memory_json");
   const Params ex = section("explore");
   s.explore.out = ex.get<std::string>("out");
   s.explore.max_path_length = ex.get_double("max_path_length");
   s.explore.max_decisions = ex.get_int("max_decisions");
   s.explore.max_scenes = ex.get_int("max_scenes");
+  const Params mem = section("memory");
+  s.memory.frame_stride = mem.get_int("frame_stride");
+  s.memory.observation_similarity = mem.get_double("observation_similarity");
+  s.memory.observation_radius = mem.get_double("observation_radius");
+  s.memory.min_detection_score = mem.get_double("min_detection_score");
+  s.memory.min_object_pixels = mem.get_int("min_object_pixels");
+  s.memory.max_object_depth = mem.get_double("max_object_depth");
+  s.memory.depth_band = mem.get_double("depth_band");
+  s.memory.box_percentile = mem.get_double("box_percentile");
+  s.memory.merge_distance = mem.get_double("merge_distance");
+  s.memory.merge_similarity = mem.get_double("merge_similarity");
+  s.memory.max_edge_distance = mem.get_double("max_edge_distance");
+  const Params sc = section("shortcut");
+  s.shortcut.min_count = sc.get_int("min_count");
+  s.shortcut.count_inliers = sc.get<std::string>("count") == "inliers";
+  s.shortcut.min_similarity = sc.get_double("min_similarity");
+  s.shortcut.max_inspections = sc.get_int("max_inspections");
+  s.shortcut.max_suspects = sc.get_int("max_suspects");
   if (s.policy.hidden_size % s.policy.heads != 0)
     throw ConfigError(config.origin("policy.heads") + ": policy.heads: " + std::to_string(s.policy.heads) +
                       " must divide policy.hidden_size (" + std::to_string(s.policy.hidden_size) + ")");

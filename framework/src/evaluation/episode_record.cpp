@@ -55,6 +55,9 @@ std::string to_json_line(const EpisodeRecord& r) {
          {"final_position", {r.final_pose.position.x(), r.final_pose.position.y(), r.final_pose.position.z()}},
          {"final_rotation", {q.x(), q.y(), q.z(), q.w()}},
          {"wall_seconds", r.wall_seconds},
+         {"object_nodes", r.object_nodes},
+         {"observation_nodes", r.observation_nodes},
+         {"shortcut_triggers", r.shortcut_triggers},
          {"trajectory", traj}};
   return j.dump();
 }
@@ -86,6 +89,10 @@ EpisodeRecord record_from_json_line(const std::string& line) {
     r.final_pose.orientation =
         Eigen::Quaterniond(q.at(3).get<double>(), q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>());
     r.wall_seconds = j.at("wall_seconds").get<double>();
+    // Records written before the memory graph existed have no memory counts.
+    r.object_nodes = j.value("object_nodes", 0);
+    r.observation_nodes = j.value("observation_nodes", 0);
+    r.shortcut_triggers = j.value("shortcut_triggers", 0);
     for (const auto& t : j.at("trajectory"))
       r.trajectory.emplace_back(t.at(0).get<double>(), t.at(1).get<double>(), t.at(2).get<double>());
     return r;

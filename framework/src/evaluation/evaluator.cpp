@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "qnav/error.hpp"
 #include "qnav/evaluation/map_picture.hpp"
+#include "qnav/evaluation/success.hpp"
 #include "qnav/evaluation/topdown_picture.hpp"
 #include "qnav/ground_truth.hpp"
 #include "qnav/image_io.hpp"
@@ -30,8 +32,25 @@ EpisodeRecord base_record(const Episode& e) {
 // decision when asked to.
 class MapPictureRecorder final : public NavigationObserver {
  public:
-  MapPictureRecorder(std::filesystem::path decisions_dir, bool per_decision)
-      : dir_(std::move(decisions_dir)), per_decision_(per_decision) {}
+  MapPictureRecorder(std::filesystem::path decisions_dir, bool per_decision, std::filesystem::path memory_dir)
+      : dir_(std::move(decisions_dir)), per_decision_(per_decision), memory_dir_(std::move(memory_dir)) {}
+  // The memory graph after each decision's perception: kept for the pictures, and written as
+  // memory_dir/decision_NNN.json when eval.memory_json asks for it.
+  void on_memory(int step, const MemoryGraph& memory) override {
+    memory_ = memory;
+    has_memory_ = true;
+    if (memory_dir_.empty() || !error_.empty()) return;
+    try {
+      std::filesystem::create_directories(memory_dir_);
+      char name[32];
+      std::snprintf(name, sizeof(name), "decision_%03d.json", step);
+      std::ofstream out(memory_dir_ / name);
+      memory.write_json(out);
+      if (!out) throw Error("cannot write " + (memory_dir_ / name).string());
+    } catch (const std::exception& e) {
+      error_ = e.what();
+    }
+  }
   void on_decision(int step, const Observation& obs, const OccupancyMap* map, const std::vector<ActionNode>& nodes,
                    int chosen) override {
     nodes_ = nodes;
@@ -41,7 +60,7 @@ class MapPictureRecorder final : public NavigationObserver {
       std::filesystem::create_directories(dir_);
       char name[32];
       std::snprintf(name, sizeof(name), "decision_%03d.png", step);
-      write_png(dir_ / name, draw_map_picture(*map, nodes, chosen, trail_, obs.pose));
+      write_png(dir_ / name, draw_map_picture(*map, nodes, chosen, trail_, obs.pose, {}, memory()));
     } catch (const std::exception& e) {
       error_ = e.what();
     }
@@ -50,7 +69,7 @@ class MapPictureRecorder final : public NavigationObserver {
   void on_frame(const Observation& obs, const OccupancyMap*, double) override { trail_.push_back(obs.pose.position); }
   // The map at the end of the episode with the last decision's nodes.
   void write_final(const std::filesystem::path& file, const OccupancyMap& map, const Pose& pose) const {
-    write_png(file, draw_map_picture(map, nodes_, chosen_, trail_, pose));
+    write_png(file, draw_map_picture(map, nodes_, chosen_, trail_, pose, {}, memory()));
   }
 
  private:
@@ -58,7 +77,11 @@ class MapPictureRecorder final : public NavigationObserver {
   bool per_decision_;
   std::vector<ActionNode> nodes_;
   int chosen_ = -1;
+  const MemoryGraph* memory() const { return has_memory_ ? &memory_ : nullptr; }
   std::vector<Eigen::Vector3d> trail_;  // every frame's position: the flown path
+  std::filesystem::path memory_dir_;    // "" = no JSON
+  MemoryGraph memory_;
+  bool has_memory_ = false;
   std::string error_;
 };
 
@@ -73,12 +96,16 @@ EpisodeRecord judge_episode(const Episode& episode, const NavigationOutcome& o, 
   r.frames = o.frames;
   r.path_length = o.path_length;
   r.trajectory = o.trajectory;
+  r.object_nodes = o.object_nodes;
+  r.observation_nodes = o.observation_nodes;
+  r.shortcut_triggers = o.shortcut_triggers;
   r.final_pose = o.final_observation.pose;
   r.stopped = o.termination == Termination::stopped;
   r.collided = o.termination == Termination::collision;
-  r.final_distance = truth.distance_to_instance(episode.goal_object_id, r.final_pose.position);
-  r.final_visible_pixels = truth.visible_pixels(episode.goal_object_id, r.final_pose);
-  r.success = r.stopped && r.final_distance <= success_distance && r.final_visible_pixels >= truth.min_visible_pixels();
+  const SuccessJudgement j = judge_success(truth, episode.goal_object_id, r.final_pose, r.stopped, success_distance);
+  r.final_distance = j.distance;
+  r.final_visible_pixels = j.visible_pixels;
+  r.success = j.success;
   r.spl = success_weighted_path_length(r.success, r.geodesic_distance, r.path_length);
   return r;
 }
@@ -86,7 +113,8 @@ EpisodeRecord judge_episode(const Episode& episode, const NavigationOutcome& o, 
 EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dataset& dataset,
                           const EvaluationOptions& opt) {
   if (!p.environment) throw ConfigError("pipeline.environment: evaluation needs an environment");
-  ResultsFolder results(opt.out_dir, config_yaml);
+  const DatasetStamp stamp = dataset_stamp(dataset, opt.dataset_dir);
+  ResultsFolder results(opt.out_dir, config_yaml, &stamp);
 
   std::vector<const Episode*> selected;
   for (const auto& e : dataset.episodes)
@@ -112,10 +140,13 @@ EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dat
     ImageRGB goal, final_view;
     const bool map_pictures = opt.pictures && opt.map_pictures != "none" && p.occupancy_map;
     const std::filesystem::path picture = results.picture_path(ep->episode_id);
-    MapPictureRecorder recorder(picture.parent_path() / ep->episode_id, opt.map_pictures == "decisions");
+    MapPictureRecorder recorder(picture.parent_path() / ep->episode_id, opt.map_pictures == "decisions",
+                                p.settings.eval.memory_json ? opt.out_dir / "memory" / ep->episode_id
+                                                            : std::filesystem::path());
+    const bool observe = map_pictures || p.settings.eval.memory_json;
     try {
       goal = p.environment->goal_image(*ep, opt.dataset_dir);
-      const NavigationOutcome outcome = navigate(p, *ep, goal, nav, map_pictures ? &recorder : nullptr);
+      const NavigationOutcome outcome = navigate(p, *ep, goal, nav, observe ? &recorder : nullptr);
       final_view = outcome.final_observation.rgb;
       const GroundTruth* truth = p.environment->ground_truth();
       if (!truth) throw Error("environment '" + p.environment->dataset_name() + "' has no ground truth to judge episodes");

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "qnav/mapping/voxel_traversal.hpp"
+#include "qnav/memory/memory_graph.hpp"
 
 namespace qnav {
 
@@ -38,10 +39,34 @@ bool clip(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Align
   return t0 <= t1;
 }
 
+template <class Project>
+void draw_memory(cv::Mat& m, const MemoryGraph& memory, const Project& project) {
+  const auto& obs = memory.observations();
+  for (const auto& e : memory.object_edges())
+    cv::line(m, project(memory.objects()[e.object].box.center()), project(obs[e.observation].position),
+             cv::Scalar(235, 200, 170), 1, cv::LINE_AA);
+  for (const auto& [a, b] : memory.temporal_edges())
+    cv::line(m, project(obs[a].position), project(obs[b].position), cv::Scalar(200, 90, 30), 1, cv::LINE_AA);
+  for (const auto& n : obs) cv::circle(m, project(n.position), 3, cv::Scalar(200, 90, 30), cv::FILLED, cv::LINE_AA);
+  static const int edges[12][2] = {{0, 1}, {0, 2}, {1, 3}, {2, 3}, {4, 5}, {4, 6}, {5, 7}, {6, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  for (const auto& n : memory.objects()) {
+    const double s = std::clamp(memory.goal_similarity(n), 0.0, 1.0);
+    // BGR: grey for unlike the goal, through orange, to red for like it.
+    const cv::Scalar colour(120 * (1 - s), 120 + 40 * s - 140 * s * s, 120 + 135 * s);
+    cv::Point2d c[8];
+    for (int k = 0; k < 8; ++k) c[k] = project(n.box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
+    for (const auto& e : edges) cv::line(m, c[e[0]], c[e[1]], colour, s > 0.6 ? 2 : 1, cv::LINE_AA);
+    if (s > 0.6)
+      cv::putText(m, n.label, project(n.box.max()) + cv::Point2d(3, -3), cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1,
+                  cv::LINE_AA);
+  }
+}
+
 }  // namespace
 
 ImageRGB draw_map_picture(const OccupancyMap& map, const std::vector<ActionNode>& nodes, int chosen,
-                          const std::vector<Eigen::Vector3d>& path, const Pose& pose, const MapPictureOptions& o) {
+                          const std::vector<Eigen::Vector3d>& path, const Pose& pose, const MapPictureOptions& o,
+                          const MemoryGraph* memory) {
   ImageRGB img(o.width, o.height, 255);
   Eigen::AlignedBox3d box = map.known_bounds();
   for (const auto& n : nodes) box.extend(n.viewpoint.position);
@@ -119,6 +144,7 @@ ImageRGB draw_map_picture(const OccupancyMap& map, const std::vector<ActionNode>
     const Eigen::Vector3d q = p - centre;
     return cv::Point2d(q.dot(right) / scale + 0.5 * o.width, 0.5 * o.height - q.dot(up) / scale);
   };
+  if (memory) draw_memory(m, *memory, project);
   std::vector<cv::Point> line;
   for (const auto& p : path) line.emplace_back(project(p));
   if (line.size() >= 2) cv::polylines(m, line, false, cv::Scalar(20, 20, 20), 2, cv::LINE_AA);

@@ -3,6 +3,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+#include <iomanip>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -36,9 +38,88 @@ std::string result_identity(const std::string& yaml) {
     return yaml;
   }
 }
+
+nlohmann::json stamp_json(const DatasetStamp& d) {
+  nlohmann::json j{{"fingerprint", d.fingerprint}, {"dir", d.dir.string()}, {"dataset", d.name},
+                   {"split", d.split},             {"seed", d.seed},         {"episodes", d.episodes},
+                   {"episode_settings", nlohmann::json::object()}};
+  for (const auto& [key, value] : d.episode_settings) j["episode_settings"][key] = value;
+  return j;
+}
+
+DatasetStamp read_stamp(const fs::path& file) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(slurp(file));
+    DatasetStamp d;
+    d.fingerprint = j.at("fingerprint").get<std::string>();
+    d.dir = j.at("dir").get<std::string>();
+    d.name = j.at("dataset").get<std::string>();
+    d.split = j.at("split").get<std::string>();
+    d.seed = j.at("seed").get<std::uint64_t>();
+    d.episodes = j.at("episodes").get<int>();
+    for (const auto& [key, value] : j.at("episode_settings").items()) d.episode_settings[key] = value.get<double>();
+    return d;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(file.string() + ": not a dataset stamp (" + e.what() + "); move the folder aside or use another --out");
+  }
+}
+
+std::string number_text(double v) {
+  std::ostringstream os;
+  os << std::setprecision(12) << v;
+  return os.str();
+}
+
+std::string describe(const DatasetStamp& d) {
+  return d.dir.string() + " (" + d.name + "/" + d.split + ", seed " + std::to_string(d.seed) + ", " +
+         std::to_string(d.episodes) + " episodes, fingerprint " + d.fingerprint + ")";
+}
+
+// "seed 0 -> 1; camera.width 256 -> 128", or what is left when every listed field agrees.
+std::string differences(const DatasetStamp& was, const DatasetStamp& now) {
+  std::vector<std::string> out;
+  if (was.name != now.name || was.split != now.split)
+    out.push_back("dataset " + was.name + "/" + was.split + " -> " + now.name + "/" + now.split);
+  if (was.seed != now.seed) out.push_back("seed " + std::to_string(was.seed) + " -> " + std::to_string(now.seed));
+  if (was.episodes != now.episodes)
+    out.push_back("episodes " + std::to_string(was.episodes) + " -> " + std::to_string(now.episodes));
+  std::set<std::string> keys;
+  for (const auto& kv : was.episode_settings) keys.insert(kv.first);
+  for (const auto& kv : now.episode_settings) keys.insert(kv.first);
+  for (const auto& key : keys) {
+    const auto a = was.episode_settings.find(key), b = now.episode_settings.find(key);
+    const bool in_was = a != was.episode_settings.end(), in_now = b != now.episode_settings.end();
+    if (in_was != in_now || (in_was && a->second != b->second))
+      out.push_back(key + " " + (in_was ? number_text(a->second) : "(not recorded)") + " -> " +
+                    (in_now ? number_text(b->second) : "(not recorded)"));
+  }
+  if (out.empty()) return "the episodes themselves (the dataset was regenerated or edited since)";
+  std::string text;
+  for (const auto& x : out) text += (text.empty() ? "" : "; ") + x;
+  return text;
+}
+
+void write_atomic(const fs::path& file, const std::string& text) {
+  const fs::path tmp = file.string() + ".tmp";
+  std::ofstream(tmp) << text;
+  fs::rename(tmp, file);
+}
 }  // namespace
 
-ResultsFolder::ResultsFolder(const fs::path& dir, const std::string& config_yaml) : dir_(dir) {
+DatasetStamp dataset_stamp(const Dataset& dataset, const fs::path& dir) {
+  DatasetStamp d;
+  d.fingerprint = dataset_fingerprint(dataset);
+  d.dir = dir;
+  d.name = dataset.name;
+  d.split = dataset.split;
+  d.seed = dataset.seed;
+  d.episodes = static_cast<int>(dataset.episodes.size());
+  d.episode_settings = dataset.episode_settings;
+  return d;
+}
+
+ResultsFolder::ResultsFolder(const fs::path& dir, const std::string& config_yaml, const DatasetStamp* dataset)
+    : dir_(dir) {
   fs::create_directories(dir_);
   const fs::path cfg = dir_ / "config.yaml";
   if (fs::exists(cfg)) {
@@ -51,7 +132,33 @@ ResultsFolder::ResultsFolder(const fs::path& dir, const std::string& config_yaml
     fs::rename(tmp, cfg);
   }
   const fs::path jsonl = dir_ / "episodes.jsonl";
-  if (!fs::exists(jsonl)) return;
+  const std::uintmax_t good_bytes = read_finished(jsonl);
+  if (dataset) check_dataset(*dataset);
+  // Only now, once the records are known to belong here: drop a torn last line.
+  if (fs::exists(jsonl) && good_bytes < fs::file_size(jsonl)) fs::resize_file(jsonl, good_bytes);
+}
+
+void ResultsFolder::check_dataset(const DatasetStamp& dataset) const {
+  const fs::path file = dir_ / "dataset.json";
+  const bool stamped = fs::exists(file);
+  if (!finished_.empty()) {
+    const std::string count =
+        std::to_string(finished_.size()) + " finished episode" + (finished_.size() == 1 ? "" : "s");
+    const std::string how = "; use another --out folder, or delete " + dir_.string() + " to start over";
+    if (!stamped)
+      throw Error(dir_.string() + ": holds " + count + " but no dataset.json (written by an older qnav), so they " +
+                  "cannot be told apart from episodes of " + describe(dataset) + how);
+    const DatasetStamp was = read_stamp(file);
+    if (was.fingerprint == dataset.fingerprint) return;
+    throw Error(dir_.string() + ": holds " + count + " of another dataset: they were run on " + describe(was) +
+                ", this run reads " + describe(dataset) + "; what differs: " + differences(was, dataset) + how);
+  }
+  if (!stamped || read_stamp(file).fingerprint != dataset.fingerprint)
+    write_atomic(file, stamp_json(dataset).dump(1) + "\n");
+}
+
+std::uintmax_t ResultsFolder::read_finished(const fs::path& jsonl) {
+  if (!fs::exists(jsonl)) return 0;
   std::ifstream in(jsonl);
   std::string line;
   std::uintmax_t good_bytes = 0, offset = 0;
@@ -76,8 +183,7 @@ ResultsFolder::ResultsFolder(const fs::path& dir, const std::string& config_yaml
                   " (written by another qnav version? move the folder aside or use another --out)");
     }
   }
-  in.close();
-  if (good_bytes < fs::file_size(jsonl)) fs::resize_file(jsonl, good_bytes);
+  return good_bytes;
 }
 
 void ResultsFolder::append(const EpisodeRecord& record) {

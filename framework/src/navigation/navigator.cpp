@@ -1,12 +1,23 @@
 #include "qnav/navigation/navigator.hpp"
 
+#include <functional>
+
 #include "qnav/error.hpp"
+#include "qnav/memory/perception.hpp"
 
 namespace qnav {
 
 namespace {
 void require(bool ok, const char* slot) {
   if (!ok) throw ConfigError(std::string("pipeline.") + slot + ": the navigation loop needs this stage");
+}
+
+// FNV-1a of the episode id mixed with the run's seed: a per-episode seed that does not
+// depend on the order episodes run in.
+std::uint64_t episode_seed(std::uint64_t seed, const std::string& id) {
+  std::uint64_t h = 1469598103934665603ull ^ (seed * 0x9E3779B97F4A7C15ull);
+  for (unsigned char c : id) h = (h ^ c) * 1099511628211ull;
+  return h;
 }
 }  // namespace
 
@@ -22,6 +33,9 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
   const CameraModel camera = p.settings.camera.model();
 
   NavigationOutcome out;
+  MemoryGraph memory(p.settings.memory);
+  Perception perception(p, memory);
+  const bool has_memory = perception.active();
   if (p.occupancy_map) p.occupancy_map->reset();
   for (auto& [name, gen] : p.node_generators) gen->reset();
   p.selection_policy->reset();
@@ -29,56 +43,76 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
   if (p.stop_criterion) p.stop_criterion->reset(goal_image);
 
   Observation obs = p.environment->reset(episode);
+  // After the environment's reset: a simulated detector reads the new episode's goal image.
+  perception.reset(goal_image, episode_seed(static_cast<std::uint64_t>(p.settings.seed), episode.episode_id));
   auto integrate = [&](const Observation& o) {
     if (p.occupancy_map) p.occupancy_map->integrate(o.depth, o.pose, camera);
     out.trajectory.push_back(o.pose.position);
     ++out.frames;
     if (observer) observer->on_frame(o, p.occupancy_map.get(), out.path_length);
   };
+  // Every exit goes through here, so the outcome always carries the final state.
+  auto finish = [&](Termination t, std::string reason, int steps) {
+    out.termination = t;
+    out.reason = std::move(reason);
+    out.steps = steps;
+    out.final_observation = obs;
+    out.object_nodes = static_cast<int>(memory.objects().size());
+    out.observation_nodes = static_cast<int>(memory.observations().size());
+    return out;
+  };
+  auto decide_stop = [&](const FramePerception& frame, int step) {
+    if (!p.stop_criterion) return StopDecision{};
+    StopInput in;
+    in.observation = &obs;
+    in.memory = has_memory ? &memory : nullptr;
+    in.perception = has_memory ? &frame : nullptr;
+    in.step = step;
+    return p.stop_criterion->decide(in);
+  };
   integrate(obs);
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   int planning_failures = 0;
+  FramePerception frame;
+  const int stride = p.settings.memory.frame_stride;
 
   for (int step = 0; step < options.step_limit; ++step) {
-    // Stop criterion(goal, observation) -> stop, or the next decision.
-    const StopDecision stop = p.stop_criterion ? p.stop_criterion->decide(obs) : StopDecision{};
-    if (stop.stop) {
-      out.termination = Termination::stopped;
-      out.reason = stop.reason;
-      out.steps = step;
-      out.final_observation = obs;
-      return out;
-    }
+    // Detector + encoders -> memory update; matcher -> shortcut suspects.
+    frame = perception.observe(obs, step);
+    perception.update_shortcuts(obs, frame);
+    out.shortcut_triggers += frame.shortcut_triggered ? 1 : 0;
+    if (observer && has_memory) observer->on_memory(step, memory);
+    // Stop criterion(goal, observation, memory) -> stop, or the next decision.
+    const StopDecision stop = decide_stop(frame, step);
+    if (stop.stop) return finish(Termination::stopped, stop.reason, step);
     // Node generators -> action nodes.
     NodeGenerationInput gin;
     gin.map = p.occupancy_map.get();
     gin.observation = &obs;
     gin.goal_image = &goal_image;
     gin.step = step;
+    gin.objects = has_memory ? &perception.suspects() : nullptr;
+    gin.memory = has_memory ? &memory : nullptr;
     std::vector<ActionNode> nodes;
     for (auto& [name, gen] : p.node_generators) {
       auto more = gen->generate(gin);
       nodes.insert(nodes.end(), more.begin(), more.end());
     }
-    if (nodes.empty()) {
-      out.termination = Termination::no_action_nodes;
-      out.reason = "no action nodes left";
-      out.steps = step;
-      out.final_observation = obs;
-      return out;
-    }
+    if (nodes.empty()) return finish(Termination::no_action_nodes, "no action nodes left", step);
     // Policy -> one action node; planner -> trajectory. A node the planner cannot reach is
     // dropped and the policy chooses again among the rest (a few times per decision).
     const std::vector<ActionNode> generated = observer ? nodes : std::vector<ActionNode>{};
     std::vector<int> origin(nodes.size());  // index in `generated` of each node still offered
     for (int i = 0; i < static_cast<int>(origin.size()); ++i) origin[i] = i;
     int flown = -1;
+    ActionNode flown_node;
     Trajectory traj;
     for (int attempt = 0; attempt < options.reselections && !nodes.empty(); ++attempt) {
       SelectionInput sin;
       sin.nodes = &nodes;
       sin.pose = obs.pose;
       sin.step = step;
+      sin.memory = gin.memory;
       const int chosen = p.selection_policy->select(sin);
       if (chosen < 0 || chosen >= static_cast<int>(nodes.size())) break;
       PlannerInput pin;
@@ -89,6 +123,7 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       traj = p.trajectory_planner->plan(pin);
       if (traj.samples.size() >= 2) {
         flown = origin[chosen];
+        flown_node = nodes[chosen];
         break;
       }
       nodes.erase(nodes.begin() + chosen);
@@ -96,13 +131,9 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     }
     if (observer) observer->on_decision(step, obs, p.occupancy_map.get(), generated, flown);
     if (traj.samples.size() < 2) {
-      if (++planning_failures >= options.max_planning_failures) {
-        out.termination = Termination::planning_failed;
-        out.reason = "no trajectory for " + std::to_string(planning_failures) + " decisions in a row";
-        out.steps = step + 1;
-        out.final_observation = obs;
-        return out;
-      }
+      if (++planning_failures >= options.max_planning_failures)
+        return finish(Termination::planning_failed,
+                      "no trajectory for " + std::to_string(planning_failures) + " decisions in a row", step + 1);
       continue;
     }
     planning_failures = 0;
@@ -113,32 +144,26 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       // Distance along the flight at each frame, for observers' curves.
       out.path_length = before + res.path_length * static_cast<double>(i + 1) / static_cast<double>(res.frames.size());
       integrate(res.frames[i]);
+      // The last frame is perceived at the next decision; others on the stride.
+      const bool last = i + 1 == res.frames.size();
+      if (has_memory && !last && stride > 0 && (i + 1) % stride == 0)
+        perception.observe(res.frames[i], step);
     }
     out.path_length = before + res.path_length;
     velocity = res.velocity;
     if (!res.frames.empty()) obs = res.frames.back();
-    if (res.collided) {
-      out.termination = Termination::collision;
-      out.reason = "collision";
-      out.steps = step + 1;
-      out.final_observation = obs;
-      return out;
-    }
-    if (options.max_path_length > 0 && out.path_length >= options.max_path_length) {
-      out.termination = Termination::step_limit;
-      out.reason = "distance budget reached";
-      out.steps = step + 1;
-      out.final_observation = obs;
-      return out;
-    }
+    if (res.collided) return finish(Termination::collision, "collision", step + 1);
+    // An inspection viewpoint was reached: if the stop does not fire at the next decision,
+    // this suspect counts one inspection more (Perception drops it after max_inspections).
+    if (flown_node.kind == ActionNode::Kind::shortcut) perception.inspected(flown_node.cluster);
+    if (options.max_path_length > 0 && out.path_length >= options.max_path_length)
+      return finish(Termination::step_limit, "distance budget reached", step + 1);
   }
   // The last decision's flight may have ended with the goal in view.
-  const StopDecision last = p.stop_criterion ? p.stop_criterion->decide(obs) : StopDecision{};
-  out.termination = last.stop ? Termination::stopped : Termination::step_limit;
-  out.reason = last.stop ? last.reason : "step limit reached";
-  out.steps = options.step_limit;
-  out.final_observation = obs;
-  return out;
+  frame = perception.observe(obs, options.step_limit);
+  const StopDecision last = decide_stop(frame, options.step_limit);
+  return finish(last.stop ? Termination::stopped : Termination::step_limit, last.stop ? last.reason : "step limit reached",
+                options.step_limit);
 }
 
 }  // namespace qnav

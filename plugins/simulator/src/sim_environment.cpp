@@ -110,6 +110,15 @@ int SimGroundTruth::visible_pixels(int id, const Pose& pose) const {
   return n;
 }
 
+InstanceImage SimGroundTruth::instance_image(const Pose& pose) const {
+  InstanceImage ids;
+  env_.current().renderer->render(pose, env_.options_.camera, nullptr, nullptr, &ids);
+  return ids;
+}
+
+// The goal image was rendered with the same camera at the episode's goal camera pose.
+InstanceImage SimGroundTruth::goal_instance_image() const { return instance_image(env_.episode_.goal_camera_pose); }
+
 double SimGroundTruth::clearance(const Eigen::Vector3d& p) const {
   return env_.current().renderer->distance(p.cast<float>(), 10.0f);
 }

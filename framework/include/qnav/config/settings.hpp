@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "qnav/config/param_spec.hpp"
+#include "qnav/memory/memory_options.hpp"
 #include "qnav/types/camera.hpp"
 
 namespace qnav {
@@ -74,6 +75,7 @@ struct EvalSettings {
   bool pictures = true;
   std::string map_pictures = "episode";  // "episode", "decisions" or "none"
   int max_planning_failures = 5;
+  bool memory_json = false;  // write the memory graph per decision: <out>/memory/<episode>/decision_NNN.json
 };
 
 // `qnav explore`: the exploration benchmark (explored fraction against distance flown).
@@ -96,6 +98,8 @@ struct Settings {
   DatasetSettings dataset;
   EvalSettings eval;
   ExploreSettings explore;
+  MemoryOptions memory;      // `memory:` the memory graph's update rules
+  ShortcutOptions shortcut;  // `shortcut:` the shortcut-node trigger
 
   // Validates every top-level section of `config` (unknown sections and keys are errors).
   static Settings from_config(const Config& config);
@@ -103,7 +107,8 @@ struct Settings {
 
 // Section name -> declared keys, in documentation order. `seed` is the top-level scalar.
 const std::vector<std::pair<std::string, ParamList>>& settings_schema();
-// Top-level keys that are not settings sections.
+// Top-level keys that are not settings sections (`seed`, `pipeline`, and `templates`: blocks
+// kept only for ${...} interpolation, e.g. one matcher's settings shared by two stages).
 const std::vector<std::string>& reserved_top_level_keys();
 
 }  // namespace qnav

@@ -39,6 +39,8 @@ struct EpisodeRecord {
   Pose final_pose;
   std::vector<Eigen::Vector3d> trajectory;  // flown positions at the camera rate
   double wall_seconds = 0.0;
+  // The memory graph at the end of the episode, and shortcut triggers (0 without memory).
+  int object_nodes = 0, observation_nodes = 0, shortcut_triggers = 0;
 };
 
 // Paper, "Evaluation Metrics": SPL_i = S_i * L_i / max(P_i, L_i).

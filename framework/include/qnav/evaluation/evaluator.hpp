@@ -1,8 +1,8 @@
 #pragma once
 // The evaluator: runs the navigation loop on every episode of a dataset, judges success with
 // the environment's ground truth (paper, "Evaluation Metrics": within task.success_distance of
-// the goal instance, the instance visible in the current observation, and stopped), and keeps
-// a results folder that a rerun resumes.
+// the goal instance, the instance visible in the current observation, and stopped; see
+// success.hpp), and keeps a results folder that a rerun on the same config and dataset resumes.
 #include <filesystem>
 #include <functional>
 #include <string>

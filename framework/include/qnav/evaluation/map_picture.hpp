@@ -3,7 +3,7 @@
 // voxels ray-cast from an oblique view above the scene (ceiling cut away, coloured by height,
 // shaded by face), the action nodes as red spheres (the chosen one larger, with its viewing
 // direction), the flown path in black and the drone in green. Built only from the map and the
-// loop's own data: no ground truth.
+// loop's own data (and the memory graph): no ground truth.
 #include <vector>
 
 #include "qnav/stages/occupancy_map.hpp"
@@ -21,8 +21,13 @@ struct MapPictureOptions {
   double node_radius = 0.12;     // spheres, m
 };
 
+class MemoryGraph;
+
+// With `memory`, the memory graph is drawn over the map: observation nodes as blue dots with
+// their temporal edges, object nodes as wireframe boxes coloured from grey (unlike the goal
+// object) to red (like it), labelled when similar, and object–observation edges as thin lines.
 ImageRGB draw_map_picture(const OccupancyMap& map, const std::vector<ActionNode>& nodes, int chosen,
                           const std::vector<Eigen::Vector3d>& path, const Pose& pose,
-                          const MapPictureOptions& options = {});
+                          const MapPictureOptions& options = {}, const MemoryGraph* memory = nullptr);
 
 }  // namespace qnav

@@ -1,23 +1,45 @@
 #pragma once
-// A results folder: config.yaml (merged), episodes.jsonl (appended and flushed as each episode
-// ends, so a killed run loses at most the episode in flight), summary.json, summary.md and
-// pictures/. Reopening a folder resumes: finished episodes are read back and skipped.
+// A results folder: config.yaml (merged), dataset.json (which dataset its episodes came from),
+// episodes.jsonl (appended and flushed as each episode ends, so a killed run loses at most the
+// episode in flight), summary.json, summary.md and pictures/. Reopening a folder resumes:
+// finished episodes are read back and skipped.
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "qnav/episode_io.hpp"
 #include "qnav/evaluation/episode_record.hpp"
 #include "qnav/evaluation/metrics.hpp"
 
 namespace qnav {
 
+// What a results folder keeps of its dataset (dataset.json). Episode ids repeat across
+// datasets ("test_easy_000"), so without it a resume on a regenerated or another dataset
+// would skip new episodes as finished and mix the results of two sets of episodes.
+struct DatasetStamp {
+  std::string fingerprint;  // dataset_fingerprint(): equal fingerprints, same episodes
+  std::filesystem::path dir;  // where the dataset was read from (a moved dataset still matches)
+  std::string name, split;
+  std::uint64_t seed = 0;
+  int episodes = 0;
+  std::map<std::string, double> episode_settings;
+};
+DatasetStamp dataset_stamp(const Dataset& dataset, const std::filesystem::path& dir);
+
 class ResultsFolder {
  public:
   // Creates `dir` if needed. If it already holds a config.yaml that differs from
   // `config_yaml` outside its `eval` section, throws Error: results of two configs must not mix.
-  ResultsFolder(const std::filesystem::path& dir, const std::string& config_yaml);
+  // With `dataset`, the same holds for the dataset: finished records made on a dataset of
+  // another fingerprint, or in a folder that does not say which dataset they came from, are
+  // an Error naming both datasets and what differs; nothing is deleted. A folder without
+  // finished records takes the new stamp.
+  ResultsFolder(const std::filesystem::path& dir, const std::string& config_yaml,
+                const DatasetStamp* dataset = nullptr);
 
   const std::filesystem::path& dir() const { return dir_; }
   // Records already in episodes.jsonl. A torn last line (a run killed mid-write) is dropped
@@ -31,6 +53,10 @@ class ResultsFolder {
   size_t dropped_lines() const { return dropped_; }
 
  private:
+  // Reads the complete records; returns the bytes they take (a torn last line lies beyond).
+  std::uintmax_t read_finished(const std::filesystem::path& jsonl);
+  void check_dataset(const DatasetStamp& dataset) const;
+
   std::filesystem::path dir_;
   std::vector<EpisodeRecord> finished_;
   std::set<std::string> finished_ids_;

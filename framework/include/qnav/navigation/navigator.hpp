@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "qnav/evaluation/episode_record.hpp"
+#include "qnav/memory/memory_graph.hpp"
 #include "qnav/pipeline.hpp"
 
 namespace qnav {
@@ -18,6 +19,10 @@ struct NavigationOutcome {
   double path_length = 0.0;
   Observation final_observation;
   std::vector<Eigen::Vector3d> trajectory;
+  // The memory graph at the end (zero without one) and how often the shortcut trigger fired.
+  int object_nodes = 0;
+  int observation_nodes = 0;
+  int shortcut_triggers = 0;
 };
 
 struct NavigatorOptions {
@@ -39,6 +44,8 @@ class NavigationObserver {
                            const std::vector<ActionNode>& /*nodes*/, int /*chosen*/) {}
   // After each frame was integrated; `path_length` flown so far.
   virtual void on_frame(const Observation& /*observation*/, const OccupancyMap* /*map*/, double /*path_length*/) {}
+  // The memory graph after each decision's perception (only when the pipeline builds one).
+  virtual void on_memory(int /*step*/, const MemoryGraph& /*memory*/) {}
 };
 
 // Runs one episode with the pipeline's stages. Exceptions from plugins propagate (the

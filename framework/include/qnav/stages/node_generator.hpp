@@ -10,6 +10,7 @@
 namespace qnav {
 
 class OccupancyMap;
+class MemoryGraph;
 
 // An object that may be the goal instance (from the object layer of the memory graph once
 // feature matching fires): the input of object-inspection viewpoints (Eq. 4).
@@ -26,6 +27,10 @@ struct NodeGenerationInput {
   const ImageRGB* goal_image = nullptr;     // I_g
   int step = 0;                             // decision index in the episode
   const std::vector<SuspectedObject>* objects = nullptr;  // suspected goal objects (may be null)
+  // The environment memory graph (null when the pipeline has no detector and no observation
+  // encoder). Generators connect their nodes to its observation nodes (ActionNode::
+  // observation_node is an ObservationNode::id). Read during the call only.
+  const MemoryGraph* memory = nullptr;
 };
 
 // Produces action nodes: exploration viewpoints around frontier clusters (Eq. 3) or

@@ -7,10 +7,15 @@
 
 namespace qnav {
 
+class MemoryGraph;
+
 struct SelectionInput {
   const std::vector<ActionNode>* nodes = nullptr;
   Pose pose;
   int step = 0;
+  // The environment memory graph the nodes link into (null when the pipeline builds none).
+  // Read during the call only.
+  const MemoryGraph* memory = nullptr;
 };
 
 // Picks one action node per decision (paper: graph encoder + pointer network, PPO).

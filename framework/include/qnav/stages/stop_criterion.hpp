@@ -7,10 +7,21 @@
 
 namespace qnav {
 
+class MemoryGraph;
+struct FramePerception;
+
 struct StopDecision {
   bool stop = false;
   double confidence = 0.0;  // the criterion's own score, for logs
   std::string reason;
+};
+
+// What a stop criterion sees after a decision. Read during the call only.
+struct StopInput {
+  const Observation* observation = nullptr;     // the latest observation; never null
+  const MemoryGraph* memory = nullptr;          // null when the pipeline builds no memory graph
+  const FramePerception* perception = nullptr;  // this frame's detections and object nodes (null: none)
+  int step = 0;                                 // decision index
 };
 
 // Decides when the goal instance is in view and the agent should stop
@@ -22,7 +33,13 @@ class StopCriterion : public Plugin {
   // Called once per episode with the goal image I_g.
   virtual void reset(const ImageRGB& goal_image) = 0;
   // Called after every decision with the latest observation.
-  virtual StopDecision decide(const Observation& observation) = 0;
+  virtual StopDecision decide(const StopInput& input) = 0;
+  // For callers with an observation only (tools, tests): no memory, step 0.
+  StopDecision decide(const Observation& observation) {
+    StopInput in;
+    in.observation = &observation;
+    return decide(in);
+  }
 };
 
 }  // namespace qnav

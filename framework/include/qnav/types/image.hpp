@@ -24,5 +24,6 @@ struct Image {
 using ImageRGB = Image<std::uint8_t, 3>;   // 8-bit RGB
 using DepthImage = Image<float, 1>;        // metric z-depth in metres; NaN or 0 = no reading
 using InstanceImage = Image<std::int32_t, 1>;  // simulator ground truth only (-1 = background)
+using MaskImage = Image<std::uint8_t, 1>;      // a binary object mask (non-zero = object)
 
 }  // namespace qnav

@@ -29,6 +29,8 @@ struct FrontierCentroidOptions {
 
 class FrontierCentroids {
  public:
+  // The observation layer its nodes connect to (the memory graph's, when the loop has one).
+  ObservationNodes& observation_nodes() { return observations_; }
   explicit FrontierCentroids(const FrontierCentroidOptions& options);
   void reset();
   std::vector<ActionNode> generate(const OccupancyMap& map, const Pose& pose);

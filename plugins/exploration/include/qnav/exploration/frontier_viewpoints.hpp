@@ -51,6 +51,8 @@ struct ViewpointCandidate {
 
 class FrontierViewpoints {
  public:
+  // The observation layer its nodes connect to (the memory graph's, when the loop has one).
+  ObservationNodes& observation_nodes() { return observations_; }
   explicit FrontierViewpoints(const FrontierViewpointOptions& options);
   void reset();
   // One decision: update frontiers and clusters, (re)generate candidates of changed clusters,

@@ -38,6 +38,8 @@ struct InspectionCandidate {
 
 class ObjectViewpoints {
  public:
+  // The observation layer its nodes connect to (the memory graph's, when the loop has one).
+  ObservationNodes& observation_nodes() { return observations_; }
   explicit ObjectViewpoints(const ObjectViewpointOptions& options);
   void reset();
   // Candidates for one box (no path lengths): the sampling, the safety and clearance filters and Cov.

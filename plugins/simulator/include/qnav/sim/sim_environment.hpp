@@ -68,6 +68,8 @@ class SimGroundTruth final : public GroundTruth {
   const std::vector<ObjectInstance>& instances() const override;
   int goal_instance() const override;
   int visible_pixels(int id, const Pose& pose) const override;
+  InstanceImage instance_image(const Pose& pose) const override;
+  InstanceImage goal_instance_image() const override;
   double clearance(const Eigen::Vector3d& p) const override;
   std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d& from) const override;
   double success_yaw(const Eigen::Vector3d& p) const override;

@@ -1,0 +1,24 @@
+# The paper's full pipeline with a hand-written selection rule in place of the learned policy:
+# the memory graph (object and observation layers, Eq. 1-2) built from the simulated
+# open-vocabulary detector (an ORACLE: it reads the simulator's instance masks, with a noise
+# model), colour-histogram encoders for r^obs / r^obj, WordNet label embeddings for c^obj,
+# exploration viewpoints (Eq. 3), shortcut viewpoints around the suspected goal object when
+# ORB matching fires (Eq. 4), memory_greedy selection (score + a bonus for nodes whose
+# observation node sees objects like the goal) and the memory's goal-object stop.
+defaults: [../benchmark.yaml]
+pipeline:
+  occupancy_map:
+    type: octomap
+    resolution: ${map.resolution}
+    max_range: ${map.max_range}
+  detector: {type: simulated, oracle: true}
+  observation_encoder: {type: color_histogram}
+  object_encoder: {type: color_histogram}
+  label_encoder: {type: wordnet}
+  feature_matcher: ${templates.matcher}
+  node_generators:
+    frontier: {type: frontier_viewpoints}
+    shortcut: {type: object_viewpoints}
+  selection_policy: {type: memory_greedy}
+  trajectory_planner: {type: astar_follower, horizon: 3.0}
+  stop_criterion: {type: goal_object}

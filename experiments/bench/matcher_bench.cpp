@@ -1,0 +1,118 @@
+// Perception benchmarks: the feature matchers and the label encoders, loaded through the
+// registry as a pipeline loads them.
+//   matcher/orb, matcher/sift, matcher/akaze   one goal/view pair (256x256 renders) per
+//       iteration, 1 thread: the goal seen from a room's centre, the view from 0.3 m to the
+//       side turned 15°, cycling over the rooms of the bench apartment
+//   encoder/wordnet          one label per iteration, cache off (the WordNet search every time)
+//   encoder/wordnet/cached   one label per iteration from a few repeated labels, cache on
+//   encoder/label_id         one label per iteration (a hash lookup), for scale
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <opencv2/core/utility.hpp>
+
+#include "bench_scene.hpp"
+#include "qnav/config/settings.hpp"
+#include "qnav/plugin/registry.hpp"
+#include "qnav/stages/encoders.hpp"
+#include "qnav/stages/feature_matcher.hpp"
+
+using namespace qnav;
+using namespace qnav::bench;
+
+namespace {
+
+PluginRegistry& registry() {
+  static PluginRegistry reg({QNAV_BUILD_PLUGIN_DIR});
+  return reg;
+}
+
+// Default top-level settings, built outside the template below: GCC 12 fails with an
+// internal error on a `Settings{}` temporary inside a function template.
+const Settings& default_settings() {
+  static const Settings s;
+  return s;
+}
+
+template <class StageT>
+std::unique_ptr<StageT> make_stage(const std::string& yaml, const std::string& key) {
+  StageConfig sc;
+  sc.node = YAML::Load(yaml);
+  sc.key_path = key;
+  return registry().create<StageT>(sc, default_settings());
+}
+
+struct ImagePair {
+  ImageRGB goal, view;
+};
+
+// One pair per room: the first recorded pose of the room and a pose beside it.
+const std::vector<ImagePair>& image_pairs() {
+  static const std::vector<ImagePair> pairs = [] {
+    std::vector<ImagePair> out;
+    const auto& frames = recorded_flight();
+    for (size_t i = 0; i < frames.size(); i += 8) {
+      const Pose& p = frames[i].pose;
+      const double yaw = p.yaw();
+      const Eigen::Vector3d side(-std::sin(yaw), std::cos(yaw), 0.0);
+      ImagePair pair;
+      renderer().render(p, camera(), &pair.goal, nullptr, nullptr);
+      renderer().render(Pose::from_position_yaw(p.position + 0.3 * side, yaw + 15.0 * M_PI / 180.0), camera(),
+                        &pair.view, nullptr, nullptr);
+      out.push_back(std::move(pair));
+    }
+    return out;
+  }();
+  return pairs;
+}
+
+void matcher(benchmark::State& state, const std::string& type) {
+  cv::setNumThreads(1);
+  auto m = make_stage<FeatureMatcher>("{type: " + type + "}", "pipeline.feature_matcher");
+  const auto& pairs = image_pairs();
+  size_t i = 0;
+  double inliers = 0, keypoints = 0;
+  for (auto _ : state) {
+    const ImagePair& p = pairs[i++ % pairs.size()];
+    const MatchResult r = m->match(p.goal, p.view);
+    inliers += r.inliers;
+    keypoints += r.keypoints_a;
+    benchmark::DoNotOptimize(r.inliers);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["inliers"] = benchmark::Counter(inliers / std::max<double>(1, state.iterations()));
+  state.counters["keypoints"] = benchmark::Counter(keypoints / std::max<double>(1, state.iterations()));
+}
+BENCHMARK_CAPTURE(matcher, orb, "orb")->Name("matcher/orb")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(matcher, sift, "sift")->Name("matcher/sift")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(matcher, akaze, "akaze")->Name("matcher/akaze")->Unit(benchmark::kMillisecond);
+
+// Labels an indoor detector emits: single nouns, compounds, head-noun fallbacks.
+const std::vector<std::string> kLabels = {
+    "chair",      "armchair", "sofa",         "couch",    "bed",      "table",   "coffee table", "dining table",
+    "desk",       "cabinet",  "shelf",        "bookcase", "wardrobe", "dresser", "tv stand",     "lamp",
+    "floor lamp", "plant",    "potted plant", "vase",     "tv",       "laptop",  "refrigerator", "oven",
+    "microwave",  "sink",     "toilet",       "bathtub",  "shower",   "mirror",  "towel",        "pillow",
+    "blanket",    "curtain",  "rug",          "door",     "window",   "clock",   "book",         "painting"};
+
+void label_encoder(benchmark::State& state, const std::string& yaml, size_t distinct) {
+  auto e = make_stage<LabelEncoder>(yaml, "pipeline.label_encoder");
+  const size_t n = std::min(distinct, kLabels.size());
+  size_t i = 0;
+  for (auto _ : state) {
+    const std::vector<float> v = e->encode(kLabels[i++ % n]);
+    benchmark::DoNotOptimize(v.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(label_encoder, wordnet, "{type: wordnet, cache: false}", kLabels.size())
+    ->Name("encoder/wordnet")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(label_encoder, wordnet_cached, "{type: wordnet}", 5)
+    ->Name("encoder/wordnet/cached")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(label_encoder, label_id, "{type: label_id, unknown: zero}", kLabels.size())
+    ->Name("encoder/label_id")
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace

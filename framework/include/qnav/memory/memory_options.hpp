@@ -1,0 +1,54 @@
+#pragma once
+// Update rules of the environment memory graph (paper, "Environment Memory Graph Update") and
+// of the shortcut-node trigger ("Shortcut action nodes"). The defaults here are the single
+// source of the `memory:` and `shortcut:` config sections' defaults.
+namespace qnav {
+
+struct MemoryOptions {
+  // Frames along a flight that also go through perception (detector, encoders, memory update):
+  // every n-th one; 0 = only the frame each decision is taken from (the paper's step t).
+  int frame_stride = 0;
+  // Observation layer: a frame becomes a new observation node when its embedding's cosine
+  // similarity to every stored node within `observation_radius` is below this ("if the
+  // similarity score falls below a predefined threshold").
+  double observation_similarity = 0.9;
+  // Only stored nodes this close (metres) are compared: a white wall in another room must not
+  // absorb the frame, or its objects would be linked to a far viewpoint.
+  double observation_radius = 1.5;
+  // Object layer: detections below this score are ignored.
+  double min_detection_score = 0.25;
+  // Detections whose mask (or box) has fewer valid depth pixels are ignored.
+  int min_object_pixels = 30;
+  // Objects farther than this (median depth, metres) are ignored: their boxes are too coarse.
+  double max_object_depth = 6.0;
+  // Back-projection: mask pixels farther than this from the mask's median depth are outliers
+  // (background seen through a chair, the wall behind a lamp), metres.
+  double depth_band = 0.6;
+  // The box spans these percentiles of the kept points on each axis (robust to stray pixels).
+  double box_percentile = 0.05;
+  // A detection merges into an existing object node when their boxes overlap or their centres
+  // are within `merge_distance` metres, and their visual features' cosine similarity is at
+  // least `merge_similarity`.
+  double merge_distance = 0.5;
+  double merge_similarity = 0.5;
+  // Only observation–object edges shorter than this are kept, metres (every detection is
+  // within max_object_depth of its frame anyway).
+  double max_edge_distance = 8.0;
+};
+
+// When the matcher fires, the suspected goal object is retrieved from the memory (Eq. 4's input).
+struct ShortcutOptions {
+  // Correspondences between I_g and the current view that trigger a shortcut (paper: "if the
+  // number of matched keypoints exceeds a predefined threshold").
+  int min_count = 20;
+  bool count_inliers = true;  // count RANSAC inliers (true) or putative matches
+  // The retrieved object (the one linked to the current observation node most similar to the
+  // goal object) must be at least this similar to be suspected.
+  double min_similarity = 0.3;
+  // A suspect whose inspection viewpoints were flown this many times without the stop firing
+  // is dropped (it was not the goal).
+  int max_inspections = 2;
+  int max_suspects = 3;  // suspects kept at once (the most similar)
+};
+
+}  // namespace qnav

@@ -1,0 +1,64 @@
+#pragma once
+// The semantic half of one decision (paper, "Environment Memory Graph Update" and "Shortcut
+// action nodes"): the detector and the three encoders turn a frame into memory-graph updates,
+// the goal image I_g into the goal description, and the feature matcher into shortcut triggers
+// whose suspected objects feed the object-inspection generators (Eq. 4). The navigation loop
+// owns one; it reads only the pipeline's stages and the loop's own observations.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "qnav/memory/memory_graph.hpp"
+#include "qnav/stages/node_generator.hpp"
+#include "qnav/types/camera.hpp"
+#include "qnav/types/observation.hpp"
+
+namespace qnav {
+
+class Pipeline;
+
+// What perception made of one frame.
+struct FramePerception {
+  int observation_node = -1;          // the frame's observation node (-1: no memory)
+  std::vector<Detection> detections;  // detections that entered the object layer
+  std::vector<int> object_nodes;      // their object node ids, in order
+  int match_count = -1;               // goal matcher correspondences (-1: matcher not run)
+  bool shortcut_triggered = false;
+};
+
+class Perception {
+ public:
+  // Stages come from `pipeline` (any may be null); `memory` is updated in place. Both must
+  // outlive this object.
+  Perception(Pipeline& pipeline, MemoryGraph& memory);
+
+  // True when the pipeline has a detector or an observation encoder: the memory is built.
+  bool active() const;
+  // A new episode: clears the memory and the suspects, detects and encodes I_g.
+  // `episode_seed` reseeds stochastic detectors (simulated noise) per episode.
+  void reset(const ImageRGB& goal_image, std::uint64_t episode_seed);
+  // Integrates one frame into the memory. `step` is the decision index.
+  FramePerception observe(const Observation& observation, int step);
+  // The shortcut trigger at a decision: when the matcher's count between I_g and the view
+  // reaches shortcut.min_count, the object node linked to the current observation node most
+  // similar to the goal object becomes (or stays) a suspect.
+  void update_shortcuts(const Observation& observation, FramePerception& frame);
+  // A shortcut node generated for object node `object` was flown to and the stop did not fire.
+  void inspected(int object);
+  const std::vector<SuspectedObject>& suspects() const { return suspects_; }
+
+ private:
+  Pipeline& p_;
+  MemoryGraph& memory_;
+  CameraModel camera_;
+  ShortcutOptions shortcut_;
+  ImageRGB goal_image_;
+  std::vector<SuspectedObject> suspects_;
+  std::vector<int> inspections_;  // per object node id
+};
+
+// The goal object among the detections of I_g: the most confident detection whose box
+// contains the image centre, else the largest box; -1 when there is none.
+int goal_object_index(const std::vector<Detection>& detections, int width, int height);
+
+}  // namespace qnav

@@ -1,0 +1,207 @@
+// The environment memory graph: update rules of "Environment Memory Graph Update" (Eq. 1, 2).
+#include "qnav/memory/memory_graph.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "qnav/error.hpp"
+
+namespace qnav {
+
+double cosine_similarity(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.empty() || b.empty()) return 0.0;
+  if (a.size() != b.size())
+    throw Error("cosine_similarity: feature lengths differ (" + std::to_string(a.size()) + " vs " +
+                std::to_string(b.size()) + "): two different encoders' features were compared");
+  double ab = 0, aa = 0, bb = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ab += static_cast<double>(a[i]) * b[i];
+    aa += static_cast<double>(a[i]) * a[i];
+    bb += static_cast<double>(b[i]) * b[i];
+  }
+  if (aa <= 0 || bb <= 0) return 0.0;
+  return ab / std::sqrt(aa * bb);
+}
+
+MemoryGraph::MemoryGraph(MemoryOptions options) : options_(options) {}
+
+void MemoryGraph::reset() {
+  goal_ = GoalDescription{};
+  objects_.clear();
+  observations_.clear();
+  object_edges_.clear();
+  temporal_edges_.clear();
+  current_ = -1;
+}
+
+void MemoryGraph::set_goal(GoalDescription goal) {
+  goal_ = std::move(goal);
+  for (auto& o : observations_) o.goal_similarity = cosine_similarity(o.visual, goal_.visual);
+  for (auto& n : objects_) {
+    n.visual_similarity = cosine_similarity(n.visual, goal_.object_visual);
+    n.semantic_similarity = cosine_similarity(n.semantic, goal_.semantic);
+  }
+}
+
+double MemoryGraph::goal_similarity(const ObjectNode& n) const {
+  const bool visual = !n.visual.empty() && !goal_.object_visual.empty();
+  const bool semantic = !n.semantic.empty() && !goal_.semantic.empty();
+  if (visual && semantic) return 0.5 * (n.visual_similarity + n.semantic_similarity);
+  if (visual) return n.visual_similarity;
+  if (semantic) return n.semantic_similarity;
+  return 0.0;
+}
+
+int MemoryGraph::add_observation(const std::vector<float>& visual, const Pose& pose, int step) {
+  int best = -1;
+  double best_sim = -2.0;
+  const double r2 = options_.observation_radius * options_.observation_radius;
+  for (const auto& o : observations_) {
+    if ((o.position - pose.position).squaredNorm() > r2) continue;
+    const double s = cosine_similarity(o.visual, visual);
+    if (s > best_sim) best_sim = s, best = o.id;
+  }
+  // Without an embedding every frame within the radius counts as seen before.
+  const bool seen = best >= 0 && (visual.empty() || best_sim >= options_.observation_similarity);
+  if (seen) {
+    current_ = best;
+    return best;
+  }
+  ObservationNode n;
+  n.id = static_cast<int>(observations_.size());
+  n.visual = visual;
+  n.position = pose.position;
+  n.yaw = pose.yaw();
+  n.step = step;
+  n.goal_similarity = cosine_similarity(visual, goal_.visual);
+  observations_.push_back(std::move(n));
+  if (current_ >= 0) temporal_edges_.emplace_back(current_, observations_.back().id);
+  current_ = observations_.back().id;
+  return current_;
+}
+
+namespace {
+bool boxes_near(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b, double distance) {
+  if (a.intersects(b)) return true;
+  return (a.center() - b.center()).norm() <= distance;
+}
+}  // namespace
+
+std::vector<int> MemoryGraph::add_objects(const std::vector<ObjectEvidence>& evidence, int observation, int step) {
+  std::vector<int> ids;
+  ids.reserve(evidence.size());
+  for (const auto& e : evidence) {
+    // The nearest compatible node: near in space and similar in appearance.
+    int match = -1;
+    double best = -1.0;
+    for (const auto& n : objects_) {
+      if (!boxes_near(n.box, e.box, options_.merge_distance)) continue;
+      const double s = (n.visual.empty() || e.visual.empty()) ? 1.0 : cosine_similarity(n.visual, e.visual);
+      if (s < options_.merge_similarity) continue;
+      const double closeness = s - (n.box.center() - e.box.center()).norm();
+      if (match < 0 || closeness > best) best = closeness, match = n.id;
+    }
+    if (match < 0) {
+      ObjectNode n;
+      n.id = static_cast<int>(objects_.size());
+      n.box = e.box;
+      n.first_step = step;
+      objects_.push_back(std::move(n));
+      match = objects_.back().id;
+    } else {
+      objects_[match].box.extend(e.box);
+    }
+    ObjectNode& n = objects_[match];
+    ++n.sightings;
+    n.last_step = step;
+    // "If a corresponding node already exists, its features are updated using the detection
+    // with the higher confidence score."
+    if (n.sightings == 1 || e.detection.score > n.confidence) {
+      n.confidence = e.detection.score;
+      n.label = e.detection.label;
+      n.label_id = e.detection.label_id;
+      n.visual = e.visual;
+      n.semantic = e.semantic;
+      n.visual_similarity = cosine_similarity(n.visual, goal_.object_visual);
+      n.semantic_similarity = cosine_similarity(n.semantic, goal_.semantic);
+    }
+    if (observation >= 0) link(match, observation);
+    ids.push_back(match);
+  }
+  return ids;
+}
+
+void MemoryGraph::link(int object, int observation) {
+  const double d = (objects_[object].box.center() - observations_.at(observation).position).norm();
+  for (auto& e : object_edges_)
+    if (e.object == object && e.observation == observation) {
+      e.distance = d;  // the box grew: keep the edge feature current
+      return;
+    }
+  if (d > options_.max_edge_distance) return;
+  object_edges_.push_back({object, observation, d});
+}
+
+std::vector<int> MemoryGraph::objects_seen_from(int observation) const {
+  std::vector<int> out;
+  for (const auto& e : object_edges_)
+    if (e.observation == observation) out.push_back(e.object);
+  return out;
+}
+
+void MemoryGraph::write_json(std::ostream& out, bool features) const {
+  using nlohmann::json;
+  auto vec3 = [](const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
+  json j;
+  json goal{{"has_object", goal_.has_object}};
+  if (goal_.has_object)
+    goal["object"] = {{"label", goal_.object.label},
+                      {"score", goal_.object.score},
+                      {"box_px", {goal_.object.x0, goal_.object.y0, goal_.object.x1, goal_.object.y1}}};
+  if (features) {
+    goal["visual"] = goal_.visual;
+    goal["object_visual"] = goal_.object_visual;
+    goal["semantic"] = goal_.semantic;
+  }
+  j["goal"] = goal;
+  j["current_observation"] = current_;
+  json objs = json::array();
+  for (const auto& n : objects_) {
+    json o{{"id", n.id},
+           {"label", n.label},
+           {"label_id", n.label_id},
+           {"box_min", vec3(n.box.min())},
+           {"box_max", vec3(n.box.max())},
+           {"confidence", n.confidence},
+           {"sightings", n.sightings},
+           {"first_step", n.first_step},
+           {"last_step", n.last_step},
+           {"visual_similarity", n.visual_similarity},
+           {"semantic_similarity", n.semantic_similarity},
+           {"goal_similarity", goal_similarity(n)}};
+    if (features) {
+      o["visual"] = n.visual;
+      o["semantic"] = n.semantic;
+    }
+    objs.push_back(std::move(o));
+  }
+  j["objects"] = std::move(objs);
+  json obs = json::array();
+  for (const auto& n : observations_) {
+    json o{{"id", n.id}, {"position", vec3(n.position)}, {"yaw", n.yaw}, {"step", n.step},
+           {"goal_similarity", n.goal_similarity}};
+    if (features) o["visual"] = n.visual;
+    obs.push_back(std::move(o));
+  }
+  j["observations"] = std::move(obs);
+  json edges = json::array();
+  for (const auto& e : object_edges_) edges.push_back({{"object", e.object}, {"observation", e.observation}, {"distance", e.distance}});
+  j["object_observation_edges"] = std::move(edges);
+  json temporal = json::array();
+  for (const auto& [a, b] : temporal_edges_) temporal.push_back({a, b});
+  j["temporal_edges"] = std::move(temporal);
+  out << j.dump() << "\n";
+}
+
+}  // namespace qnav

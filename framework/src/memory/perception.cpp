@@ -1,0 +1,142 @@
+#include "qnav/memory/perception.hpp"
+
+#include <algorithm>
+
+#include "qnav/error.hpp"
+#include "qnav/memory/object_box.hpp"
+#include "qnav/pipeline.hpp"
+
+namespace qnav {
+
+int goal_object_index(const std::vector<Detection>& dets, int width, int height) {
+  const float cx = 0.5f * width, cy = 0.5f * height;
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(dets.size()); ++i) {
+    const Detection& d = dets[i];
+    if (d.x0 <= cx && cx < d.x1 && d.y0 <= cy && cy < d.y1 && (best < 0 || d.score > dets[best].score)) best = i;
+  }
+  if (best >= 0) return best;
+  for (int i = 0; i < static_cast<int>(dets.size()); ++i)
+    if (best < 0 || dets[i].area() > dets[best].area()) best = i;
+  return best;
+}
+
+Perception::Perception(Pipeline& pipeline, MemoryGraph& memory)
+    : p_(pipeline), memory_(memory), camera_(pipeline.settings.camera.model()), shortcut_(pipeline.settings.shortcut) {}
+
+bool Perception::active() const { return p_.detector != nullptr || p_.observation_encoder != nullptr; }
+
+void Perception::reset(const ImageRGB& goal_image, std::uint64_t episode_seed) {
+  memory_.reset();
+  suspects_.clear();
+  inspections_.clear();
+  goal_image_ = goal_image;
+  if (!active()) return;
+  GoalDescription goal;
+  if (p_.observation_encoder) goal.visual = p_.observation_encoder->encode(goal_image);
+  if (p_.detector) {
+    p_.detector->reset(episode_seed);
+    DetectorInput in;
+    in.rgb = &goal_image;
+    in.goal_image = true;
+    std::vector<Detection> dets = p_.detector->detect(in);
+    dets.erase(std::remove_if(dets.begin(), dets.end(),
+                              [&](const Detection& d) { return d.score < memory_.options().min_detection_score; }),
+               dets.end());
+    const int g = goal_object_index(dets, goal_image.width, goal_image.height);
+    if (g >= 0) {
+      goal.has_object = true;
+      goal.object = dets[g];
+      if (p_.object_encoder) {
+        auto v = p_.object_encoder->encode(goal_image, {dets[g]});
+        if (v.size() != 1)
+          throw Error("pipeline.object_encoder: returned " + std::to_string(v.size()) + " features for 1 detection");
+        goal.object_visual = std::move(v[0]);
+      }
+      if (p_.label_encoder) goal.semantic = p_.label_encoder->encode(dets[g].label);
+    }
+  }
+  memory_.set_goal(std::move(goal));
+}
+
+FramePerception Perception::observe(const Observation& obs, int step) {
+  FramePerception out;
+  if (!active()) return out;
+  std::vector<float> visual;
+  if (p_.observation_encoder) visual = p_.observation_encoder->encode(obs.rgb);
+  out.observation_node = memory_.add_observation(visual, obs.pose, step);
+  if (!p_.detector) return out;
+  DetectorInput in;
+  in.rgb = &obs.rgb;
+  in.depth = &obs.depth;
+  in.pose = &obs.pose;
+  std::vector<Detection> dets = p_.detector->detect(in);
+  std::vector<ObjectEvidence> evidence;
+  const MemoryOptions& mo = memory_.options();
+  for (auto& d : dets) {
+    if (d.score < mo.min_detection_score) continue;
+    const ObjectBoxEstimate box = estimate_object_box(d, obs.depth, obs.pose, camera_, mo);
+    if (!box.valid || box.median_depth > mo.max_object_depth) continue;
+    ObjectEvidence e;
+    e.box = box.box;
+    e.detection = std::move(d);
+    evidence.push_back(std::move(e));
+  }
+  if (evidence.empty()) return out;
+  out.detections.reserve(evidence.size());
+  for (const auto& e : evidence) out.detections.push_back(e.detection);
+  if (p_.object_encoder) {
+    auto feats = p_.object_encoder->encode(obs.rgb, out.detections);
+    if (feats.size() != evidence.size())
+      throw Error("pipeline.object_encoder: returned " + std::to_string(feats.size()) + " features for " +
+                  std::to_string(evidence.size()) + " detections");
+    for (size_t i = 0; i < feats.size(); ++i) evidence[i].visual = std::move(feats[i]);
+  }
+  if (p_.label_encoder)
+    for (auto& e : evidence) e.semantic = p_.label_encoder->encode(e.detection.label);
+  out.object_nodes = memory_.add_objects(evidence, out.observation_node, step);
+  return out;
+}
+
+void Perception::update_shortcuts(const Observation& obs, FramePerception& frame) {
+  if (!p_.feature_matcher || !p_.detector || goal_image_.empty()) return;
+  const MatchResult m = p_.feature_matcher->match(goal_image_, obs.rgb);
+  frame.match_count = shortcut_.count_inliers ? m.inliers : m.matches;
+  if (frame.match_count < shortcut_.min_count) return;
+  // "The system retrieves the object layer node associated with the current observation node
+  // whose visual feature r^obj_t exhibits the highest similarity to the target feature r^obj_g."
+  std::vector<int> candidates = memory_.objects_seen_from(memory_.current_observation());
+  candidates.insert(candidates.end(), frame.object_nodes.begin(), frame.object_nodes.end());
+  int best = -1;
+  double best_sim = shortcut_.min_similarity;
+  for (int id : candidates) {
+    const ObjectNode& n = memory_.objects()[id];
+    if (id < static_cast<int>(inspections_.size()) && inspections_[id] >= shortcut_.max_inspections) continue;
+    const double s = memory_.goal_similarity(n);
+    if (s >= best_sim) best_sim = s, best = id;
+  }
+  if (best < 0) return;
+  frame.shortcut_triggered = true;
+  const ObjectNode& n = memory_.objects()[best];
+  auto it = std::find_if(suspects_.begin(), suspects_.end(), [&](const SuspectedObject& s) { return s.object_node == best; });
+  if (it == suspects_.end()) {
+    suspects_.push_back({n.box, best_sim, best});
+  } else {
+    it->box = n.box;
+    it->similarity = best_sim;
+  }
+  std::stable_sort(suspects_.begin(), suspects_.end(),
+                   [](const SuspectedObject& a, const SuspectedObject& b) { return a.similarity > b.similarity; });
+  if (static_cast<int>(suspects_.size()) > shortcut_.max_suspects) suspects_.resize(shortcut_.max_suspects);
+}
+
+void Perception::inspected(int object) {
+  if (object < 0) return;
+  if (static_cast<int>(inspections_.size()) <= object) inspections_.resize(object + 1, 0);
+  if (++inspections_[object] < shortcut_.max_inspections) return;
+  suspects_.erase(std::remove_if(suspects_.begin(), suspects_.end(),
+                                 [&](const SuspectedObject& s) { return s.object_node == object; }),
+                  suspects_.end());
+}
+
+}  // namespace qnav

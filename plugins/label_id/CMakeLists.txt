@@ -1,0 +1,1 @@
+qnav_add_plugin(NAME label_id SOURCES label_id.cpp)

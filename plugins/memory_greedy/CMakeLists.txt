@@ -1,0 +1,1 @@
+qnav_add_plugin(NAME memory_greedy SOURCES memory_greedy.cpp)

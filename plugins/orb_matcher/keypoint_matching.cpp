@@ -1,0 +1,91 @@
+#include "keypoint_matching.hpp"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace qnav::matching {
+
+ParamList with_matching_parameters(ParamList detector) {
+  const MatchingOptions d;
+  ParamList shared = {
+      param<double>("ratio", d.ratio, "Lowe ratio test: best / second-best distance below this").range(0.1, 1.0),
+      param<bool>("mutual", d.mutual, "keep only matches that are each other's best match"),
+      param<std::string>("geometry", d.geometry, "model fitted by RANSAC to count inliers")
+          .one_of({"fundamental", "homography", "none"}),
+      param<double>("ransac_threshold_px", d.ransac_threshold_px, "RANSAC inlier threshold, pixels").range(0.1, 50),
+  };
+  detector.insert(detector.end(), shared.begin(), shared.end());
+  return detector;
+}
+
+MatchingOptions matching_options(const Params& p) {
+  MatchingOptions o;
+  o.ratio = p.get_double("ratio");
+  o.mutual = p.get<bool>("mutual");
+  o.geometry = p.get<std::string>("geometry");
+  o.ransac_threshold_px = p.get_double("ransac_threshold_px");
+  return o;
+}
+
+MatchResult match_features(const Features& a, const Features& b, int norm, const MatchingOptions& o) {
+  MatchResult result;
+  result.keypoints_a = static_cast<int>(a.keypoints.size());
+  result.keypoints_b = static_cast<int>(b.keypoints.size());
+  // The ratio test needs a second-best neighbour in b.
+  if (a.descriptors.empty() || b.descriptors.empty() || a.keypoints.size() < 2 || b.keypoints.size() < 2) return result;
+
+  cv::BFMatcher bf(norm);
+  std::vector<std::vector<cv::DMatch>> ab, ba;
+  bf.knnMatch(a.descriptors, b.descriptors, ab, 2);
+  if (o.mutual) bf.knnMatch(b.descriptors, a.descriptors, ba, 1);
+  std::vector<cv::Point2f> pa, pb;
+  for (const auto& m : ab) {
+    if (m.size() < 2 || m[0].distance >= o.ratio * m[1].distance) continue;
+    if (o.mutual && (ba[m[0].trainIdx].empty() || ba[m[0].trainIdx][0].trainIdx != m[0].queryIdx)) continue;
+    pa.push_back(a.keypoints[m[0].queryIdx].pt);
+    pb.push_back(b.keypoints[m[0].trainIdx].pt);
+  }
+  result.matches = static_cast<int>(pa.size());
+  if (o.geometry == "none") {
+    for (const auto& p : pb) result.points_b.emplace_back(p.x, p.y);
+    return result;
+  }
+  const size_t min_points = o.geometry == "fundamental" ? 8 : 4;
+  if (pa.size() < min_points) return result;
+  cv::Mat mask;
+  if (o.geometry == "fundamental")
+    cv::findFundamentalMat(pa, pb, cv::FM_RANSAC, o.ransac_threshold_px, 0.99, mask);
+  else
+    cv::findHomography(pa, pb, cv::RANSAC, o.ransac_threshold_px, mask);
+  result.inliers = mask.empty() ? 0 : cv::countNonZero(mask);
+  for (int i = 0; i < mask.rows; ++i)
+    if (mask.at<uchar>(i)) result.points_b.emplace_back(pb[i].x, pb[i].y);
+  return result;
+}
+
+cv::Mat grey_image(const ImageRGB& rgb) {
+  if (rgb.empty()) return {};
+  // Wrap the buffer without copying; the detectors want one grey channel.
+  const cv::Mat view(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data.data()));
+  cv::Mat grey;
+  cv::cvtColor(view, grey, cv::COLOR_RGB2GRAY);
+  return grey;
+}
+
+DetectorMatcher::DetectorMatcher(cv::Ptr<cv::Feature2D> detector, int norm, MatchingOptions options)
+    : detector_(std::move(detector)), norm_(norm), options_(std::move(options)) {}
+
+MatchResult DetectorMatcher::match(const ImageRGB& a, const ImageRGB& b) {
+  const cv::Mat ga = grey_image(a), gb = grey_image(b);
+  const Features fa = ga.empty() ? Features{} : detect(ga);
+  const Features fb = gb.empty() ? Features{} : detect(gb);
+  return match_features(fa, fb, norm_, options_);
+}
+
+Features DetectorMatcher::detect(const cv::Mat& grey) {
+  Features f;
+  detector_->detectAndCompute(grey, cv::noArray(), f.keypoints, f.descriptors);
+  return f;
+}
+
+}  // namespace qnav::matching

@@ -1,0 +1,61 @@
+#pragma once
+// The matching core the "orb", "sift" and "akaze" feature matchers share: brute-force kNN
+// matching of two descriptor sets, Lowe's ratio test, an optional mutual (cross) check, and
+// RANSAC on a fundamental matrix or a homography whose inliers count as the evidence that
+// two images show the same thing. Each matcher only says how it finds keypoints.
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+#include <string>
+#include <vector>
+
+#include "qnav/config/params.hpp"
+#include "qnav/stages/feature_matcher.hpp"
+
+namespace qnav::matching {
+
+struct MatchingOptions {
+  // Lowe's ratio test: keep a match whose best distance is below ratio x the second best.
+  double ratio = 0.8;
+  // Keep only matches that are also the best match from image b back to image a.
+  bool mutual = true;
+  // The model RANSAC fits to count inliers: "fundamental", "homography" or "none".
+  std::string geometry = "fundamental";
+  // RANSAC inlier threshold in pixels.
+  double ransac_threshold_px = 3.0;
+};
+
+// `detector` (a matcher's own parameters) followed by the four MatchingOptions parameters,
+// which every matcher declares with the same names, defaults and ranges.
+ParamList with_matching_parameters(ParamList detector);
+MatchingOptions matching_options(const Params& params);
+
+struct Features {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;  // one row per keypoint
+};
+
+// Matches `a` to `b` with descriptor distance `norm` (cv::NORM_HAMMING, cv::NORM_L2).
+// keypoints_a/b, matches, inliers and points_b as FeatureMatcher documents them.
+MatchResult match_features(const Features& a, const Features& b, int norm, const MatchingOptions& options);
+
+// The grey image a detector runs on (8-bit, one channel); empty for an empty image.
+cv::Mat grey_image(const ImageRGB& rgb);
+
+// A FeatureMatcher over one OpenCV detector-descriptor: detect in both images, then
+// match_features. Subclasses pick the detector and may override how features are found.
+class DetectorMatcher : public FeatureMatcher {
+ public:
+  DetectorMatcher(cv::Ptr<cv::Feature2D> detector, int norm, MatchingOptions options);
+  MatchResult match(const ImageRGB& a, const ImageRGB& b) override;
+
+ protected:
+  // Keypoints and descriptors of one grey image (detectAndCompute unless overridden).
+  virtual Features detect(const cv::Mat& grey);
+  cv::Ptr<cv::Feature2D> detector_;
+
+ private:
+  int norm_;
+  MatchingOptions options_;
+};
+
+}  // namespace qnav::matching
