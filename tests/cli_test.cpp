@@ -30,7 +30,9 @@ TEST(Cli, HelpListsCommandsAndEachCommandHasHelp) {
 TEST(Cli, PluginsListsStagesTypesAndLibraries) {
   const auto r = run_command(qnav("plugins"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("feature_matcher:\n  orb"), std::string::npos) << r.output;
+  const size_t matchers = r.output.find("feature_matcher:\n");
+  ASSERT_NE(matchers, std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\n  orb ", matchers), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("qnav_orb_matcher.so"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("stop_criterion:\n  feature_match"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("folders searched:"), std::string::npos);
@@ -81,17 +83,18 @@ TEST(Cli, ConfigShowFailsClearly) {
   r = run_command(qnav("config show"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("missing CONFIG"), std::string::npos) << r.output;
-  r = run_command(qnav("config show " + kBase + " pipeline.feature_matcher.type=sift"));
+  r = run_command(qnav("config show " + kBase + " templates.matcher.type=surf"));
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("unknown feature_matcher type 'sift'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("unknown feature_matcher type 'surf'"), std::string::npos) << r.output;
 }
 
 TEST(Cli, PipelinePrintsTheLoadedPipeline) {
   const auto r = run_command(qnav("pipeline " + kBase));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("pipeline.feature_matcher: orb  [feature_matcher, qnav_orb_matcher.so]"), std::string::npos)
+  EXPECT_NE(r.output.find("pipeline.stop_criterion: feature_match  [stop_criterion, qnav_feature_match_stop.so]"),
+            std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find("2 stage(s) created"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 stage(s) created"), std::string::npos) << r.output;
 }
 
 TEST(Cli, CrossKeyErrorsNameTheKeyPath) {

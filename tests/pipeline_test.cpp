@@ -17,12 +17,12 @@ PluginRegistry& product_registry() {
 TEST(Pipeline, BaseConfigBuildsWithRealPlugins) {
   const auto owned = Pipeline::build(Config::load(kBase), product_registry());
   const Pipeline& p = *owned;
-  ASSERT_TRUE(p.feature_matcher);
   ASSERT_TRUE(p.stop_criterion);
+  EXPECT_FALSE(p.feature_matcher);  // its settings are a template the stop interpolates
   EXPECT_FALSE(p.environment);
-  ASSERT_EQ(p.entries.size(), 2u);
-  EXPECT_EQ(p.entries[0].key_path, "pipeline.feature_matcher");
-  EXPECT_EQ(p.entries[0].info->type, "orb");
+  ASSERT_EQ(p.entries.size(), 1u);
+  EXPECT_EQ(p.entries[0].key_path, "pipeline.stop_criterion");
+  EXPECT_EQ(p.entries[0].params.get<StageConfig>("matcher").type(), "orb");
   const std::string text = describe_pipeline(p.entries);
   EXPECT_NE(text.find("pipeline.stop_criterion: feature_match  [stop_criterion, qnav_feature_match_stop.so]"),
             std::string::npos)
@@ -31,11 +31,33 @@ TEST(Pipeline, BaseConfigBuildsWithRealPlugins) {
 }
 
 TEST(Pipeline, NullRemovesAStage) {
-  const auto owned = Pipeline::build(Config::load(kBase, {"pipeline.stop_criterion=null"}), product_registry());
+  const auto owned = Pipeline::build(
+      Config::load(kBase, {"pipeline.stop_criterion=null", "pipeline.observation_encoder.type=color_histogram"}),
+      product_registry());
   const Pipeline& p = *owned;
-  EXPECT_TRUE(p.feature_matcher);
+  EXPECT_TRUE(p.observation_encoder);
   EXPECT_FALSE(p.stop_criterion);
   EXPECT_EQ(p.entries.size(), 1u);
+}
+
+// A stage the loop would build and never call is refused, naming the slot and what it needs.
+TEST(Pipeline, ConfiguredStagesMustBeUsed) {
+  for (const std::string slot : {"feature_matcher", "object_encoder", "label_encoder"}) {
+    const std::string type = slot == "feature_matcher" ? "orb" : slot == "object_encoder" ? "color_histogram" : "label_id";
+    try {
+      Pipeline::check(Config::load(kBase, {"pipeline." + slot + ".type=" + type}), product_registry());
+      FAIL() << slot << ": no error";
+    } catch (const ConfigError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("pipeline." + slot + ": configured but never used"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("needs pipeline.detector"), std::string::npos) << msg;
+    }
+  }
+  // With a detector the same stages are used (the memory graph's object layer and shortcuts).
+  EXPECT_NO_THROW(Pipeline::check(Config::load(kBase, {"pipeline.feature_matcher.type=orb",
+                                                       "pipeline.object_encoder.type=color_histogram",
+                                                       "pipeline.detector.type=centernet"}),
+                                  product_registry()));
 }
 
 TEST(Pipeline, UnknownStageIsAnError) {

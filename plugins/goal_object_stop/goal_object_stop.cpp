@@ -1,9 +1,11 @@
 // stop_criterion "goal_object": stop when an object detected in the current frame is, by the
 // memory graph, the goal instance and near enough. The object node the detection merged into
-// must be at least `min_similarity` similar to the goal object (MemoryGraph::goal_similarity:
-// r^obj vs r^obj_g and c^obj vs c^obj_g), its estimated 3D box within `max_distance` of the
-// camera, and its mask large enough to count as "in view". A hand-set rule over the memory,
-// beside the learned Siamese stop.
+// must look like the goal object (visual similarity r^obj vs r^obj_g at least
+// `min_visual_similarity`) and be of its kind (semantic similarity c^obj vs c^obj_g at least
+// `min_semantic_similarity`, when both have label embeddings: a sofa of the goal chair's fabric
+// must not stop the drone), its estimated 3D box within `max_distance` of the camera, and its
+// mask large enough to count as "in view". A hand-set rule over the memory, beside the learned
+// Siamese stop.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -22,7 +24,11 @@ class GoalObjectStop final : public qnav::StopCriterion {
   static qnav::ParamList parameters() {
     using qnav::param;
     return {
-        param<double>("min_similarity", 0.8, "goal similarity of the detected object node needed to stop").range(-1.0, 1.0),
+        param<double>("min_visual_similarity", 0.9, "visual similarity to the goal object needed to stop (r^obj)")
+            .range(-1.0, 1.0),
+        param<double>("min_semantic_similarity", 0.95,
+                      "label-embedding similarity to the goal object needed to stop (c^obj; ignored without one)")
+            .range(-1.0, 1.0),
         param<double>("max_distance", 0.0,
                       "stop only within this distance of the object's estimated box, m (0: task.success_distance - margin)")
             .range(0.0, 100),
@@ -31,7 +37,8 @@ class GoalObjectStop final : public qnav::StopCriterion {
     };
   }
   GoalObjectStop(const qnav::Params& p, const qnav::PluginContext& ctx)
-      : min_similarity_(p.get_double("min_similarity")),
+      : min_visual_(p.get_double("min_visual_similarity")),
+        min_semantic_(p.get_double("min_semantic_similarity")),
         max_distance_(p.get_double("max_distance") > 0
                           ? p.get_double("max_distance")
                           : std::max(0.1, ctx.settings->task.success_distance - p.get_double("margin"))),
@@ -50,6 +57,7 @@ class GoalObjectStop final : public qnav::StopCriterion {
       return d;
     }
     const qnav::FramePerception& f = *in.perception;
+    const bool semantic = !in.memory->goal().semantic.empty();
     double best = -2.0;
     std::string why = "no detection";
     for (size_t i = 0; i < f.detections.size() && i < f.object_nodes.size(); ++i) {
@@ -57,19 +65,18 @@ class GoalObjectStop final : public qnav::StopCriterion {
       const double s = in.memory->goal_similarity(n);
       const double dist = std::sqrt(n.box.squaredExteriorDistance(in.observation->pose.position));
       const int px = pixels(f.detections[i]);
-      if (s > best) {
-        best = s;
-        std::ostringstream os;
-        os.precision(3);
-        os << n.label << " #" << n.id << " similarity " << s << " at " << dist << " m, " << px << " px";
-        why = os.str();
-      }
-      if (s >= min_similarity_ && dist <= max_distance_ && px >= min_pixels_) {
+      std::ostringstream os;
+      os.precision(3);
+      os << n.label << " #" << n.id << " visual " << n.visual_similarity << " semantic " << n.semantic_similarity
+         << " at " << dist << " m, " << px << " px";
+      const bool like = n.visual_similarity >= min_visual_ && (!semantic || n.semantic_similarity >= min_semantic_);
+      if (like && dist <= max_distance_ && px >= min_pixels_) {
         d.stop = true;
         d.confidence = s;
-        d.reason = "goal object " + why;
+        d.reason = "goal object " + os.str();
         return d;
       }
+      if (s > best) best = s, why = os.str();
     }
     d.confidence = std::max(0.0, best);
     d.reason = "best " + why;
@@ -83,7 +90,7 @@ class GoalObjectStop final : public qnav::StopCriterion {
     for (auto m : det.mask.data) n += m != 0;
     return n;
   }
-  double min_similarity_, max_distance_;
+  double min_visual_, min_semantic_, max_distance_;
   int min_pixels_;
   std::string key_;
 };

@@ -1,6 +1,7 @@
 #include "qnav/memory/perception.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "qnav/error.hpp"
 #include "qnav/memory/object_box.hpp"
@@ -10,10 +11,15 @@ namespace qnav {
 
 int goal_object_index(const std::vector<Detection>& dets, int width, int height) {
   const float cx = 0.5f * width, cy = 0.5f * height;
+  // Goal images are taken looking at the goal's centre: of the boxes over the image centre, the
+  // one centred nearest it (an object standing on the goal, also over the centre, is not).
   int best = -1;
+  double best_d = 0;
   for (int i = 0; i < static_cast<int>(dets.size()); ++i) {
     const Detection& d = dets[i];
-    if (d.x0 <= cx && cx < d.x1 && d.y0 <= cy && cy < d.y1 && (best < 0 || d.score > dets[best].score)) best = i;
+    if (!(d.x0 <= cx && cx < d.x1 && d.y0 <= cy && cy < d.y1)) continue;
+    const double dc = std::hypot(0.5 * (d.x0 + d.x1) - cx, 0.5 * (d.y0 + d.y1) - cy);
+    if (best < 0 || dc < best_d) best = i, best_d = dc;
   }
   if (best >= 0) return best;
   for (int i = 0; i < static_cast<int>(dets.size()); ++i)
