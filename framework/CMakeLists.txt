@@ -25,6 +25,8 @@ add_library(qnav SHARED
   src/evaluation/topdown_picture.cpp
   src/evaluation/map_picture.cpp
   src/evaluation/exploration.cpp
+  src/evaluation/perception_matching.cpp
+  src/evaluation/perception_report.cpp
   src/planning/grid_search.cpp
   src/planning/time_parametrization.cpp
   src/planning/map_safety.cpp

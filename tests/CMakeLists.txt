@@ -26,7 +26,11 @@ add_executable(qnav_tests
   label_encoders_test.cpp
   metrics_test.cpp
   results_folder_test.cpp
+  perception_report_test.cpp
   success_test.cpp
+  memory/memory_graph_test.cpp
+  memory/navigator_test.cpp
+  memory/perception_plugins_test.cpp
   episode_io_test.cpp)
 target_link_libraries(qnav_tests PRIVATE qnav qnav_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(qnav_tests PRIVATE
@@ -34,7 +38,9 @@ target_compile_definitions(qnav_tests PRIVATE
   QNAV_TEST_PLUGIN_ROOT="${QNAV_TEST_PLUGIN_ROOT}"
   QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}"
   QNAV_CLI="$<TARGET_FILE:qnav_cli>")
-add_dependencies(qnav_tests ${QNAV_TEST_PLUGINS} qnav_cli qnav_plugin_orb_matcher qnav_plugin_feature_match_stop qnav_plugin_wordnet_label qnav_plugin_label_id)
+add_dependencies(qnav_tests ${QNAV_TEST_PLUGINS} qnav_cli qnav_plugin_orb_matcher qnav_plugin_feature_match_stop qnav_plugin_wordnet_label qnav_plugin_label_id
+  qnav_plugin_simulated_detector qnav_plugin_histogram_encoders qnav_plugin_memory_greedy qnav_plugin_goal_object_stop
+  qnav_plugin_centernet)
 gtest_discover_tests(qnav_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 
 # The out-of-tree plugin: install qnav into a scratch prefix, build examples/step_budget_stop
@@ -52,15 +58,20 @@ add_executable(qnav_sim_tests
   sim/apartment_test.cpp
   sim/episodes_test.cpp
   sim/evaluation_test.cpp
-  sim/map_agreement_test.cpp)
+  sim/map_agreement_test.cpp
+  sim/perception_report_test.cpp)
 target_link_libraries(qnav_sim_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)
 target_compile_definitions(qnav_sim_tests PRIVATE
   QNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
+  QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}"
+  QNAV_CLI="$<TARGET_FILE:qnav_cli>")
 add_dependencies(qnav_sim_tests qnav_plugin_apartment qnav_plugin_scene_file qnav_plugin_oracle
   qnav_plugin_greedy_score qnav_plugin_octomap_map qnav_plugin_nearest_frontier qnav_plugin_astar_follower
   qnav_plugin_orb_matcher qnav_plugin_feature_match_stop qnav_plugin_match_approach qnav_plugin_voxel_grid_map
   qnav_plugin_frontier_viewpoints qnav_plugin_frontier_centroids qnav_plugin_nearest_node)
+# `qnav perception` on configs/methods/ours_greedy.yaml (sim/perception_report_test.cpp).
+add_dependencies(qnav_sim_tests qnav_cli qnav_plugin_simulated_detector qnav_plugin_histogram_encoders
+  qnav_plugin_wordnet_label qnav_plugin_object_viewpoints qnav_plugin_memory_greedy qnav_plugin_goal_object_stop)
 gtest_discover_tests(qnav_sim_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
 add_executable(qnav_sim_fast_tests test_util.cpp sim/fast/renderer_test.cpp sim/fast/collision_test.cpp sim/fast/scene_io_test.cpp sim/fast/grid_search_test.cpp)
 target_link_libraries(qnav_sim_fast_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)

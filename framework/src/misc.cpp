@@ -59,6 +59,10 @@ ImageRGB Environment::goal_image(const Episode& episode, const std::filesystem::
   return read_image_rgb(dataset_dir / episode.goal_image);
 }
 
+Observation Environment::observe_at(const Pose&) {
+  throw Error("environment '" + dataset_name() + "' cannot render a view at an arbitrary pose (observe_at)");
+}
+
 std::vector<Episode> Environment::generate_episodes(const DatasetRequest&) {
   throw Error("environment '" + dataset_name() + "' cannot generate episodes");
 }

@@ -110,6 +110,13 @@ EpisodeRecord judge_episode(const Episode& episode, const NavigationOutcome& o, 
   return r;
 }
 
+std::vector<OracleStage> oracle_stages(const std::vector<PipelineEntry>& entries) {
+  std::vector<OracleStage> out;
+  for (const auto& e : entries)
+    if (e.info && e.info->oracle) out.push_back({e.key_path, e.info->type});
+  return out;
+}
+
 EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dataset& dataset,
                           const EvaluationOptions& opt) {
   if (!p.environment) throw ConfigError("pipeline.environment: evaluation needs an environment");
@@ -185,6 +192,7 @@ EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dat
     for (const auto& r : results.finished())
       if (r.episode_id == ep->episode_id) in_set.push_back(r);
   report.summary = summarize(in_set);
+  report.summary.oracles = oracle_stages(p.entries);
   results.write_summary(report.summary, opt.title);
   return report;
 }

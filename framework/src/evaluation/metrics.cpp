@@ -35,10 +35,13 @@ SplitMetrics metrics_of(const std::vector<const EpisodeRecord*>& rs) {
   SplitMetrics m;
   m.n = static_cast<int>(rs.size());
   std::vector<double> spl;
-  double path = 0;
+  double path = 0, objects = 0, observations = 0, triggers = 0;
   for (const auto* r : rs) {
     spl.push_back(r->spl);
     path += r->path_length;
+    objects += r->object_nodes;
+    observations += r->observation_nodes;
+    triggers += r->shortcut_triggers;
     if (r->success) {
       ++m.successes;
     } else {
@@ -57,6 +60,9 @@ SplitMetrics metrics_of(const std::vector<const EpisodeRecord*>& rs) {
   m.spl_ci = mean_interval(spl, 0.0, 1.0);
   m.cfr_ci = wilson_interval(m.collision_failures, m.failures);
   m.mean_path_length = path / m.n;
+  m.mean_object_nodes = objects / m.n;
+  m.mean_observation_nodes = observations / m.n;
+  m.mean_shortcut_triggers = triggers / m.n;
   return m;
 }
 
@@ -72,18 +78,22 @@ nlohmann::json to_json(const SplitMetrics& m) {
           {"failures", m.failures},
           {"collision_failures", m.collision_failures},
           {"errors", m.errors},
-          {"mean_path_length", m.mean_path_length}};
+          {"mean_path_length", m.mean_path_length},
+          {"mean_object_nodes", m.mean_object_nodes},
+          {"mean_observation_nodes", m.mean_observation_nodes},
+          {"mean_shortcut_triggers", m.mean_shortcut_triggers}};
 }
 
 }  // namespace
 
 Summary summarize(const std::vector<EpisodeRecord>& records) {
   std::vector<const EpisodeRecord*> all, by[3];
+  Summary s;
   for (const auto& r : records) {
     all.push_back(&r);
     by[static_cast<int>(r.difficulty)].push_back(&r);
+    if (r.object_nodes != 0 || r.observation_nodes != 0 || r.shortcut_triggers != 0) s.has_memory = true;
   }
-  Summary s;
   s.overall = metrics_of(all);
   s.easy = metrics_of(by[0]);
   s.medium = metrics_of(by[1]);
@@ -91,25 +101,43 @@ Summary summarize(const std::vector<EpisodeRecord>& records) {
   return s;
 }
 
+std::string oracle_line(const std::vector<OracleStage>& oracles) {
+  if (oracles.empty()) return "";
+  std::string text = "ORACLE: ";
+  for (size_t i = 0; i < oracles.size(); ++i)
+    text += (i ? ", " : "") + oracles[i].key_path + " (" + oracles[i].type + ")";
+  return text + (oracles.size() == 1 ? " reads" : " read") + " simulator ground truth";
+}
+
 std::string summary_json(const Summary& s) {
-  const nlohmann::json j{{"overall", to_json(s.overall)},
-                         {"easy", to_json(s.easy)},
-                         {"medium", to_json(s.medium)},
-                         {"hard", to_json(s.hard)}};
+  nlohmann::json j{{"overall", to_json(s.overall)},
+                   {"easy", to_json(s.easy)},
+                   {"medium", to_json(s.medium)},
+                   {"hard", to_json(s.hard)},
+                   {"oracles", nlohmann::json::array()}};
+  for (const auto& o : s.oracles) j["oracles"].push_back({{"key_path", o.key_path}, {"type", o.type}});
   return j.dump(2) + "\n";
 }
 
 std::string summary_markdown(const Summary& s, const std::string& title) {
   std::ostringstream os;
   char buf[256];
-  os << "# " << title << "\n\n"
-     << "| split | n | SR [95% CI] | SPL [95% CI] | CFR [95% CI] | mean path (m) |\n"
-     << "|---|---|---|---|---|---|\n";
+  os << "# " << title << "\n\n";
+  if (!s.oracles.empty()) os << "**" << oracle_line(s.oracles) << ".**\n\n";
+  os << "| split | n | SR [95% CI] | SPL [95% CI] | CFR [95% CI] | mean path (m) |"
+     << (s.has_memory ? " object nodes | observation nodes | shortcut triggers |" : "") << "\n"
+     << "|---|---|---|---|---|---|" << (s.has_memory ? "---|---|---|" : "") << "\n";
   auto row = [&](const char* name, const SplitMetrics& m) {
-    std::snprintf(buf, sizeof buf, "| %s | %d | %.2f [%.2f, %.2f] | %.2f [%.2f, %.2f] | %.2f [%.2f, %.2f] | %.1f |\n", name,
+    std::snprintf(buf, sizeof buf, "| %s | %d | %.2f [%.2f, %.2f] | %.2f [%.2f, %.2f] | %.2f [%.2f, %.2f] | %.1f |", name,
                   m.n, m.sr, m.sr_ci.lo, m.sr_ci.hi, m.spl, m.spl_ci.lo, m.spl_ci.hi, m.cfr, m.cfr_ci.lo, m.cfr_ci.hi,
                   m.mean_path_length);
     os << buf;
+    if (s.has_memory) {
+      std::snprintf(buf, sizeof buf, " %.1f | %.1f | %.1f |", m.mean_object_nodes, m.mean_observation_nodes,
+                    m.mean_shortcut_triggers);
+      os << buf;
+    }
+    os << "\n";
   };
   row("easy", s.easy);
   row("medium", s.medium);
@@ -118,6 +146,9 @@ std::string summary_markdown(const Summary& s, const std::string& title) {
   os << "\nSR: success (stopped within task.success_distance of the goal instance with it in view).\n"
         "SPL: S * L / max(P, L). CFR: collision failures / failures. Intervals: Wilson (SR, CFR),\n"
         "normal approximation of the mean (SPL).\n";
+  if (s.has_memory)
+    os << "Memory columns: object and observation nodes of the memory graph at the end of an episode,\n"
+          "and shortcut triggers (goal matches that named a suspected object), means per episode.\n";
   return os.str();
 }
 

@@ -68,9 +68,8 @@ void Perception::reset(const ImageRGB& goal_image, std::uint64_t episode_seed) {
 FramePerception Perception::observe(const Observation& obs, int step) {
   FramePerception out;
   if (!active()) return out;
-  std::vector<float> visual;
-  if (p_.observation_encoder) visual = p_.observation_encoder->encode(obs.rgb);
-  out.observation_node = memory_.add_observation(visual, obs.pose, step);
+  if (p_.observation_encoder) out.visual = p_.observation_encoder->encode(obs.rgb);
+  out.observation_node = memory_.add_observation(out.visual, obs.pose, step);
   if (!p_.detector) return out;
   DetectorInput in;
   in.rgb = &obs.rgb;

@@ -40,6 +40,11 @@ struct EvaluationReport {
 EpisodeRecord judge_episode(const Episode& episode, const NavigationOutcome& outcome, const GroundTruth& truth,
                             double success_distance);
 
+// The configured stages whose plugin type reads ground truth (PluginInfo::oracle), in pipeline
+// order: what every summary of the pipeline's records names.
+std::vector<OracleStage> oracle_stages(const std::vector<PipelineEntry>& entries);
+
+// Writes summary.md and summary.json naming the pipeline's oracle stages.
 EvaluationReport evaluate(Pipeline& pipeline, const std::string& config_yaml, const Dataset& dataset,
                           const EvaluationOptions& options);
 

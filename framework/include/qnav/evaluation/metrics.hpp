@@ -22,10 +22,25 @@ struct SplitMetrics {
   double cfr = 0.0;  // collision failures / failures (0 when nothing failed)
   Interval sr_ci, spl_ci, cfr_ci;
   double mean_path_length = 0.0;
+  // The memory graph at the end of an episode, averaged over the split's episodes (paper,
+  // "Environment Memory Graph Update"), and the shortcut triggers per episode.
+  double mean_object_nodes = 0.0, mean_observation_nodes = 0.0, mean_shortcut_triggers = 0.0;
+};
+
+// A pipeline stage whose plugin reads simulator ground truth (PluginInfo::oracle).
+struct OracleStage {
+  std::string key_path;  // "pipeline.detector"
+  std::string type;      // "simulated"
 };
 
 struct Summary {
   SplitMetrics overall, easy, medium, hard;
+  // True when any record has a memory graph (non-zero node or trigger counts): the tables then
+  // show the memory columns.
+  bool has_memory = false;
+  // The stages of the config that produced the records which read ground truth. Every table
+  // names them, so an oracle row is never read as a result of the method alone.
+  std::vector<OracleStage> oracles;
   const SplitMetrics& of(Difficulty d) const { return d == Difficulty::easy ? easy : d == Difficulty::medium ? medium : hard; }
 };
 
@@ -36,9 +51,14 @@ Interval mean_interval(const std::vector<double>& values, double lo, double hi, 
 
 Summary summarize(const std::vector<EpisodeRecord>& records);
 
-// {"overall": {...}, "easy": {"n", "SR", "SPL", "CFR", ...}, "medium": {...}, "hard": {...}}
+// "ORACLE: pipeline.detector (simulated), ... read simulator ground truth"; "" without oracles.
+std::string oracle_line(const std::vector<OracleStage>& oracles);
+
+// {"overall": {...}, "easy": {"n", "SR", "SPL", "CFR", ...}, "medium": {...}, "hard": {...},
+//  "oracles": [{"key_path", "type"}, ...]}
 std::string summary_json(const Summary& s);
-// A Markdown table of the same numbers.
+// A Markdown table of the same numbers, with the ORACLE line when oracles is not empty and the
+// memory columns when has_memory.
 std::string summary_markdown(const Summary& s, const std::string& title);
 
 }  // namespace qnav

@@ -20,6 +20,7 @@ class Pipeline;
 // What perception made of one frame.
 struct FramePerception {
   int observation_node = -1;          // the frame's observation node (-1: no memory)
+  std::vector<float> visual;          // the frame's own embedding r^obs_t (empty: no observation encoder)
   std::vector<Detection> detections;  // detections that entered the object layer
   std::vector<int> object_nodes;      // their object node ids, in order
   int match_count = -1;               // goal matcher correspondences (-1: matcher not run)

@@ -39,6 +39,10 @@ class Environment : public Plugin {
   virtual ExecutionResult execute(const Trajectory& trajectory) = 0;
   // The goal image I_g of an episode from a dataset folder (PNG, RGB).
   virtual ImageRGB goal_image(const Episode& episode, const std::filesystem::path& dataset_dir);
+  // The camera frame o = (rgb, depth, pose) at `pose` in the current episode's scene, without
+  // flying there: trainers (the learned stop's pair sampling) label views anywhere. Call after
+  // reset(); environments that cannot place the camera freely (a real drone) throw qnav::Error.
+  virtual Observation observe_at(const Pose& pose);
   // Ground truth of the current episode, or null (a real drone has none).
   virtual const GroundTruth* ground_truth() const { return nullptr; }
   // Generates a benchmark split; environments that cannot (a real drone) throw Error.

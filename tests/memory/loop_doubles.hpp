@@ -1,0 +1,136 @@
+#pragma once
+// Test doubles for the navigation loop's stages: scripted environments, generators, policies,
+// planners, stops, detectors and encoders. Tests only; the product never links them.
+#include <functional>
+#include <map>
+#include <vector>
+
+#include "qnav/memory/perception.hpp"
+#include "qnav/navigation/navigator.hpp"
+
+namespace qnav::test {
+
+// Flies every trajectory to its end instantly: one frame at the end, the path length the
+// trajectory's. Optionally collides on the n-th execution.
+class ScriptedEnvironment final : public Environment {
+ public:
+  Observation reset(const Episode& e) override {
+    executions = 0;
+    Observation o;
+    o.pose = e.start;
+    o.rgb = ImageRGB(8, 8, 100);
+    o.depth = DepthImage(8, 8, 2.0f);
+    return o;
+  }
+  ExecutionResult execute(const Trajectory& t) override {
+    ++executions;
+    targets.push_back(t.samples.back().position);
+    ExecutionResult r;
+    Observation o;
+    o.pose = Pose::from_position_yaw(t.samples.back().position, t.samples.back().yaw);
+    o.rgb = ImageRGB(8, 8, 100);
+    o.depth = DepthImage(8, 8, 2.0f);
+    r.frames.push_back(o);
+    r.path_length = t.length();
+    r.collided = collide_on > 0 && executions == collide_on;
+    return r;
+  }
+  std::string dataset_name() const override { return "scripted"; }
+  int executions = 0;
+  int collide_on = 0;  // 0: never
+  std::vector<Eigen::Vector3d> targets;
+};
+
+// Offers the same nodes at every decision (or none); records what it was given.
+class FixedNodes final : public NodeGenerator {
+ public:
+  std::vector<ActionNode> generate(const NodeGenerationInput& in) override {
+    ++calls;
+    saw_memory = saw_memory || in.memory != nullptr;
+    if (in.objects) last_suspects = *in.objects;
+    return nodes;
+  }
+  std::vector<ActionNode> nodes;
+  int calls = 0;
+  bool saw_memory = false;
+  std::vector<SuspectedObject> last_suspects;
+};
+
+class HighestScore final : public SelectionPolicy {
+ public:
+  int select(const SelectionInput& in) override {
+    int best = -1;
+    for (int i = 0; i < static_cast<int>(in.nodes->size()); ++i)
+      if (best < 0 || (*in.nodes)[i].viewpoint.score > (*in.nodes)[best].viewpoint.score) best = i;
+    return best;
+  }
+};
+
+// A straight two-sample trajectory, except to goals it is told to refuse.
+class LinePlanner final : public TrajectoryPlanner {
+ public:
+  Trajectory plan(const PlannerInput& in) override {
+    ++calls;
+    Trajectory t;
+    for (const auto& r : refuse)
+      if ((r - in.goal.position).norm() < 1e-9) return t;
+    t.samples.resize(2);
+    t.samples[0].position = in.start.position;
+    t.samples[1].t = 1.0;
+    t.samples[1].position = in.goal.position;
+    t.samples[1].yaw = in.goal.yaw;
+    return t;
+  }
+  std::vector<Eigen::Vector3d> refuse;
+  int calls = 0;
+};
+
+// Stops at decision `at` (-1: never); remembers whether it saw a memory graph.
+class StopAt final : public StopCriterion {
+ public:
+  void reset(const ImageRGB&) override { decisions = 0; }
+  StopDecision decide(const StopInput& in) override {
+    saw_memory = saw_memory || in.memory != nullptr;
+    StopDecision d;
+    d.stop = at >= 0 && decisions++ == at;
+    d.reason = "scripted";
+    return d;
+  }
+  int at = -1;
+  int decisions = 0;
+  bool saw_memory = false;
+};
+
+// Reports the same detections on every image (the goal image included).
+class FixedDetector final : public Detector {
+ public:
+  std::vector<Detection> detect(const DetectorInput& in) override {
+    if (in.goal_image) ++goal_calls;
+    return detections;
+  }
+  std::vector<Detection> detections;
+  int goal_calls = 0;
+};
+
+// Encodes every frame / object as the same unit vector.
+class ConstantObservationEncoder final : public ObservationEncoder {
+ public:
+  std::vector<float> encode(const ImageRGB&) override { return {1.f, 0.f}; }
+};
+class ConstantObjectEncoder final : public ObjectEncoder {
+ public:
+  std::vector<std::vector<float>> encode(const ImageRGB&, const std::vector<Detection>& d) override {
+    return std::vector<std::vector<float>>(d.size(), std::vector<float>{0.f, 1.f});
+  }
+};
+class FixedMatcher final : public FeatureMatcher {
+ public:
+  MatchResult match(const ImageRGB&, const ImageRGB&) override {
+    MatchResult m;
+    m.inliers = m.matches = count;
+    return m;
+  }
+  int count = 0;
+};
+
+}  // namespace qnav::test

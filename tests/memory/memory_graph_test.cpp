@@ -1,0 +1,174 @@
+// The memory graph's update rules (Eq. 1-2), the robust 3D box of a detection, the goal
+// object of I_g, and the JSON the graph is written as.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "qnav/error.hpp"
+#include "qnav/memory/memory_graph.hpp"
+#include "qnav/memory/object_box.hpp"
+#include "qnav/memory/perception.hpp"
+
+using namespace qnav;
+
+namespace {
+
+Pose at(double x, double y, double yaw = 0) { return Pose::from_position_yaw({x, y, 1.0}, yaw); }
+
+ObjectEvidence evidence(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::vector<float> visual, float score,
+                        const std::string& label = "chair") {
+  ObjectEvidence e;
+  e.box = Eigen::AlignedBox3d(lo, hi);
+  e.visual = std::move(visual);
+  e.detection.score = score;
+  e.detection.label = label;
+  return e;
+}
+
+TEST(MemoryGraph, CosineSimilarity) {
+  EXPECT_NEAR(cosine_similarity({1, 0}, {1, 0}), 1.0, 1e-12);
+  EXPECT_NEAR(cosine_similarity({1, 0}, {0, 2}), 0.0, 1e-12);
+  EXPECT_NEAR(cosine_similarity({1, 1}, {-1, -1}), -1.0, 1e-12);
+  EXPECT_EQ(cosine_similarity({}, {1}), 0.0);
+  EXPECT_EQ(cosine_similarity({0, 0}, {1, 0}), 0.0);
+  EXPECT_THROW(cosine_similarity({1, 0}, {1, 0, 0}), Error);
+}
+
+TEST(MemoryGraph, ObservationNodesAreStoredWhenTheViewIsNew) {
+  MemoryOptions o;
+  o.observation_similarity = 0.9;
+  o.observation_radius = 1.5;
+  MemoryGraph m(o);
+  EXPECT_EQ(m.add_observation({1, 0}, at(0, 0), 0), 0);
+  // Similar and near: the same node.
+  EXPECT_EQ(m.add_observation({0.99f, 0.05f}, at(0.5, 0), 1), 0);
+  // Dissimilar: a new node, linked in time to the current one.
+  EXPECT_EQ(m.add_observation({0, 1}, at(0.5, 0), 2), 1);
+  // Similar but far: a new node as well (a look-alike wall in another room).
+  EXPECT_EQ(m.add_observation({1, 0}, at(5, 0), 3), 2);
+  ASSERT_EQ(m.observations().size(), 3u);
+  EXPECT_EQ(m.current_observation(), 2);
+  const std::vector<std::pair<int, int>> temporal = {{0, 1}, {1, 2}};
+  EXPECT_EQ(m.temporal_edges(), temporal);
+  EXPECT_EQ(m.observations()[1].step, 2);
+}
+
+TEST(MemoryGraph, DetectionsMergeByPlaceAndLookAndKeepTheBestFeatures) {
+  MemoryGraph m;
+  m.set_goal({{}, true, Detection{}, {0, 1}, {}});
+  const int obs = m.add_observation({1, 0}, at(0, 0), 0);
+  auto ids = m.add_objects({evidence({2, 0, 0}, {2.5, 0.5, 0.8}, {0.2f, 1.f}, 0.5f)}, obs, 0);
+  ASSERT_EQ(ids.size(), 1u);
+  // Overlapping, alike, more confident: same node, box grown, features replaced.
+  ids = m.add_objects({evidence({2.2, 0.1, 0}, {2.7, 0.6, 0.8}, {0.f, 1.f}, 0.9f, "armchair")}, obs, 1);
+  EXPECT_EQ(ids[0], 0);
+  // Same place, a different look: a separate node (two objects side by side).
+  ids = m.add_objects({evidence({2.2, 0.1, 0}, {2.7, 0.6, 0.8}, {1.f, 0.f}, 0.9f)}, obs, 1);
+  EXPECT_EQ(ids[0], 1);
+  // Alike but far away: another instance.
+  ids = m.add_objects({evidence({6, 0, 0}, {6.5, 0.5, 0.8}, {0.f, 1.f}, 0.4f)}, obs, 2);
+  EXPECT_EQ(ids[0], 2);
+  ASSERT_EQ(m.objects().size(), 3u);
+  const ObjectNode n = m.objects()[0];
+  EXPECT_EQ(n.sightings, 2);
+  EXPECT_EQ(n.label, "armchair");
+  EXPECT_FLOAT_EQ(static_cast<float>(n.confidence), 0.9f);
+  EXPECT_NEAR(n.visual_similarity, 1.0, 1e-9);
+  EXPECT_NEAR(n.box.max().x(), 2.7, 1e-12);
+  EXPECT_NEAR(n.box.min().x(), 2.0, 1e-12);
+  // A less confident later sighting does not overwrite the features.
+  m.add_objects({evidence({2.0, 0.0, 0}, {2.5, 0.5, 0.8}, {0.1f, 1.f}, 0.3f, "sofa")}, obs, 3);
+  EXPECT_EQ(m.objects()[0].label, "armchair");
+  EXPECT_EQ(m.objects()[0].sightings, 3);
+  // Edges: each object once per observation node, weighted by Euclidean distance.
+  ASSERT_EQ(m.object_edges().size(), 3u);
+  EXPECT_NEAR(m.object_edges()[0].distance, (n.box.center() - Eigen::Vector3d(0, 0, 1)).norm(), 1e-9);
+  const std::vector<int> seen = m.objects_seen_from(obs);
+  EXPECT_EQ(seen.size(), 3u);
+}
+
+TEST(MemoryGraph, GoalSimilarityCombinesLookAndMeaning) {
+  MemoryGraph m;
+  GoalDescription g;
+  g.has_object = true;
+  g.object_visual = {1, 0};
+  g.semantic = {0, 1};
+  m.set_goal(g);
+  const int obs = m.add_observation({}, at(0, 0), 0);
+  ObjectEvidence e = evidence({1, 0, 0}, {1.5, 0.5, 0.5}, {1, 0}, 0.9f);
+  e.semantic = {1, 0};  // looks like the goal, but another kind of thing
+  m.add_objects({e}, obs, 0);
+  EXPECT_NEAR(m.objects()[0].visual_similarity, 1.0, 1e-9);
+  EXPECT_NEAR(m.objects()[0].semantic_similarity, 0.0, 1e-9);
+  EXPECT_NEAR(m.goal_similarity(m.objects()[0]), 0.5, 1e-9);
+}
+
+TEST(MemoryGraph, JsonHoldsNodesEdgesAndTheGoal) {
+  MemoryGraph m;
+  m.set_goal({{1, 0}, true, Detection{}, {0, 1}, {}});
+  const int obs = m.add_observation({1, 0}, at(0, 0), 0);
+  m.add_objects({evidence({2, 0, 0}, {2.5, 0.5, 0.8}, {0.f, 1.f}, 0.9f)}, obs, 0);
+  std::ostringstream os;
+  m.write_json(os);
+  const auto j = nlohmann::json::parse(os.str());
+  ASSERT_EQ(j.at("objects").size(), 1u);
+  EXPECT_EQ(j["objects"][0]["label"], "chair");
+  EXPECT_EQ(j["objects"][0]["visual"].size(), 2u);
+  EXPECT_NEAR(j["objects"][0]["goal_similarity"].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(j.at("observations").size(), 1u);
+  EXPECT_NEAR(j["observations"][0]["goal_similarity"].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(j.at("object_observation_edges").size(), 1u);
+  EXPECT_TRUE(j.at("goal").at("has_object").get<bool>());
+  std::ostringstream lean;
+  m.write_json(lean, false);
+  EXPECT_FALSE(nlohmann::json::parse(lean.str())["objects"][0].contains("visual"));
+}
+
+TEST(ObjectBox, BackProjectsTheDominantSurfaceAndIgnoresOutliersAndInvalidDepth) {
+  CameraModel cam = CameraModel::from_fov(64, 64, 90, 90);
+  DepthImage depth(64, 64, 6.0f);  // the wall behind
+  Detection d;
+  d.x0 = 16, d.y0 = 16, d.x1 = 48, d.y1 = 48;
+  d.mask = MaskImage(64, 64, 0);
+  for (int v = 16; v < 48; ++v)
+    for (int u = 16; u < 48; ++u) {
+      *d.mask.at(u, v) = 1;
+      *depth.at(u, v) = 2.0f;  // the object, 2 m ahead
+    }
+  // Stray pixels inside the mask: the wall seen through a gap, NaN and zero readings.
+  for (int u = 16; u < 22; ++u) *depth.at(u, 30) = 6.0f;
+  *depth.at(30, 20) = std::nanf("");
+  *depth.at(31, 20) = 0.0f;
+  MemoryOptions o;
+  const Pose pose = Pose::from_position_yaw({0, 0, 1}, 0);  // looking along +x
+  const ObjectBoxEstimate b = estimate_object_box(d, depth, pose, cam, o);
+  ASSERT_TRUE(b.valid);
+  EXPECT_NEAR(b.median_depth, 2.0, 1e-6);
+  EXPECT_NEAR(b.box.min().x(), 2.0, 1e-6);
+  EXPECT_NEAR(b.box.max().x(), 2.0, 1e-6);  // the wall pixels were dropped
+  // 32 of 64 pixels at f = 32 px span about +-1 m at 2 m.
+  EXPECT_NEAR(b.box.max().y(), 1.0, 0.12);
+  EXPECT_NEAR(b.box.min().y(), -1.0, 0.12);
+  EXPECT_NEAR(b.box.center().z(), 1.0, 0.1);
+  // Too few valid pixels: no box.
+  o.min_object_pixels = 5000;
+  EXPECT_FALSE(estimate_object_box(d, depth, pose, cam, o).valid);
+}
+
+TEST(GoalObject, TheBoxCentredOnTheImageCentreElseTheLargest) {
+  auto det = [](float x0, float y0, float x1, float y1, float score) {
+    Detection d;
+    d.x0 = x0, d.y0 = y0, d.x1 = x1, d.y1 = y1, d.score = score;
+    return d;
+  };
+  // A nightstand centred in view with a lamp on it whose box also covers the centre.
+  std::vector<Detection> ds = {det(100, 60, 156, 130, 0.9f), det(70, 100, 186, 200, 0.6f), det(0, 0, 20, 20, 0.99f)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256), 1);
+  ds = {det(0, 0, 20, 20, 0.9f), det(200, 200, 256, 256, 0.5f)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256), 1);  // nothing over the centre: the largest
+  EXPECT_EQ(goal_object_index({}, 256, 256), -1);
+}
+
+}  // namespace

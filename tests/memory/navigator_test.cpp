@@ -1,0 +1,167 @@
+// navigate() on test-double stages: stops, reselection, planning failures, running out of
+// nodes, collisions, and the perception path (memory graph, shortcut suspects) it feeds.
+#include <gtest/gtest.h>
+
+#include "loop_doubles.hpp"
+
+using namespace qnav;
+using namespace qnav::test;
+
+namespace {
+
+struct Loop {
+  Loop() {
+    auto e = std::make_unique<ScriptedEnvironment>();
+    auto g = std::make_unique<FixedNodes>();
+    auto pl = std::make_unique<LinePlanner>();
+    auto st = std::make_unique<StopAt>();
+    env = e.get(), gen = g.get(), planner = pl.get(), stop = st.get();
+    p.environment = std::move(e);
+    p.node_generators.emplace_back("fixed", std::move(g));
+    p.selection_policy = std::make_unique<HighestScore>();
+    p.trajectory_planner = std::move(pl);
+    p.stop_criterion = std::move(st);
+    episode.episode_id = "e0";
+    episode.start = Pose::from_position_yaw({0, 0, 1}, 0);
+  }
+  static ActionNode node(double x, double score) {
+    ActionNode n;
+    n.viewpoint.position = {x, 0, 1};
+    n.viewpoint.score = score;
+    return n;
+  }
+  NavigationOutcome run(NavigationObserver* observer = nullptr) {
+    return navigate(p, episode, ImageRGB(8, 8, 50), options, observer);
+  }
+  Pipeline p;
+  Episode episode;
+  NavigatorOptions options;
+  ScriptedEnvironment* env;
+  FixedNodes* gen;
+  LinePlanner* planner;
+  StopAt* stop;
+};
+
+struct DecisionLog final : NavigationObserver {
+  void on_decision(int, const Observation&, const OccupancyMap*, const std::vector<ActionNode>& nodes, int chosen) override {
+    offered.push_back(nodes.size());
+    flown.push_back(chosen);
+  }
+  void on_memory(int, const MemoryGraph& m) override { memory_objects.push_back(m.objects().size()); }
+  std::vector<size_t> offered;
+  std::vector<int> flown;
+  std::vector<size_t> memory_objects;
+};
+
+TEST(Navigator, StopAtStepZeroFliesNothing) {
+  Loop l;
+  l.stop->at = 0;
+  l.gen->nodes = {Loop::node(1, 1)};
+  const NavigationOutcome o = l.run();
+  EXPECT_EQ(o.termination, Termination::stopped);
+  EXPECT_EQ(o.steps, 0);
+  EXPECT_EQ(o.frames, 1);  // o_0 only
+  EXPECT_DOUBLE_EQ(o.path_length, 0.0);
+  EXPECT_EQ(l.gen->calls, 0);
+  EXPECT_EQ(l.env->executions, 0);
+}
+
+TEST(Navigator, NoActionNodesEndsTheEpisode) {
+  Loop l;
+  const NavigationOutcome o = l.run();
+  EXPECT_EQ(o.termination, Termination::no_action_nodes);
+  EXPECT_EQ(o.steps, 0);
+  EXPECT_EQ(l.env->executions, 0);
+}
+
+TEST(Navigator, AnUnreachableNodeIsDroppedAndThePolicyChoosesAgain) {
+  Loop l;
+  l.gen->nodes = {Loop::node(1, 1.0), Loop::node(2, 5.0), Loop::node(3, 3.0)};
+  l.planner->refuse = {{2, 0, 1}};  // the best node cannot be reached
+  l.stop->at = 1;
+  DecisionLog log;
+  const NavigationOutcome o = l.run(&log);
+  EXPECT_EQ(o.termination, Termination::stopped);
+  ASSERT_EQ(l.env->targets.size(), 1u);
+  EXPECT_DOUBLE_EQ(l.env->targets[0].x(), 3.0);  // the next best
+  ASSERT_EQ(log.flown.size(), 1u);
+  EXPECT_EQ(log.flown[0], 2);  // index among the nodes as generated
+  EXPECT_EQ(log.offered[0], 3u);
+  EXPECT_NEAR(o.path_length, 3.0, 1e-9);  // (0, 0, 1) -> (3, 0, 1)
+}
+
+TEST(Navigator, PlanningFailuresInARowEndTheEpisode) {
+  Loop l;
+  l.gen->nodes = {Loop::node(1, 1.0), Loop::node(2, 2.0)};
+  l.planner->refuse = {{1, 0, 1}, {2, 0, 1}};
+  l.options.max_planning_failures = 3;
+  const NavigationOutcome o = l.run();
+  EXPECT_EQ(o.termination, Termination::planning_failed);
+  EXPECT_EQ(o.steps, 3);
+  EXPECT_EQ(l.planner->calls, 6);  // both nodes tried at each of the 3 decisions
+  EXPECT_NE(o.reason.find("no trajectory for 3 decisions"), std::string::npos) << o.reason;
+}
+
+TEST(Navigator, CollisionAndStepLimit) {
+  Loop l;
+  l.gen->nodes = {Loop::node(1, 1.0)};
+  l.env->collide_on = 2;
+  NavigationOutcome o = l.run();
+  EXPECT_EQ(o.termination, Termination::collision);
+  EXPECT_EQ(o.steps, 2);
+  Loop m;
+  m.gen->nodes = {Loop::node(1, 1.0)};
+  m.options.step_limit = 4;
+  o = m.run();
+  EXPECT_EQ(o.termination, Termination::step_limit);
+  EXPECT_EQ(o.steps, 4);
+  EXPECT_EQ(m.env->executions, 4);
+}
+
+TEST(Navigator, WithoutPerceptionStagesThereIsNoMemory) {
+  Loop l;
+  l.gen->nodes = {Loop::node(1, 1.0)};
+  l.stop->at = 1;
+  DecisionLog log;
+  const NavigationOutcome o = l.run(&log);
+  EXPECT_FALSE(l.gen->saw_memory);
+  EXPECT_FALSE(l.stop->saw_memory);
+  EXPECT_TRUE(log.memory_objects.empty());
+  EXPECT_EQ(o.object_nodes, 0);
+}
+
+// A detector in the pipeline makes the loop build the memory graph every decision and hand
+// it to generators and the stop; the matcher turns the goal-like object into a suspect.
+TEST(Navigator, PerceptionFeedsTheMemoryAndShortcutSuspects) {
+  Loop l;
+  l.gen->nodes = {Loop::node(0, 1.0)};  // turn in place: every frame sees the object at one place
+  l.stop->at = 2;
+  auto det = std::make_unique<FixedDetector>();
+  Detection d;
+  d.x0 = 2, d.y0 = 2, d.x1 = 6, d.y1 = 6;  // 16 pixels at 2 m in the doubles' 8x8 depth
+  d.label = "chair";
+  d.score = 0.9f;
+  det->detections = {d};
+  FixedDetector* detector = det.get();
+  l.p.detector = std::move(det);
+  l.p.observation_encoder = std::make_unique<ConstantObservationEncoder>();
+  l.p.object_encoder = std::make_unique<ConstantObjectEncoder>();
+  auto matcher = std::make_unique<FixedMatcher>();
+  matcher->count = 100;
+  l.p.feature_matcher = std::move(matcher);
+  l.p.settings.memory.min_object_pixels = 10;
+  DecisionLog log;
+  const NavigationOutcome o = l.run(&log);
+  EXPECT_EQ(o.termination, Termination::stopped);
+  EXPECT_EQ(detector->goal_calls, 1);  // I_g went through the same detector once
+  EXPECT_TRUE(l.gen->saw_memory);
+  EXPECT_TRUE(l.stop->saw_memory);
+  ASSERT_EQ(log.memory_objects.size(), 3u);  // decisions 0, 1 and the stopping one
+  EXPECT_EQ(o.object_nodes, 1);
+  EXPECT_EQ(o.observation_nodes, 1);
+  EXPECT_EQ(o.shortcut_triggers, 3);
+  ASSERT_EQ(l.gen->last_suspects.size(), 1u);  // identical features: similarity 1
+  EXPECT_NEAR(l.gen->last_suspects[0].similarity, 1.0, 1e-9);
+}
+
+}  // namespace

@@ -1,0 +1,219 @@
+// The semantic-half plugins on hand-made inputs: the simulated detector (an oracle over
+// instance masks), the colour-histogram encoders, memory_greedy selection and the goal_object
+// stop.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "qnav/config/config.hpp"
+#include "qnav/ground_truth.hpp"
+#include "qnav/memory/perception.hpp"
+#include "qnav/pipeline.hpp"
+
+using namespace qnav;
+
+namespace {
+
+PluginRegistry& registry() {
+  static PluginRegistry reg({QNAV_BUILD_PLUGIN_DIR});
+  return reg;
+}
+
+struct Inline {
+  explicit Inline(const std::string& yaml) : config(Config::parse(yaml, "inline.yaml")) {}
+  StageConfig stage(const std::string& path) const { return config.stage(path); }
+  Config config;
+  Settings settings;
+};
+
+// Two chairs and a lamp seen from the origin looking along +x; the goal image shows chair 1.
+class PaintedTruth final : public GroundTruth {
+ public:
+  PaintedTruth() {
+    objects = {{1, "chair", "a", Eigen::AlignedBox3d(Eigen::Vector3d(2, -0.5, 0.5), Eigen::Vector3d(2.5, 0.0, 1.2))},
+               {2, "chair", "b", Eigen::AlignedBox3d(Eigen::Vector3d(2, 0.3, 0.5), Eigen::Vector3d(2.5, 0.8, 1.2))},
+               {3, "lamp", "c", Eigen::AlignedBox3d(Eigen::Vector3d(6, 2, 1), Eigen::Vector3d(6.1, 2.1, 1.1))}};
+  }
+  const std::vector<ObjectInstance>& instances() const override { return objects; }
+  int goal_instance() const override { return 1; }
+  int visible_pixels(int, const Pose&) const override { return 0; }
+  double clearance(const Eigen::Vector3d&) const override { return 1; }
+  std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d&) const override { return {}; }
+  double success_yaw(const Eigen::Vector3d&) const override { return 0; }
+  TopDownMap top_down_map() const override { return {}; }
+  int min_visible_pixels() const override { return 1; }
+  InstanceImage instance_image(const Pose& pose) const override {
+    InstanceImage ids(256, 256, -1);
+    const int shift = static_cast<int>(pose.position.y() * 10);
+    paint(ids, 1, 40 + shift, 100, 110 + shift, 200);
+    paint(ids, 2, 150 + shift, 100, 220 + shift, 200);
+    paint(ids, 3, 10, 10, 14, 14);  // 16 pixels: below min_pixels
+    return ids;
+  }
+  InstanceImage goal_instance_image() const override {
+    InstanceImage ids(256, 256, -1);
+    paint(ids, 1, 78, 60, 178, 200);
+    return ids;
+  }
+  static void paint(InstanceImage& ids, int id, int u0, int v0, int u1, int v1) {
+    for (int v = v0; v < v1; ++v)
+      for (int u = std::max(0, u0); u < std::min(256, u1); ++u) *ids.at(u, v) = id;
+  }
+  std::vector<ObjectInstance> objects;
+};
+
+std::unique_ptr<Detector> simulated(const PaintedTruth& truth, const std::string& extra = "") {
+  static std::vector<std::unique_ptr<Inline>> keep;  // the plugin keeps a pointer to its settings
+  keep.push_back(std::make_unique<Inline>("pipeline:\n  detector: {type: simulated, oracle: true" + extra + "}\n"));
+  return registry().create<Detector>(keep.back()->stage("pipeline.detector"), keep.back()->settings, &truth);
+}
+
+TEST(SimulatedDetector, NoiselessItReportsEveryVisibleInstanceAsADetectorWould) {
+  PaintedTruth truth;
+  auto det = simulated(truth,
+                       ", recall: 1, size_half_pixels: 1, size_slope: 50, occlusion_exponent: 0, confusion: 0, "
+                       "box_jitter: 0, false_positives: 0");
+  det->reset(7);
+  const ImageRGB rgb(256, 256, 0);
+  const Pose pose = Pose::from_position_yaw({0, 0, 1}, 0);
+  DetectorInput in;
+  in.rgb = &rgb;
+  in.pose = &pose;
+  const auto dets = det->detect(in);
+  ASSERT_EQ(dets.size(), 2u);  // the lamp is too small
+  EXPECT_EQ(dets[0].label, "chair");
+  EXPECT_FLOAT_EQ(dets[0].x0, 40);
+  EXPECT_FLOAT_EQ(dets[0].x1, 110);
+  EXPECT_FLOAT_EQ(dets[0].y0, 100);
+  EXPECT_FLOAT_EQ(dets[0].y1, 200);
+  EXPECT_EQ(dets[0].label_id, -1);  // open vocabulary: no class ids, and never an instance id
+  int mask = 0;
+  for (auto m : dets[0].mask.data) mask += m != 0;
+  EXPECT_EQ(mask, 70 * 100);
+  in.goal_image = true;
+  in.pose = nullptr;
+  const auto goal = det->detect(in);
+  ASSERT_EQ(goal.size(), 1u);
+  EXPECT_FLOAT_EQ(goal[0].x0, 78);
+}
+
+TEST(SimulatedDetector, NoiseIsSeededPerEpisodeAndMissesFarObjects) {
+  PaintedTruth truth;
+  auto a = simulated(truth, ", false_positives: 2");
+  auto b = simulated(truth, ", false_positives: 2");
+  const ImageRGB rgb(256, 256, 0);
+  const Pose pose = Pose::from_position_yaw({0, 0, 1}, 0);
+  DetectorInput in;
+  in.rgb = &rgb;
+  in.pose = &pose;
+  auto boxes = [](const std::vector<Detection>& ds) {
+    std::vector<std::array<float, 4>> out;
+    for (const auto& d : ds) out.push_back({d.x0, d.y0, d.x1, d.y1});
+    return out;
+  };
+  a->reset(11);
+  b->reset(11);
+  EXPECT_EQ(boxes(a->detect(in)), boxes(b->detect(in)));
+  // Far away, nothing is detected (range_zero 9 m by default).
+  const Pose far = Pose::from_position_yaw({-20, 0, 1}, 0);
+  auto clean = simulated(truth, ", false_positives: 0");
+  clean->reset(3);
+  in.pose = &far;
+  EXPECT_TRUE(clean->detect(in).empty());
+  // Without `oracle: true` the registry refuses it.
+  Inline undeclared("pipeline:\n  detector: {type: simulated}\n");
+  EXPECT_THROW(registry().create<Detector>(undeclared.stage("pipeline.detector"), undeclared.settings, &truth), Error);
+}
+
+TEST(HistogramEncoders, SameColoursAreSimilarOthersAreNot) {
+  Inline c("pipeline:\n  observation_encoder: {type: color_histogram}\n  object_encoder: {type: color_histogram}\n");
+  auto obs = registry().create<ObservationEncoder>(c.stage("pipeline.observation_encoder"), c.settings);
+  auto obj = registry().create<ObjectEncoder>(c.stage("pipeline.object_encoder"), c.settings);
+  ImageRGB red(64, 64), blue(64, 64), mixed(64, 64);
+  for (int v = 0; v < 64; ++v)
+    for (int u = 0; u < 64; ++u) {
+      const std::uint8_t r[3] = {200, 30, 30}, b[3] = {30, 30, 200};
+      std::copy(r, r + 3, red.at(u, v));
+      std::copy(b, b + 3, blue.at(u, v));
+      std::copy(u < 32 ? r : b, (u < 32 ? r : b) + 3, mixed.at(u, v));
+    }
+  const auto er = obs->encode(red), eb = obs->encode(blue);
+  EXPECT_NEAR(cosine_similarity(er, obs->encode(red)), 1.0, 1e-6);
+  EXPECT_LT(cosine_similarity(er, eb), 0.1);
+  // An object's feature counts only its mask: the red half of the mixed image looks like red.
+  Detection d;
+  d.x0 = 0, d.y0 = 0, d.x1 = 64, d.y1 = 64;
+  d.mask = MaskImage(64, 64, 0);
+  for (int v = 0; v < 64; ++v)
+    for (int u = 0; u < 32; ++u) *d.mask.at(u, v) = 1;
+  const auto f = obj->encode(mixed, {d, d});
+  ASSERT_EQ(f.size(), 2u);
+  const auto full_red = obj->encode(red, {d});
+  EXPECT_NEAR(cosine_similarity(f[0], full_red[0]), 1.0, 1e-6);
+}
+
+TEST(MemoryGreedy, ObjectsLikeTheGoalPullTheChoice) {
+  Inline c("pipeline:\n  selection_policy: {type: memory_greedy, semantic_weight: 2.0}\n");
+  auto policy = registry().create<SelectionPolicy>(c.stage("pipeline.selection_policy"), c.settings);
+  MemoryGraph m;
+  m.set_goal({{}, true, Detection{}, {0, 1}, {}});
+  const int near_goal = m.add_observation({}, Pose::from_position_yaw({5, 0, 1}, 0), 0);
+  const int elsewhere = m.add_observation({}, Pose::from_position_yaw({-5, 0, 1}, 0), 1);
+  ObjectEvidence e;
+  e.box = Eigen::AlignedBox3d(Eigen::Vector3d(6, 0, 0), Eigen::Vector3d(6.5, 0.5, 1));
+  e.visual = {0, 1};
+  e.detection.score = 0.9f;
+  m.add_objects({e}, near_goal, 0);
+  std::vector<ActionNode> nodes(2);
+  nodes[0].viewpoint.score = 10, nodes[0].observation_node = elsewhere;
+  nodes[1].viewpoint.score = 8, nodes[1].observation_node = near_goal;
+  SelectionInput in;
+  in.nodes = &nodes;
+  EXPECT_EQ(policy->select(in), 0);  // without the memory: the higher score
+  in.memory = &m;
+  EXPECT_EQ(policy->select(in), 1);  // the goal-like object's observation node wins
+}
+
+TEST(GoalObjectStop, StopsOnlyNearAGoalLikeDetection) {
+  Inline c("pipeline:\n  stop_criterion: {type: goal_object}\n");
+  auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
+  stop->reset(ImageRGB(8, 8));
+  MemoryGraph m;
+  m.set_goal({{}, true, Detection{}, {0, 1}, {1, 0}});
+  Observation obs;
+  obs.pose = Pose::from_position_yaw({0, 0, 1}, 0);
+  const int o = m.add_observation({}, obs.pose, 0);
+  auto add = [&](double x, std::vector<float> visual, std::vector<float> semantic) {
+    ObjectEvidence e;
+    e.box = Eigen::AlignedBox3d(Eigen::Vector3d(x, -0.2, 0.5), Eigen::Vector3d(x + 0.4, 0.2, 1.0));
+    e.visual = std::move(visual);
+    e.semantic = std::move(semantic);
+    e.detection.score = 0.9f;
+    e.detection.x1 = e.detection.y1 = 100;  // 10000 box pixels
+    return e;
+  };
+  FramePerception f;
+  const std::vector<ObjectEvidence> ev = {add(1.0, {0, 1}, {0, 1}),   // looks like it, another kind
+                                          add(3.0, {0, 1}, {1, 0})};  // the goal, 3 m away
+  f.object_nodes = m.add_objects(ev, o, 0);
+  for (const auto& e : ev) f.detections.push_back(e.detection);
+  StopInput in;
+  in.observation = &obs;
+  in.memory = &m;
+  in.perception = &f;
+  EXPECT_FALSE(stop->decide(in).stop);
+  obs.pose = Pose::from_position_yaw({2.2, 0, 1}, 0);  // now 0.8 m from the goal's box
+  const StopDecision d = stop->decide(in);
+  EXPECT_TRUE(d.stop) << d.reason;
+  // Without a memory graph the stop cannot work and says what is missing.
+  StopInput bare;
+  bare.observation = &obs;
+  try {
+    stop->decide(bare);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pipeline.detector"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
