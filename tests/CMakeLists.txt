@@ -103,3 +103,22 @@ add_dependencies(qnav_centernet_tests qnav_plugin_centernet)
 gtest_discover_tests(qnav_centernet_tests TEST_FILTER "-CenterNetRealModel.*" PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(qnav_centernet_tests TEST_FILTER "CenterNetRealModel.*" PROPERTIES LABELS slow TIMEOUT 600
   DISCOVERY_TIMEOUT 60)
+
+# The learned stop (plugins/siamese_stop): the network on hand-made features, checkpoints,
+# training on synthetic separable features and the `siamese` plugin on a hand-filled memory graph.
+add_executable(qnav_siamese_tests test_util.cpp perception/siamese_stop_test.cpp)
+target_link_libraries(qnav_siamese_tests PRIVATE qnav_siamese qnav qnav_warnings GTest::gtest_main)
+target_compile_definitions(qnav_siamese_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
+target_include_directories(qnav_siamese_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(qnav_siamese_tests qnav_plugin_siamese_stop qnav_plugin_orb_matcher)
+gtest_discover_tests(qnav_siamese_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+
+# The `torchscript` detector and feature matcher (plugins/torchscript_detector,
+# plugins/torchscript_matcher) on small TorchScript models the test defines and saves itself.
+add_executable(qnav_torchscript_tests test_util.cpp perception/torchscript_test.cpp)
+target_link_libraries(qnav_torchscript_tests PRIVATE qnav qnav_warnings GTest::gtest_main ${TORCH_LIBRARIES})
+target_include_directories(qnav_torchscript_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_include_directories(qnav_torchscript_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+target_compile_definitions(qnav_torchscript_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
+add_dependencies(qnav_torchscript_tests qnav_plugin_torchscript_detector qnav_plugin_torchscript_matcher)
+gtest_discover_tests(qnav_torchscript_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)

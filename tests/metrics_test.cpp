@@ -86,4 +86,33 @@ TEST(Metrics, SummaryJsonHasTheDocumentedShape) {
   EXPECT_NE(md.find("| easy | 1 | 1.00"), std::string::npos) << md;
 }
 
+// Memory columns: means of the end-of-episode memory graph per difficulty and overall, shown
+// only when some record has a memory graph.
+TEST(Metrics, MemoryColumnsAppearOnlyWithAMemory) {
+  std::vector<EpisodeRecord> rs = {rec(Difficulty::easy, true, false, 2.0, 2.0), rec(Difficulty::easy, false, false, 2.0, 3.0),
+                                   rec(Difficulty::hard, false, false, 8.0, 9.0)};
+  const Summary without = summarize(rs);
+  EXPECT_FALSE(without.has_memory);
+  EXPECT_EQ(summary_markdown(without, "t").find("object nodes"), std::string::npos);
+  rs[0].object_nodes = 10, rs[0].observation_nodes = 20, rs[0].shortcut_triggers = 1;
+  rs[1].object_nodes = 30, rs[1].observation_nodes = 40, rs[1].shortcut_triggers = 4;
+  rs[2].object_nodes = 7, rs[2].observation_nodes = 9;
+  const Summary s = summarize(rs);
+  EXPECT_TRUE(s.has_memory);
+  EXPECT_DOUBLE_EQ(s.easy.mean_object_nodes, 20.0);
+  EXPECT_DOUBLE_EQ(s.easy.mean_observation_nodes, 30.0);
+  EXPECT_DOUBLE_EQ(s.easy.mean_shortcut_triggers, 2.5);
+  EXPECT_DOUBLE_EQ(s.medium.mean_object_nodes, 0.0);  // no episodes
+  EXPECT_DOUBLE_EQ(s.overall.mean_object_nodes, 47.0 / 3);
+  EXPECT_DOUBLE_EQ(s.overall.mean_shortcut_triggers, 5.0 / 3);
+  const std::string md = summary_markdown(s, "t");
+  EXPECT_NE(md.find("| mean path (m) | object nodes | observation nodes | shortcut triggers |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 20.0 | 30.0 | 2.5 |"), std::string::npos) << md;        // easy
+  EXPECT_NE(md.find("| 7.0 | 9.0 | 0.0 |"), std::string::npos) << md;          // hard
+  EXPECT_NE(md.find("| 15.7 | 23.0 | 1.7 |"), std::string::npos) << md;        // overall
+  const auto j = nlohmann::json::parse(summary_json(s));
+  EXPECT_DOUBLE_EQ(j["easy"]["mean_object_nodes"].get<double>(), 20.0);
+  EXPECT_DOUBLE_EQ(j["overall"]["mean_observation_nodes"].get<double>(), 23.0);
+}
+
 }  // namespace

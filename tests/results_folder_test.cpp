@@ -5,8 +5,11 @@
 #include <fstream>
 
 #include "qnav/error.hpp"
+#include "qnav/evaluation/evaluator.hpp"
 #include "qnav/evaluation/results_folder.hpp"
 #include "test_util.hpp"
+
+#include <nlohmann/json.hpp>
 
 using namespace qnav;
 
@@ -212,6 +215,47 @@ TEST(ResultsFolder, RecordsWithoutADatasetStampAreRefused) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("no dataset.json"), std::string::npos) << e.what();
   }
+}
+
+// The summary of a config that uses oracle plugins names them in both files; one without
+// oracles says nothing of them.
+TEST(ResultsFolder, SummariesNameTheOracleStages) {
+  PluginInfo simulated, oracle_stop, orb;
+  simulated.type = "simulated";
+  simulated.oracle = true;
+  oracle_stop.type = "oracle_success";
+  oracle_stop.oracle = true;
+  orb.type = "orb";
+  std::vector<PipelineEntry> entries(4);
+  entries[0].key_path = "pipeline.detector", entries[0].info = &simulated;
+  entries[1].key_path = "pipeline.feature_matcher", entries[1].info = &orb;
+  entries[2].key_path = "pipeline.stop_criterion", entries[2].info = &oracle_stop;
+  entries[3].key_path = "pipeline.environment";  // no info: not checked against the registry
+  const std::vector<OracleStage> oracles = oracle_stages(entries);
+  ASSERT_EQ(oracles.size(), 2u);
+  EXPECT_EQ(oracles[0].key_path, "pipeline.detector");
+  EXPECT_EQ(oracles[1].type, "oracle_success");
+
+  test::TempDir d;
+  ResultsFolder f(d.path() / "r", "cfg: 1\n");
+  f.append(record("e1"));
+  Summary s = summarize(f.finished());
+  s.oracles = oracles;
+  f.write_summary(s, "t");
+  const std::string md = test::read_file(d.path() / "r" / "summary.md");
+  EXPECT_NE(md.find("ORACLE: pipeline.detector (simulated), pipeline.stop_criterion (oracle_success) read simulator "
+                    "ground truth"),
+            std::string::npos)
+      << md;
+  const auto j = nlohmann::json::parse(test::read_file(d.path() / "r" / "summary.json"));
+  ASSERT_EQ(j["oracles"].size(), 2u);
+  EXPECT_EQ(j["oracles"][0]["key_path"], "pipeline.detector");
+  EXPECT_EQ(j["oracles"][0]["type"], "simulated");
+  EXPECT_EQ(j["oracles"][1]["key_path"], "pipeline.stop_criterion");
+
+  f.write_summary(summarize(f.finished()), "t");
+  EXPECT_EQ(test::read_file(d.path() / "r" / "summary.md").find("ORACLE"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(test::read_file(d.path() / "r" / "summary.json"))["oracles"].empty());
 }
 
 }  // namespace

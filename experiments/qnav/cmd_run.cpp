@@ -161,7 +161,7 @@ int run_explore(const Args& args) {
   bool header = false;
   std::ostringstream csv;
   csv << "config,scene,metres,fraction\n";
-  std::ostringstream endings;
+  std::ostringstream endings, oracles;
   for (const auto& file : files) {
     const Config config = Config::load(file, overrides);
     const auto owned = Pipeline::build(config, PluginRegistry::global());
@@ -181,6 +181,9 @@ int run_explore(const Args& args) {
       return fail(file + ": explore.max_path_length differs between the configs; curves must share one axis");
     max_distance = eo.max_path_length;
     const std::string label = fs::path(file).stem().string();
+    // A config that reads ground truth says so below the table (DESIGN.md: every table marks oracles).
+    const std::string oracle = oracle_line(oracle_stages(pipeline.entries));
+    if (!oracle.empty()) oracles << "- " << label << ": " << oracle << ".\n";
     LabelledCurves m{label, run_exploration(pipeline, dataset, eo)};
     const auto mean = mean_curve(m.curves, max_distance, 0.1);
     int collisions = 0, errors = 0;
@@ -215,10 +218,11 @@ int run_explore(const Args& args) {
   md << "# qnav explore\n\nExplored fraction of each scene's reachable free space (ground truth voxels at the map\n"
         "resolution) known to the online map, against metres flown; AUC: normalised area under the mean\n"
         "curve over [0, " << max_distance << "] m (a run that ended early keeps its last value).\n\n"
-     << table.str() << "\n## How the runs ended\n\n" << endings.str();
+     << table.str() << (oracles.str().empty() ? "" : "\n" + oracles.str())
+     << "\n## How the runs ended\n\n" << endings.str();
   write_text(fs::path(out) / "summary.md", md.str());
-  std::cout << table.str() << "\nresults: " << out << "/summary.md, " << out << "/curves.csv, " << out
-            << "/exploration.png\n";
+  std::cout << table.str() << (oracles.str().empty() ? "" : "\n" + oracles.str()) << "\nresults: " << out
+            << "/summary.md, " << out << "/curves.csv, " << out << "/exploration.png\n";
   return 0;
 }
 

@@ -1,8 +1,15 @@
 #pragma once
 // Subcommands of the `qnav` tool. Each takes its arguments after the subcommand name and
 // returns the process exit code: 0 success, 1 failure (a clear message on stderr), 2 usage.
+#include <filesystem>
 #include <string>
 #include <vector>
+
+namespace qnav {
+class Config;
+struct Settings;
+struct Dataset;
+}  // namespace qnav
 
 namespace qnav::cli {
 
@@ -28,12 +35,20 @@ void help_eval();
 int run_eval(const Args& args);
 void help_explore();
 int run_explore(const Args& args);
+void help_perception();
+int run_perception(const Args& args);
 void help_docs();
+void help_train_stop();
+int run_train_stop(const Args& args);
 
 // Helpers shared by the subcommands.
 bool wants_help(const Args& args);
 // Splits "CONFIG key=value ..." into the config path and the overrides; false on bad usage.
 bool split_config_args(const Args& args, std::string& config, std::vector<std::string>& overrides, std::string& error);
+// Reads the dataset in `dir` and says why it was not made with this config ("" when it was);
+// defined in cmd_run.cpp.
+std::string load_matching_dataset(const std::filesystem::path& dir, const std::string& file, const Config& config,
+                                  const Settings& settings, Dataset& dataset);
 int fail(const std::string& message);  // prints "qnav: error: ..." and returns 1
 int usage_error(const std::string& message, void (*help)());  // prints the message and help, returns 2
 

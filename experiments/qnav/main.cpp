@@ -23,6 +23,10 @@ const Command kCommands[] = {
      qnav::cli::help_eval},
     {"explore", "exploration benchmark: explored fraction against distance flown, AUC", qnav::cli::run_explore,
      qnav::cli::help_explore},
+    {"perception", "detector precision and recall per category against the simulator's instance masks",
+     qnav::cli::run_perception, qnav::cli::help_perception},
+    {"train-stop", "train the learned Siamese stop on the train split (labels from ground truth)",
+     qnav::cli::run_train_stop, qnav::cli::help_train_stop},
     {"docs", "generate reference documentation from the parameter declarations", qnav::cli::run_docs,
      qnav::cli::help_docs},
 };

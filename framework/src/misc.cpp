@@ -1,5 +1,6 @@
 // Out-of-line destructors (one typeinfo per interface for every plugin library) and the small
 // value types.
+#include <cctype>
 #include <cmath>
 
 #include "qnav/abi.hpp"
@@ -8,6 +9,7 @@
 #include "qnav/image_io.hpp"
 #include "qnav/pipeline.hpp"
 #include "qnav/types/camera.hpp"
+#include "qnav/types/label.hpp"
 #include "qnav/types/pose.hpp"
 #include "qnav/types/trajectory.hpp"
 
@@ -16,6 +18,23 @@
 #endif
 
 namespace qnav {
+
+std::string normalized_label(const std::string& label) {
+  std::string out;
+  bool blank = false;
+  for (char ch : label) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (std::isspace(c) || ch == '_') {
+      blank = !out.empty();
+      continue;
+    }
+    if (blank) out += ' ';
+    blank = false;
+    out += static_cast<char>(std::tolower(c));
+  }
+  return out;
+}
+
 
 int abi_version() { return QNAV_ABI_VERSION; }
 const char* version_string() { return QNAV_VERSION_STRING; }

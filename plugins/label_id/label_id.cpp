@@ -8,6 +8,7 @@
 
 #include "qnav/config/params.hpp"
 #include "qnav/plugin/register.hpp"
+#include "qnav/types/label.hpp"
 #include "qnav/stages/encoders.hpp"
 
 namespace {
@@ -35,23 +36,6 @@ struct LabelIdOptions {
   std::string unknown = "error";
 };
 
-// Lower case, trimmed, blanks and underscores collapsed to one space: "Dining_Table " and
-// "dining table" are one class.
-std::string normalised(const std::string& label) {
-  std::string out;
-  bool blank = false;
-  for (char ch : label) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (std::isspace(c) || ch == '_') {
-      blank = !out.empty();
-      continue;
-    }
-    if (blank) out += ' ';
-    blank = false;
-    out += static_cast<char>(std::tolower(c));
-  }
-  return out;
-}
 
 class LabelId final : public qnav::LabelEncoder {
  public:
@@ -79,7 +63,7 @@ class LabelId final : public qnav::LabelEncoder {
                               "\"; set vocabulary: custom to use it");
     const std::vector<std::string>& names = vocabulary_name_ == "custom" ? labels : kCoco80;
     for (size_t i = 0; i < names.size(); ++i) {
-      const std::string key = normalised(names[i]);
+      const std::string key = qnav::normalized_label(names[i]);
       if (key.empty()) throw qnav::ConfigError(key_path_ + ".labels[" + std::to_string(i) + "]: empty class name");
       if (!index_.emplace(key, static_cast<int>(i)).second)
         throw qnav::ConfigError(key_path_ + ".labels[" + std::to_string(i) + "]: \"" + names[i] + "\" repeats class " +
@@ -90,11 +74,11 @@ class LabelId final : public qnav::LabelEncoder {
 
   std::vector<float> encode(const std::string& label) override {
     std::vector<float> e(names_.size(), 0.0f);
-    const auto it = index_.find(normalised(label));
+    const auto it = index_.find(qnav::normalized_label(label));
     if (it != index_.end()) {
       e[static_cast<size_t>(it->second)] = 1.0f;
     } else if (unknown_is_error_) {
-      const std::string guess = qnav::closest_match(normalised(label), names_);
+      const std::string guess = qnav::closest_match(qnav::normalized_label(label), names_);
       throw qnav::Error(key_path_ + " (label_id): label \"" + label + "\" is not in vocabulary " + vocabulary_name_ +
                         " (" + std::to_string(names_.size()) + " classes)" +
                         (guess.empty() ? std::string() : "; did you mean \"" + guess + "\"?") +

@@ -45,13 +45,19 @@ MatchResult match_features(const Features& a, const Features& b, int norm, const
     pa.push_back(a.keypoints[m[0].queryIdx].pt);
     pb.push_back(b.keypoints[m[0].trainIdx].pt);
   }
+  count_inliers(pa, pb, o, result);
+  return result;
+}
+
+void count_inliers(const std::vector<cv::Point2f>& pa, const std::vector<cv::Point2f>& pb, const MatchingOptions& o,
+                   MatchResult& result) {
   result.matches = static_cast<int>(pa.size());
   if (o.geometry == "none") {
     for (const auto& p : pb) result.points_b.emplace_back(p.x, p.y);
-    return result;
+    return;
   }
   const size_t min_points = o.geometry == "fundamental" ? 8 : 4;
-  if (pa.size() < min_points) return result;
+  if (pa.size() < min_points) return;
   cv::Mat mask;
   if (o.geometry == "fundamental")
     cv::findFundamentalMat(pa, pb, cv::FM_RANSAC, o.ransac_threshold_px, 0.99, mask);
@@ -60,7 +66,6 @@ MatchResult match_features(const Features& a, const Features& b, int norm, const
   result.inliers = mask.empty() ? 0 : cv::countNonZero(mask);
   for (int i = 0; i < mask.rows; ++i)
     if (mask.at<uchar>(i)) result.points_b.emplace_back(pb[i].x, pb[i].y);
-  return result;
 }
 
 cv::Mat grey_image(const ImageRGB& rgb) {

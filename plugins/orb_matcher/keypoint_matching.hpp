@@ -38,6 +38,13 @@ struct Features {
 // keypoints_a/b, matches, inliers and points_b as FeatureMatcher documents them.
 MatchResult match_features(const Features& a, const Features& b, int norm, const MatchingOptions& options);
 
+// The geometric half of match_features, for matchers that find correspondences their own way
+// (the `torchscript` matcher's learned one): pa[i] <-> pb[i] are the putative matches in
+// pixels; sets result.matches, and result.inliers and result.points_b as FeatureMatcher
+// documents them (RANSAC on options.geometry, every match's point in b for "none").
+void count_inliers(const std::vector<cv::Point2f>& pa, const std::vector<cv::Point2f>& pb,
+                   const MatchingOptions& options, MatchResult& result);
+
 // The grey image a detector runs on (8-bit, one channel); empty for an empty image.
 cv::Mat grey_image(const ImageRGB& rgb);
 

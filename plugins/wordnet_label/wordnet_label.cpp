@@ -19,6 +19,7 @@
 #include <unordered_map>
 
 #include "qnav/plugin/register.hpp"
+#include "qnav/types/label.hpp"
 #include "qnav/stages/encoders.hpp"
 #include "wordnet.hpp"
 
@@ -73,21 +74,6 @@ struct WordNetLabelOptions {
   bool cache = true;
 };
 
-std::string normalised(const std::string& label) {
-  std::string out;
-  bool blank = false;
-  for (char ch : label) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (std::isspace(c) || ch == '_') {
-      blank = !out.empty();
-      continue;
-    }
-    if (blank) out += ' ';
-    blank = false;
-    out += static_cast<char>(std::tolower(c));
-  }
-  return out;
-}
 
 class WordNetLabel final : public qnav::LabelEncoder {
  public:
@@ -151,7 +137,7 @@ class WordNetLabel final : public qnav::LabelEncoder {
       if (sense <= 0)
         throw qnav::ConfigError(where + ": \"" + entry + "\" is neither 'lemma' nor 'lemma.n.N' with N >= 1");
     }
-    std::string key = normalised(lemma);
+    std::string key = qnav::normalized_label(lemma);
     std::replace(key.begin(), key.end(), ' ', '_');
     const auto& senses = db_->senses(key);
     if (senses.empty())
@@ -166,7 +152,7 @@ class WordNetLabel final : public qnav::LabelEncoder {
 
   // The label's senses by the rules in the file comment.
   std::vector<SynsetId> label_senses(const std::string& label) const {
-    const std::string words = normalised(label);
+    const std::string words = qnav::normalized_label(label);
     if (words.empty()) return {};
     std::string compound = words;
     std::replace(compound.begin(), compound.end(), ' ', '_');

@@ -81,7 +81,8 @@ std::vector<Pose> perception_views(const Episode& episode, const GroundTruth& tr
 PerceptionReport run_perception_report(Pipeline& p, const Dataset& dataset, const std::string& name,
                                        const PerceptionReportOptions& opt) {
   if (!p.environment) throw ConfigError("pipeline.environment: the perception report needs an environment");
-  if (!p.detector) throw ConfigError("pipeline.detector: the perception report measures a detector; none is configured");
+  if (!p.detector)
+    throw ConfigError("pipeline.detector: the perception report measures a detector; none is configured");
   PerceptionReport report;
   report.name = name;
   report.oracles = oracle_stages(p.entries);
@@ -157,8 +158,8 @@ std::string perception_markdown(const std::vector<PerceptionReport>& reports) {
   for (const auto& r : reports) {
     os << "\n## " << r.name << "\n\n"
        << "detector `" << r.detector << "`" << (r.detector_is_oracle ? " (**ORACLE**: reads the instance masks)" : "")
-       << ", vocabulary " << to_string(r.vocabulary) << ", detections with score >= " << number(r.min_score)
-       << "; " << r.episodes << " episodes, " << r.frames << " frames";
+       << ", vocabulary " << to_string(r.vocabulary) << ", detections with score >= " << number(r.min_score) << "; "
+       << r.episodes << " episodes, " << r.frames << " frames";
     if (r.skipped_views) os << " (" << r.skipped_views << " views found no free position)";
     os << ", " << r.tally.ignored_detections << " detections of instances below the pixel threshold ignored.\n";
     if (!r.oracles.empty()) os << "\n**" << oracle_line(r.oracles) << ".**\n";
@@ -167,12 +168,15 @@ std::string perception_markdown(const std::vector<PerceptionReport>& reports) {
     for (const auto& [category, c] : r.tally.categories) {
       const bool known = r.tally.category_in_vocabulary.at(category);
       os << "| " << category << " | " << c.present << " | " << (known ? std::to_string(c.found) : "-") << " | "
-         << (!known ? "not in vocabulary" : c.present ? number(c.recall()) : "-") << " | " << c.detections << " | "
-         << c.correct << " | " << (c.detections ? number(c.precision()) : "-") << " |\n";
+         << (!known      ? "not in vocabulary"
+             : c.present ? number(c.recall())
+                         : "-")
+         << " | " << c.detections << " | " << c.correct << " | " << (c.detections ? number(c.precision()) : "-")
+         << " |\n";
     }
     const PerceptionCounts& o = r.tally.overall;
-    os << "| **overall** | " << o.present << " | " << o.found << " | **" << number(o.recall()) << "** | " << o.detections
-       << " | " << o.correct << " | **" << number(o.precision()) << "** |\n";
+    os << "| **overall** | " << o.present << " | " << o.found << " | **" << number(o.recall()) << "** | "
+       << o.detections << " | " << o.correct << " | **" << number(o.precision()) << "** |\n";
   }
   return os.str();
 }
@@ -187,7 +191,8 @@ std::string perception_csv(const std::vector<PerceptionReport>& reports) {
        << "," << c.correct << "," << number(c.precision(), 4) << "\n";
   };
   for (const auto& r : reports) {
-    for (const auto& [category, c] : r.tally.categories) row(r, category, r.tally.category_in_vocabulary.at(category), c);
+    for (const auto& [category, c] : r.tally.categories)
+      row(r, category, r.tally.category_in_vocabulary.at(category), c);
     row(r, "overall", true, r.tally.overall);
   }
   return os.str();

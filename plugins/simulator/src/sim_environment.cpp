@@ -224,6 +224,14 @@ Observation SimEnvironment::observe(const QuadrotorState& state) {
   return o;
 }
 
+Observation SimEnvironment::observe_at(const Pose& pose) {
+  QuadrotorState at;
+  at.position = pose.position;
+  at.yaw = pose.yaw();
+  at.t = state_.t;
+  return observe(at);
+}
+
 Observation SimEnvironment::reset(const Episode& episode) {
   current_ = &load(episode.scene_id);
   episode_ = episode;

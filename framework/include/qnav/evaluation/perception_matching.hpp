@@ -64,10 +64,10 @@ struct MatchOptions {
 
 // Counts of one category, or of all (micro-averaged sums).
 struct PerceptionCounts {
-  int present = 0;             // present instances, summed over frames
-  int found = 0;               // of those, matched by a detection (recall's numerator)
-  int detections = 0;          // detections attributed to the category (precision's denominator)
-  int correct = 0;             // of those, matched to a present instance
+  int present = 0;     // present instances, summed over frames
+  int found = 0;       // of those, matched by a detection (recall's numerator)
+  int detections = 0;  // detections attributed to the category (precision's denominator)
+  int correct = 0;     // of those, matched to a present instance
   double recall() const { return present ? static_cast<double>(found) / present : 0.0; }
   double precision() const { return detections ? static_cast<double>(correct) / detections : 0.0; }
 };
@@ -78,8 +78,8 @@ struct PerceptionCounts {
 struct PerceptionTally {
   std::map<std::string, PerceptionCounts> categories;
   std::map<std::string, bool> category_in_vocabulary;  // per key of `categories`
-  PerceptionCounts overall;  // in-vocabulary instances only; every counted detection
-  int ignored_detections = 0;  // matched only instances below min_pixels
+  PerceptionCounts overall;                            // in-vocabulary instances only; every counted detection
+  int ignored_detections = 0;                          // matched only instances below min_pixels
   int frames = 0;
 };
 

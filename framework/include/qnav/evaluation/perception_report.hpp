@@ -20,24 +20,27 @@ class GroundTruth;
 class Pipeline;
 
 struct PerceptionViewOptions {
-  int frames = 6;                // views per episode besides the start view: half near the goal (rounded up), half on the line
-  double flying_height = 1.2;    // metres above the floor (z) of every sampled view
+  // Views per episode besides the start view: half near the goal (rounded up), half on the line.
+  int frames = 6;
+  double flying_height = 1.2;  // metres above the floor (z) of every sampled view
   double goal_min_distance = 1.0, goal_max_distance = 2.5;  // from the goal instance's box, metres
-  double min_clearance = 0.3;    // a view's distance to the nearest surface, metres (body radius + margin)
-  int tries = 60;                // candidate positions per view before it is skipped
-  std::uint64_t seed = 0;        // mixed with the episode id
+  double min_clearance = 0.3;  // to the nearest surface, metres (body radius + margin)
+  int tries = 60;              // candidate positions per view before it is skipped
+  std::uint64_t seed = 0;      // mixed with the episode id
 };
 
 // The sampled views of one episode (the start view is not among them). A view that finds no
 // free position within `tries` is left out; `skipped` counts those.
-std::vector<Pose> perception_views(const Episode& episode, const GroundTruth& truth, const PerceptionViewOptions& options,
-                                   int* skipped = nullptr);
+std::vector<Pose> perception_views(const Episode& episode, const GroundTruth& truth,
+                                   const PerceptionViewOptions& options, int* skipped = nullptr);
 
 struct PerceptionReportOptions {
   PerceptionViewOptions views;
-  MatchOptions match;       // match.min_pixels is replaced by the ground truth's min_visible_pixels
-  int max_episodes = 0;     // 0 = all
-  std::string vocabulary = "auto";  // "auto": coco80 when the detector reports class ids (Detection::label_id >= 0), else open
+  MatchOptions match;    // match.min_pixels is replaced by the ground truth's min_visible_pixels
+  int max_episodes = 0;  // 0 = all
+  // "open", "coco80", or "auto": coco80 when the detector reports class ids (Detection::label_id
+  // >= 0), else open.
+  std::string vocabulary = "auto";
   bool progress = true;
 };
 
@@ -47,7 +50,7 @@ struct PerceptionReport {
   std::vector<OracleStage> oracles;  // of the whole pipeline
   bool detector_is_oracle = false;
   LabelVocabulary vocabulary = LabelVocabulary::open;
-  double min_score = 0.0;            // memory.min_detection_score: detections below it never reach the memory
+  double min_score = 0.0;  // memory.min_detection_score: detections below it never reach the memory
   int episodes = 0, frames = 0, skipped_views = 0;
   PerceptionTally tally;
 };

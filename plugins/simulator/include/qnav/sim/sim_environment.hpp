@@ -89,6 +89,7 @@ class SimEnvironment : public Environment {
   Observation reset(const Episode& episode) override;
   ExecutionResult execute(const Trajectory& trajectory) override;
   const GroundTruth* ground_truth() const override { return &truth_; }
+  Observation observe_at(const Pose& pose) override;
   std::vector<Episode> generate_episodes(const DatasetRequest& request) override;
   std::string dataset_name() const override { return source_->name(); }
 

@@ -1,0 +1,135 @@
+// qnav train-stop CONFIG [options] [key.path=value ...]: trains the learned Siamese stop on
+// the train split (libqnav_siamese does the sampling and training; this file parses and wires).
+#include <dlfcn.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "commands.hpp"
+#include "qnav/config/config.hpp"
+#include "qnav/episode_io.hpp"
+#include "qnav/pipeline.hpp"
+#include "qnav/siamese_stop/stop_trainer.hpp"
+
+namespace fs = std::filesystem;
+
+namespace qnav::cli {
+
+void help_train_stop() {
+  std::cout << "usage: qnav train-stop CONFIG [--out DIR] [--fresh | --resample] [--epochs N] [--scenes N]\n"
+               "                        [--episodes-per-scene N] [--threshold P] [--matcher] [key.path=value ...]\n\n"
+               "Trains the learned Siamese stop (stop_criterion type 'siamese') for the config's detector and\n"
+               "encoders. Labelled views come from the TRAIN split only (generated first, as 'qnav dataset'\n"
+               "does, when missing): around each episode's goal, views within the success distance that see\n"
+               "it, views of other instances of its category, views from 1.5-3 m, occluded and random views,\n"
+               "labelled with the simulator's success test and passed through the config's own perception\n"
+               "stages. A fifth of the used train scenes (by scene id) is held out. Adam + binary\n"
+               "cross-entropy, seeded by the config's seed.\n\n"
+               "  --out DIR              output folder (default results/train_stop/<config name>)\n"
+               "  --fresh                train from epoch 0 on the folder's pair cache (no resume of epochs)\n"
+               "  --resample             also render and label the pairs again\n"
+               "  --projection N         width of each Siamese projection (default 32)\n"
+               "  --hidden N             width of the MLP's hidden layer (default 64)\n"
+               "  --learning-rate X      Adam's step size (default 0.002)\n"
+               "  --weight-decay X       Adam's L2 weight decay (default 0.0001)\n"
+               "  --resume               resume (the default; kept for scripts)\n"
+               "  --epochs N             training epochs (default 60)\n"
+               "  --scenes N             train scenes used (default 40)\n"
+               "  --episodes-per-scene N episodes of each scene (default 3)\n"
+               "  --threshold P          stop threshold the held-out precision / recall / F1 are reported at (0.5)\n"
+               "  --matcher              add pipeline.feature_matcher's inlier count between I_g and the view\n\n"
+               "Writes DIR/siamese_stop.pt (set pipeline.stop_criterion.checkpoint to it), curves.csv,\n"
+               "precision_recall.png, summary.md, and the resumable state (pairs.bin, last.pt, ...).\n";
+}
+
+int run_train_stop(const Args& args) {
+  Args rest;
+  siamese::StopTrainingOptions o;
+  std::string out;
+  bool resample = false;
+  auto number = [&](size_t& i, const std::string& name) -> std::string {
+    if (i + 1 >= args.size()) throw Error("train-stop: " + name + " needs a value");
+    return args[++i];
+  };
+  try {
+    for (size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (a == "--out") out = number(i, a);
+      else if (a == "--fresh") o.resume = false;
+      else if (a == "--resume") o.resume = true;
+      else if (a == "--matcher") o.use_matcher = true;
+      else if (a == "--epochs") o.epochs = std::stoi(number(i, a));
+      else if (a == "--scenes") o.max_scenes = std::stoi(number(i, a));
+      else if (a == "--episodes-per-scene") o.episodes_per_scene = std::stoi(number(i, a));
+      else if (a == "--threshold") o.threshold = std::stod(number(i, a));
+      else if (a == "--projection") o.architecture.projection = std::stoi(number(i, a));
+      else if (a == "--hidden") o.architecture.hidden = std::stoi(number(i, a));
+      else if (a == "--learning-rate") o.train.learning_rate = std::stod(number(i, a));
+      else if (a == "--weight-decay") o.train.weight_decay = std::stod(number(i, a));
+      else if (a == "--resample") o.resume = false, resample = true;
+      else rest.push_back(a);
+    }
+  } catch (const std::logic_error&) {
+    return usage_error("train-stop: a numeric option has a value that is not a number", help_train_stop);
+  }
+  if (o.epochs < 1 || o.max_scenes < 2 || o.episodes_per_scene < 1 || !(o.threshold >= 0 && o.threshold <= 1) ||
+      o.architecture.projection < 1 || o.architecture.hidden < 1 || !(o.train.learning_rate > 0) ||
+      !(o.train.weight_decay >= 0))
+    return usage_error("train-stop: --epochs, --episodes-per-scene, --projection and --hidden must be at least 1, "
+                       "--scenes at least 2, --threshold in [0, 1], --learning-rate above 0, --weight-decay at least 0",
+                       help_train_stop);
+  std::string file, error;
+  std::vector<std::string> overrides;
+  if (!split_config_args(rest, file, overrides, error)) return usage_error("train-stop: " + error, help_train_stop);
+  for (const auto& ov : overrides)
+    if (ov.rfind("dataset.split=", 0) == 0 && ov != "dataset.split=train")
+      return fail("train-stop: '" + ov + "': the stop is trained on the train split only (test scenes are never "
+                  "trained on)");
+  // The train split, and no stop: the one being trained may not have a checkpoint yet.
+  overrides.push_back("dataset.split=train");
+  overrides.push_back("pipeline.stop_criterion=null");
+  const Config config = Config::load(file, overrides);
+  const auto owned = Pipeline::build(config, PluginRegistry::global());
+  Pipeline& pipeline = *owned;
+  if (!pipeline.environment) return fail("pipeline.environment: 'qnav train-stop' needs an environment");
+  const Settings& s = pipeline.settings;
+  const fs::path dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), "train");
+  if (!fs::exists(dir / "episodes.json")) {
+    std::cout << "train-stop: no train split at " << dir.string() << "; generating it\n";
+    Args dataset_args{file};
+    dataset_args.insert(dataset_args.end(), overrides.begin(), overrides.end());
+    if (const int rc = run_dataset(dataset_args); rc != 0) return rc;
+  }
+  Dataset dataset;
+  const std::string why = load_matching_dataset(dir, file, config, s, dataset);
+  if (!why.empty()) return fail(why);
+
+  o.out = out.empty() ? fs::path("results") / "train_stop" / fs::path(file).stem() : fs::path(out);
+  o.seed = static_cast<std::uint64_t>(s.seed);
+  o.sampler.success_distance = s.task.success_distance;
+  o.sampler.max_depth = s.camera.max_depth;
+  o.sampler.clearance = s.agent.body_radius + 0.05;
+  // --fresh trains from epoch 0 on the cached pairs; --resample renders them again too.
+  if (!o.resume && fs::exists(o.out)) {
+    for (const char* f : {"last.pt", "last_adam.pt", "last_epoch.txt", "curves.csv"}) fs::remove(o.out / f);
+    if (resample)
+      for (const char* f : {"pairs.bin", "pairs_done.txt"}) fs::remove(o.out / f);
+    o.resume = !resample;  // the pair cache is read back unless resampling
+    o.resume_epochs = false;
+  }
+  // libqnav_siamese (and LibTorch with it) is opened here only, never at qnav's start. It stays
+  // loaded until exit: torch keeps static state that must not be unloaded.
+  void* lib = dlopen(siamese::kTrainerLibrary, RTLD_NOW | RTLD_LOCAL);
+  if (!lib) return fail(std::string("train-stop: cannot open the learned stop's library: ") + dlerror());
+  using EntryFn = const siamese::TrainerEntry* (*)();
+  auto entry = reinterpret_cast<EntryFn>(dlsym(lib, siamese::kTrainerEntrySymbol));
+  if (!entry || !entry()->train_stop)
+    return fail(std::string("train-stop: ") + siamese::kTrainerLibrary + " has no " + siamese::kTrainerEntrySymbol);
+  const siamese::StopTrainingReport r = entry()->train_stop(pipeline, dataset, dir, o, std::cout);
+  std::cout << "\n" << std::ifstream(o.out / "summary.md").rdbuf() << "\ncheckpoint: " << r.checkpoint.string()
+            << "\nresults: " << o.out.string() << "/summary.md, curves.csv, precision_recall.png\n";
+  return 0;
+}
+
+}  // namespace qnav::cli

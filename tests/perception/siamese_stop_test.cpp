@@ -1,0 +1,300 @@
+// The learned Siamese stop (plugins/siamese_stop): the network's forward on hand-made
+// features, its checkpoint (round trip, another shape refused), training on synthetic
+// separable features, and the `siamese` plugin deciding on a memory graph the test fills.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "qnav/config/config.hpp"
+#include "qnav/config/settings.hpp"
+#include "qnav/error.hpp"
+#include "qnav/memory/memory_graph.hpp"
+#include "qnav/memory/perception.hpp"
+#include "qnav/plugin/registry.hpp"
+#include "qnav/siamese_stop/siamese_net.hpp"
+#include "qnav/siamese_stop/stop_trainer.hpp"
+#include "qnav/stages/stop_criterion.hpp"
+#include "test_util.hpp"
+
+using namespace qnav;
+using namespace qnav::siamese;
+
+namespace {
+
+constexpr int kObs = 8, kObj = 6, kLabel = 4, kSize = 32;
+
+std::vector<float> random_vector(std::mt19937_64& rng, int n) {
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> v(n);
+  for (auto& x : v) x = u(rng);
+  return v;
+}
+
+std::vector<float> near(const std::vector<float>& v, std::mt19937_64& rng) {
+  std::normal_distribution<float> noise(0.0f, 0.03f);
+  std::vector<float> out = v;
+  for (auto& x : out) x = std::max(0.0f, x + noise(rng));
+  return out;
+}
+
+// One decision built by hand: a goal description, one observation node and one detected object
+// `distance` metres ahead that either is the goal object (`match`: its embeddings are the
+// goal's, slightly perturbed) or an unrelated one.
+struct HandFrame {
+  MemoryGraph memory;
+  FramePerception frame;
+  Observation observation;
+  StopInput input() const {
+    StopInput in;
+    in.observation = &observation;
+    in.memory = &memory;
+    in.perception = &frame;
+    return in;
+  }
+};
+
+void fill(HandFrame& h, bool match, std::mt19937_64& rng, int obs_dim = kObs) {
+  GoalDescription goal;
+  goal.visual = random_vector(rng, obs_dim);
+  goal.has_object = true;
+  goal.object_visual = random_vector(rng, kObj);
+  goal.semantic = random_vector(rng, kLabel);
+  h.memory.set_goal(goal);
+  const double distance = match ? 0.8 : 2.6;
+  h.observation.rgb = ImageRGB(kSize, kSize, 100);
+  h.observation.depth = DepthImage(kSize, kSize, static_cast<float>(distance));
+  h.observation.pose = Pose::from_position_yaw(Eigen::Vector3d(0, 0, 1), 0.0);
+  h.frame.visual = match ? near(goal.visual, rng) : random_vector(rng, obs_dim);
+  h.frame.observation_node = h.memory.add_observation(h.frame.visual, h.observation.pose, 0);
+  ObjectEvidence e;
+  e.detection.label = match ? "chair" : "lamp";
+  e.detection.score = match ? 0.9f : 0.6f;
+  const int side = match ? 16 : 6;
+  e.detection.x0 = e.detection.y0 = 4;
+  e.detection.x1 = e.detection.y1 = static_cast<float>(4 + side);
+  e.detection.mask = MaskImage(kSize, kSize, 0);
+  for (int v = 4; v < 4 + side; ++v)
+    for (int u = 4; u < 4 + side; ++u) *e.detection.mask.at(u, v) = 1;
+  e.visual = match ? near(goal.object_visual, rng) : random_vector(rng, kObj);
+  e.semantic = match ? goal.semantic : random_vector(rng, kLabel);
+  e.box = Eigen::AlignedBox3d(Eigen::Vector3d(distance, -0.3, 0.7), Eigen::Vector3d(distance + 0.6, 0.3, 1.3));
+  h.frame.detections.push_back(e.detection);
+  h.frame.object_nodes = h.memory.add_objects({e}, h.frame.observation_node, 0);
+}
+
+// Separable synthetic views through frame_features (exactly what the plugin computes): half
+// match, half do not; scenes "train_*" and "held".
+PairSet synthetic_pairs(int views, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  PairSet set;
+  for (int i = 0; i < views; ++i) {
+    HandFrame h;
+    const bool match = i % 2 == 0;
+    fill(h, match, rng);
+    const FrameFeatures f = frame_features(h.memory, h.frame, h.observation, false, -1, 10.0);
+    const int g = set.add_goal(f.goal_observation, f.goal_object);
+    set.add_view(g, i % 5 == 4 ? "held" : "train_" + std::to_string(i % 3), match ? "near" : "random", match, f,
+                 std::vector<bool>(f.candidates.size(), match));
+  }
+  return set;
+}
+
+NetShape small_shape() {
+  NetShape s;
+  s.inputs.observation = kObs;
+  s.inputs.object = kObj;
+  s.projection = 8;
+  s.hidden = 16;
+  return s;
+}
+
+FrameFeatures hand_features(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  FrameFeatures f;
+  f.sizes = small_shape().inputs;
+  f.goal_observation = random_vector(rng, kObs);
+  f.observation = random_vector(rng, kObs);
+  f.goal_object = random_vector(rng, kObj);
+  for (int c = 0; c < 3; ++c) {
+    CandidateFeatures cf;
+    cf.object = random_vector(rng, kObj);
+    cf.scalars = random_vector(rng, kBaseScalars);
+    f.candidates.push_back(cf);
+  }
+  return f;
+}
+
+PluginRegistry& product_registry() {
+  static PluginRegistry reg({QNAV_BUILD_PLUGIN_DIR});
+  return reg;
+}
+
+std::unique_ptr<StopCriterion> make_stop(const std::string& checkpoint, double threshold = 0.5) {
+  const Config c = Config::parse("s: {type: siamese, checkpoint: '" + checkpoint + "', threshold: " +
+                                     std::to_string(threshold) + "}\n",
+                                 "inline.yaml");
+  return product_registry().create<StopCriterion>(c.stage("s"), Settings{});
+}
+
+StopTrainingOptions quick_options(int epochs) {
+  StopTrainingOptions o;
+  o.epochs = epochs;
+  o.seed = 3;
+  o.architecture = small_shape();
+  o.train.batch_size = 32;
+  o.train.learning_rate = 5e-3;
+  return o;
+}
+
+}  // namespace
+
+TEST(SiameseNet, ForwardGivesOneProbabilityPerCandidate) {
+  const SiameseNet net(small_shape(), 1);
+  FrameFeatures f = hand_features(7);
+  const std::vector<float> p = net.probabilities(f);
+  ASSERT_EQ(p.size(), 3u);
+  for (float x : p) {
+    EXPECT_TRUE(std::isfinite(x));
+    EXPECT_GT(x, 0.0f);
+    EXPECT_LT(x, 1.0f);
+  }
+  // Candidates are independent: the same candidate twice gets the same probability.
+  f.candidates[2] = f.candidates[0];
+  const std::vector<float> q = net.probabilities(f);
+  EXPECT_FLOAT_EQ(q[0], q[2]);
+  EXPECT_TRUE(net.probabilities(FrameFeatures{}).empty());
+}
+
+TEST(SiameseNet, CheckpointRoundTripKeepsShapeAndOutputs) {
+  test::TempDir dir;
+  const SiameseNet net(small_shape(), 2);
+  const auto file = dir.path() / "stop.pt";
+  net.save(file);
+  const SiameseNet back = SiameseNet::load(file);
+  EXPECT_EQ(back.shape().inputs, net.shape().inputs);
+  EXPECT_EQ(back.shape().projection, 8);
+  EXPECT_EQ(back.shape().hidden, 16);
+  const FrameFeatures f = hand_features(9);
+  const auto a = net.probabilities(f), b = back.probabilities(f);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_FLOAT_EQ(a[i], b[i]);
+}
+
+TEST(SiameseNet, CheckpointOfAnotherShapeIsRefusedNamingFileAndSizes) {
+  test::TempDir dir;
+  const auto file = dir.path() / "other_encoders.pt";
+  SiameseNet(small_shape(), 2).save(file);
+  const SiameseNet net = SiameseNet::load(file);
+  FeatureSizes found;
+  found.observation = 72;
+  found.object = kObj;
+  try {
+    net.check_inputs(found, file.string());
+    FAIL() << "a checkpoint for 8-value observation embeddings accepted 72";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(file.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("observation embedding 8"), std::string::npos) << m;
+    EXPECT_NE(m.find("observation embedding 72"), std::string::npos) << m;
+  }
+  EXPECT_NO_THROW(net.check_inputs(small_shape().inputs, file.string()));
+  // Not a checkpoint at all.
+  const auto junk = dir.path() / "junk.pt";
+  dir.write("junk.pt", "not a checkpoint");
+  try {
+    SiameseNet::load(junk);
+    FAIL() << "junk loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(junk.string()), std::string::npos) << e.what();
+  }
+}
+
+TEST(SiameseTraining, SeparableSyntheticFeaturesAreLearned) {
+  const PairSet set = synthetic_pairs(200, 11);
+  std::ostringstream log;
+  const StopTrainingReport one = train_on_pairs(set, {"held"}, quick_options(1), log);
+  const StopTrainingReport many = train_on_pairs(set, {"held"}, quick_options(25), log);
+  EXPECT_EQ(many.validation_views, 40);
+  EXPECT_EQ(many.validation_scenes, std::vector<std::string>{"held"});
+  EXPECT_LT(many.final_train_loss, one.final_train_loss);
+  EXPECT_LT(many.final_validation_loss, 0.2);
+  EXPECT_GE(many.validation.f1(), 0.95) << log.str();
+  EXPECT_GE(many.validation.f1(), one.validation.f1());
+}
+
+TEST(SiameseTraining, PairCacheRoundTrip) {
+  test::TempDir dir;
+  const PairSet set = synthetic_pairs(10, 5);
+  set.write(dir.path() / "pairs.bin");
+  const PairSet back = PairSet::read(dir.path() / "pairs.bin");
+  ASSERT_EQ(back.views.size(), set.views.size());
+  ASSERT_EQ(back.candidates.size(), set.candidates.size());
+  EXPECT_EQ(back.sizes, set.sizes);
+  EXPECT_EQ(back.views[4].scene, "held");
+  EXPECT_EQ(back.candidates[3].scalars, set.candidates[3].scalars);
+  EXPECT_EQ(back.observation[2], set.observation[2]);
+}
+
+TEST(SiameseStopPlugin, FiresForTheGoalObjectAndNotForADissimilarOne) {
+  test::TempDir dir;
+  StopTrainingOptions o = quick_options(25);
+  o.out = dir.path() / "run";
+  std::ostringstream log;
+  const StopTrainingReport r = train_on_pairs(synthetic_pairs(200, 21), {"held"}, o, log);
+  ASSERT_TRUE(std::filesystem::exists(r.checkpoint));
+  EXPECT_TRUE(std::filesystem::exists(o.out / "curves.csv"));
+  EXPECT_TRUE(std::filesystem::exists(o.out / "precision_recall.png"));
+  auto stop = make_stop(r.checkpoint.string());
+  std::mt19937_64 rng(99);
+  int fired_match = 0, fired_other = 0;
+  for (int k = 0; k < 10; ++k) {
+    HandFrame match, other;
+    fill(match, true, rng);
+    fill(other, false, rng);
+    stop->reset(ImageRGB(kSize, kSize, 0));
+    const StopDecision a = stop->decide(match.input());
+    const StopDecision b = stop->decide(other.input());
+    fired_match += a.stop;
+    fired_other += b.stop;
+    EXPECT_GT(a.confidence, b.confidence) << a.reason << " / " << b.reason;
+  }
+  EXPECT_EQ(fired_match, 10);
+  EXPECT_EQ(fired_other, 0);
+}
+
+TEST(SiameseStopPlugin, ErrorsNameWhatIsMissing) {
+  test::TempDir dir;
+  const auto file = dir.path() / "small.pt";
+  SiameseNet(small_shape(), 4).save(file);
+  auto stop = make_stop(file.string());
+  // No memory graph: the pipeline has no detector.
+  Observation obs;
+  obs.rgb = ImageRGB(kSize, kSize, 0);
+  try {
+    stop->decide(obs);
+    FAIL() << "decided without a memory graph";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pipeline.detector"), std::string::npos) << e.what();
+  }
+  // Features of other sizes than the checkpoint's: the file and both sizes are named.
+  std::mt19937_64 rng(1);
+  HandFrame h;
+  fill(h, true, rng, kObs + 4);
+  try {
+    stop->decide(h.input());
+    FAIL() << "features of 12 values went into a network for 8";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(file.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("observation embedding 12"), std::string::npos) << m;
+  }
+  // A missing checkpoint is a config error naming the key.
+  try {
+    make_stop((dir.path() / "absent.pt").string());
+    FAIL() << "absent checkpoint accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("absent.pt"), std::string::npos) << e.what();
+  }
+}
