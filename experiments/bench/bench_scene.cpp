@@ -22,6 +22,16 @@ const sim::Renderer& renderer() {
 
 CameraModel camera() { return CameraModel::from_fov(256, 256, 90, 90); }
 
+PluginRegistry& plugin_registry() {
+  static PluginRegistry reg({QNAV_BUILD_PLUGIN_DIR});
+  return reg;
+}
+
+const Settings& default_settings() {
+  static const Settings s;
+  return s;
+}
+
 const std::vector<Frame>& recorded_flight() {
   static const std::vector<Frame> frames = [] {
     std::vector<Frame> out;

@@ -27,15 +27,10 @@ using namespace qnav::bench;
 
 namespace {
 
-PluginRegistry& registry() {
-  static PluginRegistry reg({QNAV_BUILD_PLUGIN_DIR});
-  return reg;
-}
-
 std::unique_ptr<OccupancyMap> make_map(const std::string& type) {
   StageConfig sc = StageConfig::of_type(type);
   sc.key_path = "pipeline.occupancy_map";
-  return registry().create<OccupancyMap>(sc, Settings{});
+  return plugin_registry().create<OccupancyMap>(sc, Settings{});
 }
 
 double median(std::vector<double> v) {

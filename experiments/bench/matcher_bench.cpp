@@ -22,26 +22,6 @@ using namespace qnav::bench;
 
 namespace {
 
-PluginRegistry& registry() {
-  static PluginRegistry reg({QNAV_BUILD_PLUGIN_DIR});
-  return reg;
-}
-
-// Default top-level settings, built outside the template below: GCC 12 fails with an
-// internal error on a `Settings{}` temporary inside a function template.
-const Settings& default_settings() {
-  static const Settings s;
-  return s;
-}
-
-template <class StageT>
-std::unique_ptr<StageT> make_stage(const std::string& yaml, const std::string& key) {
-  StageConfig sc;
-  sc.node = YAML::Load(yaml);
-  sc.key_path = key;
-  return registry().create<StageT>(sc, default_settings());
-}
-
 struct ImagePair {
   ImageRGB goal, view;
 };

@@ -44,11 +44,6 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-PluginRegistry& registry() {
-  static PluginRegistry reg({QNAV_BUILD_PLUGIN_DIR});
-  return reg;
-}
-
 const Config& method_config() {
   static const Config c = Config::load(std::string(QNAV_SOURCE_DIR) + "/configs/methods/ours_greedy.yaml");
   return c;
@@ -134,7 +129,7 @@ const BenchTruth& truth() {
 template <class StageT>
 std::unique_ptr<StageT> make_stage(benchmark::State& state, const std::string& key) {
   try {
-    return registry().create<StageT>(method_config().stage(key), method_settings(), &truth());
+    return plugin_registry().create<StageT>(method_config().stage(key), method_settings(), &truth());
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return nullptr;
