@@ -1,5 +1,6 @@
-# Table II "w/o Shortcut Nodes": ours_greedy without the object-inspection nodes that feature
-# matching triggers (Eq. 4); the agent relies on exploration nodes alone.
+# Table II "w/o Shortcut Nodes": ours_greedy without the object-inspection nodes (Eq. 4) and
+# without the matcher that triggers them; the agent relies on exploration nodes alone and
+# stops when an exploration flight happens to end near the goal.
 defaults: [../methods/ours_greedy.yaml]
 pipeline:
   feature_matcher: null

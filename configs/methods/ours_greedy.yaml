@@ -2,10 +2,14 @@
 # the memory graph (object and observation layers, Eq. 1-2) built from the simulated
 # open-vocabulary detector (an ORACLE: it reads the simulator's instance masks, with a noise
 # model), colour-histogram encoders for r^obs / r^obj, WordNet label embeddings for c^obj,
-# exploration viewpoints (Eq. 3), shortcut viewpoints around the suspected goal object when
-# ORB matching fires (Eq. 4), memory_greedy selection (score + a bonus for nodes whose
-# observation node sees objects like the goal) and the memory's goal-object stop.
+# exploration viewpoints (Eq. 3), shortcut viewpoints around the suspected goal object (Eq. 4)
+# when ORB matching fires (the paper's trigger) or when the memory recognises a detection as
+# the goal object (our addition: ORB rarely fires on these renders), memory_greedy selection
+# (score + a bonus for nodes whose observation node sees objects like the goal) and the
+# memory's goal-object stop.
 defaults: [../benchmark.yaml]
+shortcut:
+  trigger: either
 pipeline:
   occupancy_map:
     type: octomap

@@ -69,7 +69,7 @@ std::vector<std::pair<const PipelineSlot*, std::string>> configured_stages(const
 // silently ignored would make an ablation measure nothing. The loop calls the encoders and the
 // feature matcher only for the memory graph's object layer and shortcut nodes, which need a
 // detector.
-void check_slots_used(const Config& config, const std::vector<PipelineEntry>& entries) {
+void check_slots_used(const Config& config, const Settings& settings, const std::vector<PipelineEntry>& entries) {
   auto has = [&](const std::string& key) {
     return std::any_of(entries.begin(), entries.end(), [&](const PipelineEntry& e) { return e.key_path == "pipeline." + key; });
   };
@@ -86,12 +86,16 @@ void check_slots_used(const Config& config, const std::vector<PipelineEntry>& en
                       ", which needs pipeline.detector. Add a detector, or remove it with " + path +
                       "=null (a block shared by several stages belongs under templates:)");
   }
+  if (has("feature_matcher") && !settings.shortcut.match_trigger)
+    throw ConfigError(config.origin("pipeline.feature_matcher") +
+                      ": pipeline.feature_matcher: configured but never used: shortcut.trigger is 'recognition'. Set "
+                      "shortcut.trigger to match or either, or remove it with pipeline.feature_matcher=null");
 }
 
 }  // namespace
 
 std::vector<PipelineEntry> Pipeline::check(const Config& config, const PluginRegistry& registry) {
-  (void)Settings::from_config(config);
+  const Settings settings = Settings::from_config(config);
   std::vector<PipelineEntry> entries;
   for (const auto& [slot, path] : configured_stages(config)) {
     PipelineEntry e;
@@ -100,7 +104,7 @@ std::vector<PipelineEntry> Pipeline::check(const Config& config, const PluginReg
     e.params = registry.validate(slot->stage, config.stage(path), &e.info);
     entries.push_back(std::move(e));
   }
-  check_slots_used(config, entries);
+  check_slots_used(config, settings, entries);
   return entries;
 }
 

@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -57,7 +58,8 @@ struct TorchScriptDetectorOptions {
   int threads = 1;
 };
 
-const char* const kContract = "a tuple (boxes [N, 4], scores [N], labels [N][, masks [N, H', W']]) or a dict with those keys";
+const char* const kContract =
+    "a tuple (boxes [N, 4], scores [N], labels [N][, masks [N, H', W']]) or a dict with those keys";
 
 std::vector<std::string> read_labels_file(const std::string& key, const std::string& path) {
   std::ifstream in(path);
@@ -74,6 +76,13 @@ std::vector<std::string> read_labels_file(const std::string& key, const std::str
                               " is empty; line k names class k - 1, so every line up to the last needs a name");
   if (names.empty()) throw qnav::ConfigError(key + ": '" + path + "' holds no class names");
   return names;
+}
+
+// "3.5", "20", "0.125": a value as a user would write it.
+std::string number(float x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", double(x));
+  return text;
 }
 
 // [1, 3, 1, 1] from a list of 1 or 3 values.
@@ -187,12 +196,11 @@ class TorchScriptDetector final : public qnav::Detector {
                           std::to_string(names_.size()) + " names of " + names_from_ + " (0 to " +
                           std::to_string(names_.size() - 1) + ")");
       if (!(sa[i] >= 0.0f && sa[i] <= 1.0f))
-        throw qnav::Error(what + ": output 'scores'" + row + " is " + std::to_string(sa[i]) +
+        throw qnav::Error(what + ": output 'scores'" + row + " is " + number(sa[i]) +
                           "; the contract expects confidences in [0, 1] (apply the sigmoid inside the export)");
       if (!(ba[i][2] >= ba[i][0] && ba[i][3] >= ba[i][1]))
-        throw qnav::Error(what + ": output 'boxes'" + row + " is (" + std::to_string(ba[i][0]) + ", " +
-                          std::to_string(ba[i][1]) + ", " + std::to_string(ba[i][2]) + ", " +
-                          std::to_string(ba[i][3]) +
+        throw qnav::Error(what + ": output 'boxes'" + row + " is (" + number(ba[i][0]) + ", " + number(ba[i][1]) +
+                          ", " + number(ba[i][2]) + ", " + number(ba[i][3]) +
                           "), with x1 < x0 or y1 < y0; the contract expects corners x0, y0, x1, y1, "
                           "not centre and size");
       if (sa[i] < threshold_) continue;
@@ -251,4 +259,4 @@ class TorchScriptDetector final : public qnav::Detector {
 }  // namespace
 
 QNAV_REGISTER_PLUGIN(qnav::Detector, TorchScriptDetector, "torchscript",
-                     "a user's TorchScript detector export (YOLOE, YOLOv8, Mask R-CNN; docs/torchscript.md)")
+                     "Your TorchScript detector export (YOLOE, YOLOv8, Mask R-CNN wrapped; docs/torchscript.md)")

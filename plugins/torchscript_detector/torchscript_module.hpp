@@ -55,8 +55,8 @@ inline torch::jit::Module load_module(const std::string& key, const std::string&
     module.eval();
     return module;
   } catch (const c10::Error& e) {
-    throw ConfigError(key + ": '" + path + "' is not a TorchScript file LibTorch can load (torch::jit::load: " + torch_message(e) +
-                      "); save a torch.jit.script or torch.jit.trace of the model with .save()");
+    throw ConfigError(key + ": '" + path + "' is not a TorchScript file LibTorch can load (torch::jit::load: " +
+                      torch_message(e) + "); save a torch.jit.script or torch.jit.trace of the model with .save()");
   }
 }
 

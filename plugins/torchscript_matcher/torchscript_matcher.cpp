@@ -206,4 +206,4 @@ class TorchScriptMatcher final : public qnav::FeatureMatcher {
 }  // namespace
 
 QNAV_REGISTER_PLUGIN(qnav::FeatureMatcher, TorchScriptMatcher, "torchscript",
-                     "a user's TorchScript keypoint extractor and matcher (XFeat + LightGlue; docs/torchscript.md)")
+                     "Your TorchScript keypoint extractor and matcher exports (XFeat + LightGlue; docs/torchscript.md)")

@@ -157,17 +157,21 @@ TEST(ObjectBox, BackProjectsTheDominantSurfaceAndIgnoresOutliersAndInvalidDepth)
   EXPECT_FALSE(estimate_object_box(d, depth, pose, cam, o).valid);
 }
 
-TEST(GoalObject, TheBoxCentredOnTheImageCentreElseTheLargest) {
-  auto det = [](float x0, float y0, float x1, float y1, float score) {
+TEST(GoalObject, TheLargestWhollyVisibleBoxOnTheCentreColumn) {
+  auto det = [](float x0, float y0, float x1, float y1) {
     Detection d;
-    d.x0 = x0, d.y0 = y0, d.x1 = x1, d.y1 = y1, d.score = score;
+    d.x0 = x0, d.y0 = y0, d.x1 = x1, d.y1 = y1, d.score = 0.5f;
     return d;
   };
-  // A nightstand centred in view with a lamp on it whose box also covers the centre.
-  std::vector<Detection> ds = {det(100, 60, 156, 130, 0.9f), det(70, 100, 186, 200, 0.6f), det(0, 0, 20, 20, 0.99f)};
+  // A nightstand below the image centre with a lamp on it at the centre, a wall shelf cut by
+  // the border and a chair off the centre column.
+  std::vector<Detection> ds = {det(110, 90, 146, 140), det(70, 130, 186, 230), det(100, 0, 200, 60),
+                               det(0, 100, 90, 250)};
   EXPECT_EQ(goal_object_index(ds, 256, 256), 1);
-  ds = {det(0, 0, 20, 20, 0.9f), det(200, 200, 256, 256, 0.5f)};
-  EXPECT_EQ(goal_object_index(ds, 256, 256), 1);  // nothing over the centre: the largest
+  ds = {det(100, 0, 200, 60), det(0, 100, 90, 250)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256), 0);  // only a cut box spans the centre column
+  ds = {det(0, 0, 20, 20), det(200, 200, 250, 250)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256), 1);  // none spans it: the largest
   EXPECT_EQ(goal_object_index({}, 256, 256), -1);
 }
 

@@ -184,7 +184,9 @@ class TorchScriptPlugins : public ::testing::Test {
     return registry_.create<StageT>(sc, settings_);
   }
   std::unique_ptr<Detector> detector(const YAML::Node& node) { return make<Detector>(node, "detector"); }
-  std::unique_ptr<FeatureMatcher> matcher(const YAML::Node& node) { return make<FeatureMatcher>(node, "feature_matcher"); }
+  std::unique_ptr<FeatureMatcher> matcher(const YAML::Node& node) {
+    return make<FeatureMatcher>(node, "feature_matcher");
+  }
 
   // The message of the qnav::Error that `f` throws ("" and a test failure if none).
   template <class F>
@@ -383,10 +385,10 @@ TEST_F(TorchScriptPlugins, DetectorErrorsNameTheFileTheOutputAndTheContract) {
        {"output 'labels' row 0 is class 5, outside the 2 names of labels (0 to 1)"}},
       {"logit_scores",
        "def forward(self, x):\n    return torch.zeros(1, 4), torch.tensor([3.5]), torch.tensor([0])\n",
-       {"output 'scores' row 0 is 3.5", "in [0, 1]"}},
+       {"output 'scores' row 0 is 3.5;", "in [0, 1]"}},
       {"centre_size",
        "def forward(self, x):\n    return torch.tensor([[20.0, 20.0, 10.0, 10.0]]), torch.ones(1), torch.tensor([0])\n",
-       {"output 'boxes' row 0", "x1 < x0", "not centre and size"}},
+       {"output 'boxes' row 0 is (20, 20, 10, 10)", "x1 < x0", "not centre and size"}},
   };
   for (const Case& c : cases) {
     const std::string file = save_model(c.name, c.source);
@@ -477,8 +479,8 @@ TEST_F(TorchScriptPlugins, MatcherErrorsNameTheFileTheOutputAndTheContract) {
   EXPECT_HAS(msg, "forward takes 3 inputs");
   EXPECT_HAS(msg, "(kpts0, desc0, kpts1, desc1, size0, size1)");
 
-  const std::string bad_kpts =
-      save_model("three_column_keypoints", "def forward(self, x):\n    return torch.zeros(12, 3), torch.zeros(12, 8)\n");
+  const std::string bad_kpts = save_model("three_column_keypoints",
+                                          "def forward(self, x):\n    return torch.zeros(12, 3), torch.zeros(12, 8)\n");
   msg = error_of([&] { matcher(with(bad_kpts, ""))->match(a, a); });
   EXPECT_HAS(msg, "pipeline.feature_matcher: extractor '" + bad_kpts + "'");
   EXPECT_HAS(msg, "output 'keypoints' is a Float tensor [12, 3]");

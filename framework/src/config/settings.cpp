@@ -104,7 +104,14 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
                       "object-observation edges longer than this are not kept, m")
             .range(0.0, 1000)}},
       {"shortcut",
-       {param<int>("min_count", ShortcutOptions{}.min_count,
+       {param<std::string>("trigger", "match",
+                           "what makes an object a suspect: the goal matcher's count (match), the memory recognising a "
+                           "detection as the goal object (recognition), or either")
+            .one_of({"match", "recognition", "either"}),
+        param<double>("recognition_similarity", ShortcutOptions{}.recognition_similarity,
+                      "goal similarity of a detected object node that triggers a shortcut by recognition")
+            .range(-1.0, 1.0),
+        param<int>("min_count", ShortcutOptions{}.min_count,
                    "goal-matcher correspondences that trigger a shortcut (the matcher is pipeline.feature_matcher)")
             .range(1, 100000),
         param<std::string>("count", "inliers", "which count of the matcher to threshold").one_of({"inliers", "matches"}),
@@ -226,6 +233,10 @@ Settings Settings::from_config(const Config& config) {
   s.memory.merge_similarity = mem.get_double("merge_similarity");
   s.memory.max_edge_distance = mem.get_double("max_edge_distance");
   const Params sc = section("shortcut");
+  const std::string trigger = sc.get<std::string>("trigger");
+  s.shortcut.match_trigger = trigger != "recognition";
+  s.shortcut.recognition_trigger = trigger != "match";
+  s.shortcut.recognition_similarity = sc.get_double("recognition_similarity");
   s.shortcut.min_count = sc.get_int("min_count");
   s.shortcut.count_inliers = sc.get<std::string>("count") == "inliers";
   s.shortcut.min_similarity = sc.get_double("min_similarity");

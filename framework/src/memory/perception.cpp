@@ -10,20 +10,26 @@
 namespace qnav {
 
 int goal_object_index(const std::vector<Detection>& dets, int width, int height) {
-  const float cx = 0.5f * width, cy = 0.5f * height;
-  // Goal images are taken looking at the goal's centre: of the boxes over the image centre, the
-  // one centred nearest it (an object standing on the goal, also over the centre, is not).
-  int best = -1;
-  double best_d = 0;
-  for (int i = 0; i < static_cast<int>(dets.size()); ++i) {
-    const Detection& d = dets[i];
-    if (!(d.x0 <= cx && cx < d.x1 && d.y0 <= cy && cy < d.y1)) continue;
-    const double dc = std::hypot(0.5 * (d.x0 + d.x1) - cx, 0.5 * (d.y0 + d.y1) - cy);
-    if (best < 0 || dc < best_d) best = i, best_d = dc;
-  }
-  if (best >= 0) return best;
-  for (int i = 0; i < static_cast<int>(dets.size()); ++i)
-    if (best < 0 || dets[i].area() > dets[best].area()) best = i;
+  // Goal images are taken by a level camera facing the goal's centre with the goal wholly in
+  // frame (the benchmark's goal-image filter, as habitat's InstanceImageNav does): the goal's
+  // box spans the centre column, and it does not touch the image border. A camera above a
+  // nightstand sees the coffee machine on it at the image centre too, so among the boxes that
+  // qualify the largest wins, not the one nearest the centre.
+  const float cx = 0.5f * width;
+  const float margin = 1.0f;
+  auto spans = [&](const Detection& d) { return d.x0 <= cx && cx < d.x1; };
+  auto inside = [&](const Detection& d) {
+    return d.x0 >= margin && d.y0 >= margin && d.x1 <= width - margin && d.y1 <= height - margin;
+  };
+  auto largest = [&](auto&& accept) {
+    int best = -1;
+    for (int i = 0; i < static_cast<int>(dets.size()); ++i)
+      if (accept(dets[i]) && (best < 0 || dets[i].area() > dets[best].area())) best = i;
+    return best;
+  };
+  int best = largest([&](const Detection& d) { return spans(d) && inside(d); });
+  if (best < 0) best = largest(spans);
+  if (best < 0) best = largest([](const Detection&) { return true; });
   return best;
 }
 
@@ -104,31 +110,44 @@ FramePerception Perception::observe(const Observation& obs, int step) {
 }
 
 void Perception::update_shortcuts(const Observation& obs, FramePerception& frame) {
-  if (!p_.feature_matcher || !p_.detector || goal_image_.empty()) return;
-  const MatchResult m = p_.feature_matcher->match(goal_image_, obs.rgb);
-  frame.match_count = shortcut_.count_inliers ? m.inliers : m.matches;
-  if (frame.match_count < shortcut_.min_count) return;
-  // "The system retrieves the object layer node associated with the current observation node
-  // whose visual feature r^obj_t exhibits the highest similarity to the target feature r^obj_g."
-  std::vector<int> candidates = memory_.objects_seen_from(memory_.current_observation());
-  candidates.insert(candidates.end(), frame.object_nodes.begin(), frame.object_nodes.end());
-  int best = -1;
-  double best_sim = shortcut_.min_similarity;
-  for (int id : candidates) {
-    const ObjectNode& n = memory_.objects()[id];
-    if (id < static_cast<int>(inspections_.size()) && inspections_[id] >= shortcut_.max_inspections) continue;
-    const double s = memory_.goal_similarity(n);
-    if (s >= best_sim) best_sim = s, best = id;
+  if (!p_.detector || goal_image_.empty()) return;
+  std::vector<std::pair<int, double>> found;  // (object node, goal similarity)
+  auto usable = [&](int id) {
+    return !(id < static_cast<int>(inspections_.size()) && inspections_[id] >= shortcut_.max_inspections);
+  };
+  if (shortcut_.match_trigger && p_.feature_matcher) {
+    const MatchResult m = p_.feature_matcher->match(goal_image_, obs.rgb);
+    frame.match_count = shortcut_.count_inliers ? m.inliers : m.matches;
+    if (frame.match_count >= shortcut_.min_count) {
+      // "The system retrieves the object layer node associated with the current observation
+      // node whose visual feature r^obj_t exhibits the highest similarity to the target
+      // feature r^obj_g."
+      std::vector<int> candidates = memory_.objects_seen_from(memory_.current_observation());
+      candidates.insert(candidates.end(), frame.object_nodes.begin(), frame.object_nodes.end());
+      int best = -1;
+      double best_sim = shortcut_.min_similarity;
+      for (int id : candidates) {
+        const double s = memory_.goal_similarity(memory_.objects()[id]);
+        if (usable(id) && s >= best_sim) best_sim = s, best = id;
+      }
+      if (best >= 0) found.emplace_back(best, best_sim);
+    }
   }
-  if (best < 0) return;
-  frame.shortcut_triggered = true;
-  const ObjectNode& n = memory_.objects()[best];
-  auto it = std::find_if(suspects_.begin(), suspects_.end(), [&](const SuspectedObject& s) { return s.object_node == best; });
-  if (it == suspects_.end()) {
-    suspects_.push_back({n.box, best_sim, best});
-  } else {
-    it->box = n.box;
-    it->similarity = best_sim;
+  if (shortcut_.recognition_trigger)
+    for (int id : frame.object_nodes) {
+      const double s = memory_.goal_similarity(memory_.objects()[id]);
+      if (usable(id) && s >= shortcut_.recognition_similarity) found.emplace_back(id, s);
+    }
+  for (const auto& [id, sim] : found) {
+    frame.shortcut_triggered = true;
+    const ObjectNode& n = memory_.objects()[id];
+    auto it = std::find_if(suspects_.begin(), suspects_.end(), [&](const SuspectedObject& s) { return s.object_node == id; });
+    if (it == suspects_.end()) {
+      suspects_.push_back({n.box, sim, id});
+    } else {
+      it->box = n.box;
+      it->similarity = sim;
+    }
   }
   std::stable_sort(suspects_.begin(), suspects_.end(),
                    [](const SuspectedObject& a, const SuspectedObject& b) { return a.similarity > b.similarity; });

@@ -38,6 +38,13 @@ struct MemoryOptions {
 
 // When the matcher fires, the suspected goal object is retrieved from the memory (Eq. 4's input).
 struct ShortcutOptions {
+  // What makes an object a suspect: the paper's feature-matching count between I_g and the
+  // view (`match_trigger`), and/or the memory's recognition of a detection in the view as the
+  // goal object (`recognition_trigger`: goal similarity at least recognition_similarity), the
+  // goal-detection module a FUEL-style baseline adds.
+  bool match_trigger = true;
+  bool recognition_trigger = false;
+  double recognition_similarity = 0.9;
   // Correspondences between I_g and the current view that trigger a shortcut (paper: "if the
   // number of matched keypoints exceeds a predefined threshold").
   int min_count = 20;

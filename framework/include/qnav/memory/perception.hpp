@@ -58,8 +58,9 @@ class Perception {
   std::vector<int> inspections_;  // per object node id
 };
 
-// The goal object among the detections of I_g: of the boxes containing the image centre, the
-// one whose centre is nearest it; else the largest box; -1 when there is none.
+// The goal object among the detections of I_g: the largest box that spans the image's centre
+// column and lies wholly inside the image; else the largest spanning the centre column; else
+// the largest; -1 when there is none.
 int goal_object_index(const std::vector<Detection>& detections, int width, int height);
 
 }  // namespace qnav
