@@ -75,6 +75,25 @@ TEST_F(WordNet, MultiWordLabelsTryTheCompoundThenTheHeadNoun) {
   EXPECT_GT(cos("coffee table", "dining table"), 0.8);
 }
 
+// Every category the simulator labels objects with has an embedding; "nightstand", which WordNet
+// 3.0 lacks, goes through the synonyms table to the bedside sense of "stand".
+TEST_F(WordNet, EverySimulatorCategoryEmbeds) {
+  for (const char* c : {"rug", "pendant lamp", "lamp", "nightstand", "bed", "sofa", "armchair", "chair", "desk", "table",
+                        "bookcase", "wardrobe", "cabinet", "refrigerator", "oven", "washing machine", "sink", "toilet",
+                        "bathtub", "tv", "piano", "plant", "computer", "vase", "clock", "radiator", "aquarium",
+                        "printer", "coffee machine"})
+    EXPECT_NEAR(norm(encoder_->encode(c)), 1.0, 1e-5) << c;
+  EXPECT_GT(cos("nightstand", "table"), cos("nightstand", "sink"));
+}
+
+TEST(WordNetParams, SynonymsAreCheckedAndUsed) {
+  auto e = make_encoder("wordnet", ", synonyms: ['settee=sofa']");
+  EXPECT_EQ(e->encode("settee"), e->encode("sofa"));
+  const std::string bad = error_of([] { make_encoder("wordnet", ", synonyms: [settee]"); });
+  EXPECT_NE(bad.find("synonyms[0]"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("is not 'label=lemma'"), std::string::npos) << bad;
+}
+
 TEST_F(WordNet, LabelsAreNormalisedAndInflectionsReduced) {
   EXPECT_EQ(encoder_->encode("  Floor   LAMP "), encoder_->encode("floor lamp"));
   EXPECT_EQ(encoder_->encode("floor_lamp"), encoder_->encode("floor lamp"));

@@ -57,7 +57,6 @@ class GoalObjectStop final : public qnav::StopCriterion {
       return d;
     }
     const qnav::FramePerception& f = *in.perception;
-    const bool semantic = !in.memory->goal().semantic.empty();
     double best = -2.0;
     std::string why = "no detection";
     for (size_t i = 0; i < f.detections.size() && i < f.object_nodes.size(); ++i) {
@@ -69,7 +68,7 @@ class GoalObjectStop final : public qnav::StopCriterion {
       os.precision(3);
       os << n.label << " #" << n.id << " visual " << n.visual_similarity << " semantic " << n.semantic_similarity
          << " at " << dist << " m, " << px << " px";
-      const bool like = n.visual_similarity >= min_visual_ && (!semantic || n.semantic_similarity >= min_semantic_);
+      const bool like = n.visual_similarity >= min_visual_ && (!in.memory->has_semantic(n) || n.semantic_similarity >= min_semantic_);
       if (like && dist <= max_distance_ && px >= min_pixels_) {
         d.stop = true;
         d.confidence = s;

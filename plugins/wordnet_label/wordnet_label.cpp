@@ -31,6 +31,10 @@ using qnav::wordnet::SynsetId;
 // One dimension per anchor. "lemma.n.N" pins WordNet's N-th noun sense (most frequent
 // first), so that "plant" means the organism, not the factory; a bare lemma would take the
 // best of all its senses. Grouped by what an indoor detector meets.
+// Category names of the simulator that WordNet 3.0 does not list ("nightstand" is there only
+// as the bedside sense of "stand").
+const std::vector<std::string> kSynonyms = {"nightstand=stand.n.04"};
+
 const std::vector<std::string> kHouseholdAnchors = {
     // seating and sleeping
     "seat.n.03", "chair.n.01", "sofa.n.01", "stool.n.01", "bench.n.01", "bed.n.01",
@@ -91,6 +95,8 @@ class WordNetLabel final : public qnav::LabelEncoder {
                             "exponent on each similarity before normalising (0 = 6 for wup, 1 for path)")
             .range(0.0, 64.0),
         qnav::param<bool>("cache", d.cache, "remember each label's embedding"),
+        qnav::param<std::vector<std::string>>("synonyms", kSynonyms,
+                                              "labels WordNet 3.0 lacks, as 'label=lemma' or 'label=lemma.n.N'"),
     };
   }
 
@@ -110,6 +116,14 @@ class WordNetLabel final : public qnav::LabelEncoder {
     const auto& listed = p.get<std::vector<std::string>>("anchors");
     const std::vector<std::string>& anchors = listed.empty() ? kHouseholdAnchors : listed;
     for (size_t i = 0; i < anchors.size(); ++i) anchors_.push_back(anchor_senses(anchors[i], i, !listed.empty()));
+    const auto& synonyms = p.get<std::vector<std::string>>("synonyms");
+    for (size_t i = 0; i < synonyms.size(); ++i) {
+      const size_t eq = synonyms[i].find('=');
+      const std::string where = key_path_ + ".synonyms[" + std::to_string(i) + "]";
+      if (eq == std::string::npos || eq == 0 || eq + 1 == synonyms[i].size())
+        throw qnav::ConfigError(where + ": \"" + synonyms[i] + "\" is not 'label=lemma' (e.g. nightstand=stand.n.04)");
+      synonyms_[qnav::normalized_label(synonyms[i].substr(0, eq))] = entry_senses(synonyms[i].substr(eq + 1), where);
+    }
     const auto& physical = db_->senses("physical_entity");
     if (!physical.empty()) physical_ = physical.front();
   }
@@ -126,8 +140,11 @@ class WordNetLabel final : public qnav::LabelEncoder {
  private:
   // The synsets of one anchor entry; errors name the key, the entry and its value.
   std::vector<SynsetId> anchor_senses(const std::string& entry, size_t i, bool from_config) const {
-    const std::string where =
-        from_config ? key_path_ + ".anchors[" + std::to_string(i) + "]" : "the built-in anchor \"" + entry + "\"";
+    return entry_senses(entry, from_config ? key_path_ + ".anchors[" + std::to_string(i) + "]"
+                                           : "the built-in anchor \"" + entry + "\"");
+  }
+  // The synsets of a 'lemma' or 'lemma.n.N' entry; errors name `where`.
+  std::vector<SynsetId> entry_senses(const std::string& entry, const std::string& where) const {
     std::string lemma = entry;
     int sense = 0;
     if (const size_t dot = entry.find(".n."); dot != std::string::npos) {
@@ -154,6 +171,7 @@ class WordNetLabel final : public qnav::LabelEncoder {
   std::vector<SynsetId> label_senses(const std::string& label) const {
     const std::string words = qnav::normalized_label(label);
     if (words.empty()) return {};
+    if (const auto it = synonyms_.find(words); it != synonyms_.end()) return it->second;
     std::string compound = words;
     std::replace(compound.begin(), compound.end(), ' ', '_');
     std::vector<SynsetId> senses = db_->lookup(compound);
@@ -198,6 +216,7 @@ class WordNetLabel final : public qnav::LabelEncoder {
   std::vector<std::vector<SynsetId>> anchors_;
   std::optional<SynsetId> physical_;
   std::unordered_map<std::string, std::vector<float>> cache_;
+  std::unordered_map<std::string, std::vector<SynsetId>> synonyms_;  // normalised label -> senses
   std::set<std::string> unknown_;
 };
 

@@ -105,6 +105,22 @@ TEST(MemoryGraph, GoalSimilarityCombinesLookAndMeaning) {
   EXPECT_NEAR(m.goal_similarity(m.objects()[0]), 0.5, 1e-9);
 }
 
+// A label the label encoder could not embed (all zeros) is no evidence: the visual
+// similarity alone decides, as without a label encoder.
+TEST(MemoryGraph, AZeroLabelEmbeddingIsNoEvidence) {
+  MemoryGraph m;
+  GoalDescription g;
+  g.object_visual = {1, 0};
+  g.semantic = {0, 0};
+  m.set_goal(g);
+  const int obs = m.add_observation({}, at(0, 0), 0);
+  ObjectEvidence e = evidence({1, 0, 0}, {1.5, 0.5, 0.5}, {1, 0}, 0.9f);
+  e.semantic = {1, 0};
+  m.add_objects({e}, obs, 0);
+  EXPECT_FALSE(m.has_semantic(m.objects()[0]));
+  EXPECT_NEAR(m.goal_similarity(m.objects()[0]), 1.0, 1e-9);
+}
+
 TEST(MemoryGraph, JsonHoldsNodesEdgesAndTheGoal) {
   MemoryGraph m;
   m.set_goal({{1, 0}, true, Detection{}, {0, 1}, {}});

@@ -1,6 +1,7 @@
 // The environment memory graph: update rules of "Environment Memory Graph Update" (Eq. 1, 2).
 #include "qnav/memory/memory_graph.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -44,9 +45,19 @@ void MemoryGraph::set_goal(GoalDescription goal) {
   }
 }
 
+namespace {
+// An encoder that cannot embed an input (a label WordNet does not know) returns zeros: no
+// evidence either way, not a dissimilarity.
+bool informative(const std::vector<float>& v) {
+  return std::any_of(v.begin(), v.end(), [](float x) { return x != 0.0f; });
+}
+}  // namespace
+
+bool MemoryGraph::has_semantic(const ObjectNode& n) const { return informative(n.semantic) && informative(goal_.semantic); }
+
 double MemoryGraph::goal_similarity(const ObjectNode& n) const {
-  const bool visual = !n.visual.empty() && !goal_.object_visual.empty();
-  const bool semantic = !n.semantic.empty() && !goal_.semantic.empty();
+  const bool visual = informative(n.visual) && informative(goal_.object_visual);
+  const bool semantic = has_semantic(n);
   if (visual && semantic) return 0.5 * (n.visual_similarity + n.semantic_similarity);
   if (visual) return n.visual_similarity;
   if (semantic) return n.semantic_similarity;

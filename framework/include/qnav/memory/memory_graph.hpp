@@ -101,8 +101,12 @@ class MemoryGraph {
   // Object nodes linked to observation node `id`.
   std::vector<int> objects_seen_from(int observation) const;
   // The combined goal similarity of an object node used for retrieval and stopping: visual
-  // similarity, plus the semantic one where both embeddings exist (their mean).
+  // similarity, plus the semantic one where both embeddings exist and are not all zero (their
+  // mean).
   double goal_similarity(const ObjectNode& node) const;
+  // Both the node and the goal object have a label embedding that is not all zero (an encoder
+  // returns zeros for a label it cannot embed).
+  bool has_semantic(const ObjectNode& node) const;
   const MemoryOptions& options() const { return options_; }
 
   // The graph as JSON (nodes with features, edges, goal), for debugging and as the data the
