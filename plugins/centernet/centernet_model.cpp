@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "qnav/error.hpp"
+#include "qnav/types/label.hpp"
 
 namespace qnav::centernet {
 
@@ -72,22 +73,7 @@ std::uint64_t fnv1a(const std::vector<std::uint8_t>& bytes, int width, int heigh
 
 }  // namespace
 
-const std::vector<std::string>& coco_labels() {
-  static const std::vector<std::string> labels = {
-      "person",         "bicycle",    "car",           "motorcycle",    "airplane",     "bus",           "train",
-      "truck",          "boat",       "traffic light", "fire hydrant",  "stop sign",    "parking meter", "bench",
-      "bird",           "cat",        "dog",           "horse",         "sheep",        "cow",           "elephant",
-      "bear",           "zebra",      "giraffe",       "backpack",      "umbrella",     "handbag",       "tie",
-      "suitcase",       "frisbee",    "skis",          "snowboard",     "sports ball",  "kite",          "baseball bat",
-      "baseball glove", "skateboard", "surfboard",     "tennis racket", "bottle",       "wine glass",    "cup",
-      "fork",           "knife",      "spoon",         "bowl",          "banana",       "apple",         "sandwich",
-      "orange",         "broccoli",   "carrot",        "hot dog",       "pizza",        "donut",         "cake",
-      "chair",          "couch",      "potted plant",  "bed",           "dining table", "toilet",        "tv",
-      "laptop",         "mouse",      "remote",        "keyboard",      "cell phone",   "microwave",     "oven",
-      "toaster",        "sink",       "refrigerator",  "book",          "clock",        "vase",          "scissors",
-      "teddy bear",     "hair drier", "toothbrush"};
-  return labels;
-}
+const std::vector<std::string>& coco_labels() { return qnav::coco80_labels(); }
 
 fs::path default_model_path() {
   std::vector<fs::path> candidates;

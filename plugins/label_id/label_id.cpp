@@ -13,22 +13,6 @@
 
 namespace {
 
-// The 80 COCO detection classes in the order of their contiguous ids 0..79, spelled as
-// COCO spells them ("couch", "potted plant", "dining table", "tv").
-const std::vector<std::string> kCoco80 = {
-    "person",         "bicycle",    "car",           "motorcycle",    "airplane",     "bus",           "train",
-    "truck",          "boat",       "traffic light", "fire hydrant",  "stop sign",    "parking meter", "bench",
-    "bird",           "cat",        "dog",           "horse",         "sheep",        "cow",           "elephant",
-    "bear",           "zebra",      "giraffe",       "backpack",      "umbrella",     "handbag",       "tie",
-    "suitcase",       "frisbee",    "skis",          "snowboard",     "sports ball",  "kite",          "baseball bat",
-    "baseball glove", "skateboard", "surfboard",     "tennis racket", "bottle",       "wine glass",    "cup",
-    "fork",           "knife",      "spoon",         "bowl",          "banana",       "apple",         "sandwich",
-    "orange",         "broccoli",   "carrot",        "hot dog",       "pizza",        "donut",         "cake",
-    "chair",          "couch",      "potted plant",  "bed",           "dining table", "toilet",        "tv",
-    "laptop",         "mouse",      "remote",        "keyboard",      "cell phone",   "microwave",     "oven",
-    "toaster",        "sink",       "refrigerator",  "book",          "clock",        "vase",          "scissors",
-    "teddy bear",     "hair drier", "toothbrush"};
-
 struct LabelIdOptions {
   // A built-in vocabulary, or "custom" for the list in `labels`.
   std::string vocabulary = "coco80";
@@ -61,7 +45,7 @@ class LabelId final : public qnav::LabelEncoder {
     if (vocabulary_name_ != "custom" && !labels.empty())
       throw qnav::ConfigError(key_path_ + ".labels: a list is given but vocabulary is \"" + vocabulary_name_ +
                               "\"; set vocabulary: custom to use it");
-    const std::vector<std::string>& names = vocabulary_name_ == "custom" ? labels : kCoco80;
+    const std::vector<std::string>& names = vocabulary_name_ == "custom" ? labels : qnav::coco80_labels();
     for (size_t i = 0; i < names.size(); ++i) {
       const std::string key = qnav::normalized_label(names[i]);
       if (key.empty()) throw qnav::ConfigError(key_path_ + ".labels[" + std::to_string(i) + "]: empty class name");

@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 
 namespace qnav {
 
@@ -7,5 +8,10 @@ namespace qnav {
 // one space, so "Dining_Table " and "dining table" name one class. Label encoders and
 // detectors' label tables compare labels in this form.
 std::string normalized_label(const std::string& label);
+
+// The 80 COCO detection classes in the order of their contiguous ids 0..79, spelled as COCO
+// spells them ("couch", "potted plant", "dining table", "tv"): the vocabulary of closed-set
+// detectors (CenterNet) and of one-hot label ids.
+const std::vector<std::string>& coco80_labels();
 
 }  // namespace qnav
