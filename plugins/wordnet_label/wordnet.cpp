@@ -167,44 +167,42 @@ int NounDatabase::depth(SynsetId id) {
   return d;
 }
 
-double NounDatabase::wup(SynsetId a, SynsetId b) {
-  if (a == b) return 1.0;
-  const auto& aa = ancestors(a);
-  const auto& bb = ancestors(b);
-  double best = 0.0;
-  // Both lists are sorted by id: one merge pass finds the common subsumers.
+namespace {
+// Calls f(subsumer, steps from a, steps from b) for every common hypernym of a and b. Both
+// ancestor lists are sorted by id: one merge pass finds them.
+template <class F>
+void for_each_common_subsumer(const std::vector<std::pair<SynsetId, int>>& aa,
+                              const std::vector<std::pair<SynsetId, int>>& bb, F&& f) {
   for (size_t i = 0, j = 0; i < aa.size() && j < bb.size();) {
     if (aa[i].first < bb[j].first) {
       ++i;
     } else if (bb[j].first < aa[i].first) {
       ++j;
     } else {
-      const double d = depth(aa[i].first);
-      best = std::max(best, 2.0 * d / (aa[i].second + bb[j].second + 2.0 * d));
+      f(aa[i].first, aa[i].second, bb[j].second);
       ++i;
       ++j;
     }
   }
+}
+}  // namespace
+
+double NounDatabase::wup(SynsetId a, SynsetId b) {
+  if (a == b) return 1.0;
+  double best = 0.0;
+  for_each_common_subsumer(ancestors(a), ancestors(b), [&](SynsetId s, int da, int db) {
+    const double d = depth(s);
+    best = std::max(best, 2.0 * d / (da + db + 2.0 * d));
+  });
   return best;
 }
 
 double NounDatabase::path(SynsetId a, SynsetId b) {
   if (a == b) return 1.0;
-  const auto& aa = ancestors(a);
-  const auto& bb = ancestors(b);
   int shortest = -1;
-  for (size_t i = 0, j = 0; i < aa.size() && j < bb.size();) {
-    if (aa[i].first < bb[j].first) {
-      ++i;
-    } else if (bb[j].first < aa[i].first) {
-      ++j;
-    } else {
-      const int len = aa[i].second + bb[j].second;
-      if (shortest < 0 || len < shortest) shortest = len;
-      ++i;
-      ++j;
-    }
-  }
+  for_each_common_subsumer(ancestors(a), ancestors(b), [&](SynsetId, int da, int db) {
+    if (shortest < 0 || da + db < shortest) shortest = da + db;
+  });
   return shortest < 0 ? 0.0 : 1.0 / (1.0 + shortest);
 }
 
