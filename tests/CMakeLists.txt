@@ -122,3 +122,14 @@ target_include_directories(qnav_torchscript_tests SYSTEM PRIVATE ${TORCH_INCLUDE
 target_compile_definitions(qnav_torchscript_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
 add_dependencies(qnav_torchscript_tests qnav_plugin_torchscript_detector qnav_plugin_torchscript_matcher)
 gtest_discover_tests(qnav_torchscript_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+
+# Trajectory generation (plugins/trajectory): the ESDF, kinodynamic hybrid A*, uniform cubic
+# B-splines and their Ceres optimisation, on hand-built maps (a wall, a doorway, a cluttered room).
+add_executable(qnav_planning_tests
+  planning/esdf_test.cpp
+  planning/kinodynamic_astar_test.cpp
+  planning/uniform_bspline_test.cpp
+  planning/bspline_optimizer_test.cpp)
+target_link_libraries(qnav_planning_tests PRIVATE qnav_trajectory qnav qnav_warnings GTest::gtest_main)
+target_include_directories(qnav_planning_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+gtest_discover_tests(qnav_planning_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
