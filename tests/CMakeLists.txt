@@ -73,7 +73,7 @@ add_dependencies(qnav_sim_tests qnav_plugin_apartment qnav_plugin_scene_file qna
 add_dependencies(qnav_sim_tests qnav_cli qnav_plugin_simulated_detector qnav_plugin_histogram_encoders
   qnav_plugin_wordnet_label qnav_plugin_object_viewpoints qnav_plugin_memory_greedy qnav_plugin_goal_object_stop)
 gtest_discover_tests(qnav_sim_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
-add_executable(qnav_sim_fast_tests test_util.cpp sim/fast/renderer_test.cpp sim/fast/collision_test.cpp sim/fast/scene_io_test.cpp sim/fast/grid_search_test.cpp)
+add_executable(qnav_sim_fast_tests test_util.cpp sim/fast/renderer_test.cpp sim/fast/collision_test.cpp sim/fast/scene_io_test.cpp sim/fast/grid_search_test.cpp sim/fast/parallel_ranges_test.cpp)
 target_link_libraries(qnav_sim_fast_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)
 gtest_discover_tests(qnav_sim_fast_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 

@@ -1,6 +1,7 @@
 // The two occupancy-map backends (octomap, voxel_grid) on the same rendered frames of a
 // hand-built room: they classify >= 99% of the observed voxels alike, and both follow the
-// depth-cleaning rules (NaN clears up to the range, zero is skipped, hits are occupied).
+// depth-cleaning rules (+Inf clears up to the range; NaN, zero and -Inf integrate nothing;
+// hits are occupied).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -106,15 +107,27 @@ TEST(MapBackends, FollowTheDepthCleaningRules) {
   const CameraModel cam = CameraModel::from_fov(256, 256, 90, 90);
   for (const char* type : {"octomap", "voxel_grid"}) {
     auto map = make_map(type);
-    DepthImage depth(256, 256, std::numeric_limits<float>::quiet_NaN());  // no return anywhere
+    // Right half (image columns 128..255 look to the right, -y): +Inf, no return within range.
+    // Left half, top rows: 0 (too near); middle rows: NaN (invalid); bottom rows: -Inf.
+    DepthImage depth(256, 256, std::numeric_limits<float>::infinity());
     for (int v = 0; v < 256; ++v)
-      for (int u = 0; u < 128; ++u) *depth.at(u, v) = 0.0f;  // the left half: too near to measure
+      for (int u = 0; u < 128; ++u)
+        *depth.at(u, v) = v < 85 ? 0.0f
+                                 : v < 170 ? std::numeric_limits<float>::quiet_NaN() : -std::numeric_limits<float>::infinity();
     const Pose pose = Pose::from_position_yaw({0.05, 0.05, 1.05}, 0.0);
     map->integrate(depth, pose, cam);
-    // NaN cleared space up to max_range (4.5 m) but made nothing occupied; zero cleared nothing.
+    // +Inf cleared space up to max_range (4.5 m) but made nothing occupied.
     EXPECT_EQ(map->state({3.0, -0.5, 1.05}), VoxelState::free) << type;   // right of centre
     EXPECT_EQ(map->state({5.0, -0.5, 1.05}), VoxelState::unknown) << type;  // beyond the range
-    EXPECT_EQ(map->state({3.0, 1.0, 1.05}), VoxelState::unknown) << type;   // the zero half
+    // Zero, NaN and -Inf cleared nothing: a real camera's invalid pixels carry no free space.
+    EXPECT_EQ(map->state({3.0, 1.0, 2.3}), VoxelState::unknown) << type;   // zero rows (above centre)
+    EXPECT_EQ(map->state({3.0, 1.0, 1.05}), VoxelState::unknown) << type;  // NaN rows
+    EXPECT_EQ(map->state({3.0, 1.0, -0.2}), VoxelState::unknown) << type;  // -Inf rows (below centre)
+    // A NaN frame alone changes nothing at all.
+    auto fresh = make_map(type);
+    fresh->integrate(DepthImage(256, 256, std::numeric_limits<float>::quiet_NaN()), pose, cam);
+    EXPECT_EQ(fresh->state({1.0, 0.05, 1.05}), VoxelState::unknown) << type;
+    EXPECT_EQ(fresh->state({3.0, -0.5, 1.05}), VoxelState::unknown) << type;
     // A wall 2 m ahead.
     DepthImage wall(256, 256, 2.0f);
     map->integrate(wall, pose, cam);

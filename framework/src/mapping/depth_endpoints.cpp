@@ -36,7 +36,8 @@ void depth_endpoints(const DepthImage& depth, const Pose& pose, const CameraMode
   for (int v = 0; v < depth.height && v < cam.height; v += stride)
     for (int u = 0; u < depth.width && u < cam.width; u += stride) {
       const float z = *depth.at(u, v);
-      if (std::isfinite(z) && z <= cam.min_depth) continue;
+      // NaN and -Inf are invalid (no information), 0 or below min_depth too near to measure.
+      if (std::isnan(z) || z <= cam.min_depth) continue;
       const size_t i = static_cast<size_t>(v / stride) * columns + static_cast<size_t>(u / stride);
       const double norm = out.ray_norms[i];
       const bool hit = std::isfinite(z) && z * norm <= max_range;

@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <limits>
-#include <thread>
 
+#include "qnav/sim/parallel_ranges.hpp"
 #include "qnav/error.hpp"
 
 namespace qnav::sim {
@@ -132,7 +132,9 @@ Renderer::~Renderer() = default;
 void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, DepthImage* depth,
                       InstanceImage* ids) const {
   if (rgb) *rgb = ImageRGB(cam.width, cam.height, 0);
-  if (depth) *depth = DepthImage(cam.width, cam.height, std::numeric_limits<float>::quiet_NaN());
+  // No surface within max_depth: +Inf, the "no return in range" reading of ROS REP 117 (NaN
+  // is kept for invalid pixels, which a real camera reports and the maps ignore).
+  if (depth) *depth = DepthImage(cam.width, cam.height, std::numeric_limits<float>::infinity());
   if (ids) *ids = InstanceImage(cam.width, cam.height, -1);
   const Eigen::Matrix3f R = pose.orientation.toRotationMatrix().cast<float>();
   const Eigen::Vector3f origin = pose.position.cast<float>();
@@ -153,7 +155,7 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
         const Eigen::Vector3f dir = fwd - a * left - b * up;
         init_ray(rh, origin, dir, max_t);
         rtcIntersect1(impl_->scene, &ctx, &rh);
-        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;  // no return: NaN depth
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;  // no return: +Inf depth
         if (rh.ray.tfar < min_t) {
           if (depth) *depth->at(u, v) = 0.0f;  // a surface too near to measure (as RGB-D sensors report)
           continue;
@@ -189,14 +191,8 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
       }
   };
   const int threads = std::max(1, std::min(opt.threads, cam.height));
-  if (threads == 1) {
-    rows(0, cam.height);
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(rows, cam.height * k / threads, cam.height * (k + 1) / threads);
-  rows(0, cam.height / threads);
-  for (auto& t : pool) t.join();
+  parallel_ranges(static_cast<size_t>(cam.height), threads,
+                  [&](size_t a, size_t b) { rows(static_cast<int>(a), static_cast<int>(b)); });
 }
 
 float Renderer::distance(const Eigen::Vector3f& p, float max_distance) const {

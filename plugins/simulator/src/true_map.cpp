@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
+
+#include "qnav/sim/parallel_ranges.hpp"
 
 namespace qnav::sim {
 
@@ -24,9 +25,7 @@ TrueMap::TrueMap(const Scene& scene, const Renderer& renderer, const TrueMapOpti
     }
   };
   const size_t n = grid_.size();
-  std::thread other(work, n / 2, n);
-  work(0, n / 2);
-  other.join();
+  parallel_ranges(n, 2, work);
 
   // Top-down picture: floor where the column is flyable somewhere, dark where something stands
   // at flying height (0.3-2.0 m), walls black.

@@ -142,7 +142,7 @@ TEST_F(RendererTest, DepthIdsAndRgbMatchTheAnalyticScene) {
       } else {
         ++miss_pixels;
         ASSERT_EQ(id, -1) << "pixel " << u << "," << v;
-        ASSERT_TRUE(std::isnan(d)) << "pixel " << u << "," << v << " depth " << d;
+        ASSERT_TRUE(std::isinf(d) && d > 0) << "pixel " << u << "," << v << " depth " << d;  // no return: +Inf
         ASSERT_EQ(brightness, 0) << "pixel " << u << "," << v;
       }
     }

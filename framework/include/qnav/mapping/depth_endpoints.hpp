@@ -2,9 +2,12 @@
 // Depth cleaning shared by the occupancy maps (and the stock OctoMap benchmark), so every
 // backend integrates exactly the same rays:
 //  - a reading within max_range is a hit: free space up to it, an occupied voxel at it;
-//  - NaN (no return) or a reading beyond max_range clears space up to max_range only;
-//  - 0 or below min_depth (a surface too near to measure) is skipped: clearing along it would
-//    clear through that surface.
+//  - +Inf (no surface within the sensor's range) or a reading beyond max_range clears space up
+//    to max_range only;
+//  - NaN (an invalid pixel: a real depth camera reports dropouts, glare and edges so), 0, a
+//    reading below min_depth and -Inf (too near to measure) integrate nothing: clearing along
+//    them could clear through a surface the sensor did not see.
+// These are the conventions of ROS REP 117 for depth and range readings.
 #include <Eigen/Geometry>
 #include <vector>
 

@@ -29,7 +29,7 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Renders the camera at `pose` (the camera looks along body x, level with the body). Any of
-  // the outputs may be null. Depth is z-depth in metres, NaN where nothing is hit within
+  // the outputs may be null. Depth is z-depth in metres, +Inf where nothing is hit within
   // camera.max_depth and 0 where a surface is nearer than camera.min_depth; ids are instance
   // ids, -1 for structure and background.
   void render(const Pose& pose, const CameraModel& camera, ImageRGB* rgb, DepthImage* depth, InstanceImage* ids) const;
