@@ -8,7 +8,9 @@ add_library(qnav_trajectory SHARED
   src/esdf.cpp
   src/kinodynamic_astar.cpp
   src/uniform_bspline.cpp
-  src/bspline_optimizer.cpp)
+  src/bspline_optimizer.cpp
+  src/bspline_feasibility.cpp
+  src/yaw_profile.cpp)
 target_include_directories(qnav_trajectory PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -1,0 +1,65 @@
+// Yaw profile along a trajectory (Sec. V.B of "Flying to Image-Specified Objects: 3D Quadrotor
+// Navigation via Cross-Graph Memory and Viewpoint Planning"; FUEL plans yaw alongside position).
+// A constant rate spread over the whole duration rather than turning at full rate first: the
+// camera sweeps smoothly and the rate is as low as the duration allows.
+#include "qnav/trajectory/yaw_profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "qnav/error.hpp"
+
+namespace qnav {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+double wrap_angle(double a) {
+  const double two_pi = 2.0 * kPi;
+  double w = std::fmod(a, two_pi);  // (-2 pi, 2 pi)
+  if (w > kPi) w -= two_pi;
+  else if (w <= -kPi) w += two_pi;
+  return w;
+}
+
+double YawProfile::at(double t) const {
+  if (yaw.empty()) throw Error("YawProfile::at: empty profile");
+  if (yaw.size() == 1 || !(interval > 0.0)) return yaw.front();
+  const double u = std::clamp(t, 0.0, duration()) / interval;
+  const size_t k = std::min(static_cast<size_t>(u), yaw.size() - 2);
+  const double s = u - static_cast<double>(k);
+  return wrap_angle(yaw[k] + s * wrap_angle(yaw[k + 1] - yaw[k]));
+}
+
+YawProfile plan_yaw(double current_yaw, double target_yaw, double duration, double max_yaw_rate, double interval) {
+  auto fail = [](const char* what, double v) {
+    std::ostringstream os;
+    os << "plan_yaw: " << what << ", got " << v;
+    throw Error(os.str());
+  };
+  if (!std::isfinite(current_yaw)) fail("current_yaw must be finite", current_yaw);
+  if (!std::isfinite(target_yaw)) fail("target_yaw must be finite", target_yaw);
+  if (!(duration >= 0.0) || !std::isfinite(duration)) fail("duration must be finite and >= 0", duration);
+  if (!(max_yaw_rate > 0.0) || !std::isfinite(max_yaw_rate)) fail("max_yaw_rate must be finite and > 0", max_yaw_rate);
+  if (!(interval > 0.0) || !std::isfinite(interval)) fail("interval must be finite and > 0", interval);
+
+  const double turn = wrap_angle(target_yaw - current_yaw);
+  const double T = std::max(duration, std::abs(turn) / max_yaw_rate);
+  YawProfile out;
+  const int steps = static_cast<int>(std::ceil(T / interval - 1e-9));
+  if (steps <= 0) {
+    out.interval = interval;
+    out.yaw = {wrap_angle(current_yaw)};
+    if (turn != 0.0) out.yaw.push_back(wrap_angle(target_yaw));  // turn below rounding: one step
+    return out;
+  }
+  out.interval = T / steps;
+  out.yaw.resize(static_cast<size_t>(steps) + 1);
+  for (int k = 0; k <= steps; ++k) out.yaw[static_cast<size_t>(k)] = wrap_angle(current_yaw + turn * (double(k) / steps));
+  out.yaw.back() = wrap_angle(current_yaw + turn);
+  return out;
+}
+
+}  // namespace qnav
