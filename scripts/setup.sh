@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev liboctomap-dev libopencv-dev libyaml-cpp-dev libceres-dev libpcl-dev
   libtorch-dev libbenchmark-dev libgtest-dev libembree-dev libassimp-dev
   nlohmann-json3-dev libzip-dev sweethome3d-furniture sweethome3d wordnet-base
+  parallel  # GNU parallel: shards of qnav eval (docs/evaluation_at_scale.md, tests/sim/eval_scale_test.cpp)
 )
 
 missing=()

@@ -1,10 +1,12 @@
 // qnav dataset CONFIG ...; qnav eval CONFIG [--out DIR] ...
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "commands.hpp"
@@ -13,6 +15,8 @@
 #include "qnav/episode_io.hpp"
 #include "qnav/evaluation/evaluator.hpp"
 #include "qnav/evaluation/exploration.hpp"
+#include "qnav/evaluation/shards.hpp"
+#include "qnav/evaluation/workers.hpp"
 #include "qnav/image_io.hpp"
 #include "qnav/pipeline.hpp"
 
@@ -116,7 +120,7 @@ int run_dataset(const Args& args) {
 }
 
 void help_eval() {
-  std::cout << "usage: qnav eval CONFIG [--out DIR] [key.path=value ...]\n\n"
+  std::cout << "usage: qnav eval CONFIG [--out DIR] [--shard K/N] [key.path=value ...]\n\n"
                "Runs the configured pipeline on every episode of the dataset named by dataset.split\n"
                "and writes a results folder: config.yaml, episodes.jsonl (one line per finished\n"
                "episode; rerunning into the same folder resumes), summary.json, summary.md and\n"
@@ -124,7 +128,15 @@ void help_eval() {
                "map and the last decision's action nodes; eval.map_pictures=decisions adds\n"
                "pictures/<episode>/decision_NNN.png). Default folder: eval.out, else\n"
                "results/<config file name>.\n"
-               "Filter with eval.max_episodes=N and eval.difficulties=[easy].\n";
+               "Filter with eval.max_episodes=N and eval.difficulties=[easy].\n\n"
+               "Episodes run in eval.workers worker processes at once (default: the cores available;\n"
+               "1 runs them in this process), all into the one folder; the summary is the same for any\n"
+               "count. eval.episode_time_limit_s=S kills an episode's worker after S seconds and records\n"
+               "it as time_limit; an episode whose worker crashes gets no record (exit code 1), and\n"
+               "rerunning the command runs it.\n\n"
+               "  --shard K/N   evaluate every N-th selected episode from the K-th on (K = 1..N, dataset\n"
+               "                order) into <folder>/shard_K_of_N; join the shards with\n"
+               "                'qnav merge <folder> <folder>/shard_*_of_N' (docs/evaluation_at_scale.md).\n";
 }
 
 // Reads the dataset an eval or explore run needs and checks it was made with this config's
@@ -226,39 +238,136 @@ int run_explore(const Args& args) {
   return 0;
 }
 
-int run_eval(const Args& args) {
-  std::vector<std::pair<std::string, std::string>> opts;
-  const Args rest = take_options(args, opts, {"--out"}, {});
-  std::string file, error;
-  std::vector<std::string> overrides;
-  if (!split_config_args(rest, file, overrides, error)) return usage_error("eval: " + error, help_eval);
-  const Config config = Config::load(file, overrides);
-  const auto owned = Pipeline::build(config, PluginRegistry::global());
-  Pipeline& pipeline = *owned;
-  if (!pipeline.environment) return fail("pipeline.environment: 'qnav eval' needs an environment");
-  const Settings& s = pipeline.settings;
+namespace {
+
+// FNV-1a: a worker checks that it composed the very config its parent runs.
+std::string text_hash(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  std::ostringstream os;
+  os << std::hex << h;
+  return os.str();
+}
+
+// The options every process of one `qnav eval` derives alike from the config and the folder.
+EvaluationOptions eval_options(const Settings& s, const Environment& environment, const std::string& out) {
   EvaluationOptions opt;
-  opt.dataset_dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), s.dataset.split);
-  Dataset dataset;
-  const std::string why = load_matching_dataset(opt.dataset_dir, file, config, s, dataset);
-  if (!why.empty()) return fail(why);
-  std::string out = option(opts, "--out");
-  if (out.empty()) out = s.eval.out;
-  if (out.empty()) out = (fs::path("results") / fs::path(file).stem()).string();
+  opt.dataset_dir = dataset_dir(s.dataset.root, environment.dataset_name(), s.dataset.split);
   opt.out_dir = out;
   opt.max_episodes = s.eval.max_episodes;
   opt.difficulties.clear();
   for (const auto& d : s.eval.difficulties) opt.difficulties.push_back(difficulty_from_string(d));
   opt.pictures = s.eval.pictures;
   opt.map_pictures = s.eval.map_pictures;
-  opt.title = "qnav eval " + file;
-  const EvaluationReport r = evaluate(pipeline, config.to_yaml(), dataset, opt);
+  return opt;
+}
+
+}  // namespace
+
+int run_eval(const Args& args) {
+  std::vector<std::pair<std::string, std::string>> opts;
+  const Args rest = take_options(args, opts, {"--out", "--shard"}, {});
+  std::string file, error;
+  std::vector<std::string> overrides;
+  if (!split_config_args(rest, file, overrides, error)) return usage_error("eval: " + error, help_eval);
+  bool sharded = false;
+  const std::string shard_arg = option(opts, "--shard", &sharded);
+  const Shard shard = sharded ? parse_shard(shard_arg) : Shard{};
+  const Config config = Config::load(file, overrides);
+  const Settings settings = Settings::from_config(config);
+  const int workers = settings.eval.workers > 0 ? settings.eval.workers : available_cores();
+  // One worker without a time limit runs in this process (no process to restart, a debugger
+  // sees the plugins); a time limit needs a worker process even alone, to kill it.
+  const bool in_process = workers == 1 && settings.eval.episode_time_limit_s <= 0;
+  std::unique_ptr<Pipeline> pipeline;
+  std::unique_ptr<Environment> environment_only;
+  std::vector<PipelineEntry> entries;
+  const Environment* environment = nullptr;
+  if (in_process) {
+    pipeline = Pipeline::build(config, PluginRegistry::global());
+    environment = pipeline->environment.get();
+    entries = pipeline->entries;
+  } else {
+    // The workers build the pipelines; this process checks the whole config and creates only
+    // the environment, which names the dataset.
+    entries = Pipeline::check(config, PluginRegistry::global());
+    for (const auto& e : entries)
+      if (e.stage == Environment::kStageName)
+        environment_only = PluginRegistry::global().create<Environment>(config.stage(e.key_path), settings);
+    environment = environment_only.get();
+  }
+  if (!environment) return fail("pipeline.environment: 'qnav eval' needs an environment");
+  std::string out = option(opts, "--out");
+  if (out.empty()) out = settings.eval.out;
+  if (out.empty()) out = (fs::path("results") / fs::path(file).stem()).string();
+  if (sharded) out = (fs::path(out) / shard_folder_name(shard)).string();
+  EvaluationOptions opt = eval_options(settings, *environment, out);
+  opt.shard = shard;
+  opt.title = "qnav eval " + file + (sharded ? " --shard " + shard_arg : "");
+  Dataset dataset;
+  const std::string why = load_matching_dataset(opt.dataset_dir, file, config, settings, dataset);
+  if (!why.empty()) return fail(why);
+  EvaluationReport r;
+  if (in_process) {
+    r = evaluate(*pipeline, config.to_yaml(), dataset, opt);
+  } else {
+    WorkerOptions wo;
+    wo.workers = workers;
+    wo.episode_time_limit_s = settings.eval.episode_time_limit_s;
+    // The same binary, a fresh process: it composes the same arguments in the same folder.
+    wo.executable = "/proc/self/exe";
+    wo.command = {fs::read_symlink("/proc/self/exe").string(), "eval-worker", file};
+    wo.command.insert(wo.command.end(), overrides.begin(), overrides.end());
+    wo.command.insert(wo.command.end(), {"--out", out, "--config-hash", text_hash(config.to_yaml()),
+                                         "--dataset-fingerprint", dataset_fingerprint(dataset)});
+    r = evaluate_in_workers(config.to_yaml(), dataset, oracle_stages(entries), opt, wo);
+  }
   std::cout << summary_markdown(r.summary, opt.title) << "\n"
-            << r.episodes << " episodes: " << r.run << " run now, " << r.resumed << " resumed from " << out << ", "
-            << r.errors << " ended by a plugin error\n"
-            << "results: " << out << "/summary.md, " << out << "/episodes.jsonl\n";
+            << r.episodes << " episodes: " << r.run << " run now"
+            << (in_process ? "" : " by " + std::to_string(workers) + " worker process" + (workers == 1 ? "" : "es"))
+            << ", " << r.resumed << " resumed from " << out << ", " << r.errors << " ended by a plugin error";
+  if (settings.eval.episode_time_limit_s > 0)
+    std::cout << ", " << r.time_limited << " by eval.episode_time_limit_s";
+  std::cout << "\nresults: " << out << "/summary.md, " << out << "/episodes.jsonl\n";
   if (opt.pictures) std::cout << "pictures: " << out << "/pictures/\n";
+  if (!r.lost.empty()) {
+    std::string list;
+    for (const auto& l : r.lost) list += "\n  " + l;
+    return fail(std::to_string(r.lost.size()) + " episode" + (r.lost.size() == 1 ? "" : "s") +
+                " without a record: the worker running it died:" + list +
+                "\nrerun the same command to run the missing episodes (the others are kept)");
+  }
   return 0;
+}
+
+int run_eval_worker(const Args& args) {
+  // Whatever stops this worker goes to the parent as "fatal": the run stops with the reason
+  // instead of starting worker after worker.
+  try {
+    std::vector<std::pair<std::string, std::string>> opts;
+    const Args rest = take_options(args, opts, {"--out", "--config-hash", "--dataset-fingerprint"}, {});
+    std::string file, error;
+    std::vector<std::string> overrides;
+    if (!split_config_args(rest, file, overrides, error)) throw Error("eval-worker: " + error);
+    const Config config = Config::load(file, overrides);
+    if (text_hash(config.to_yaml()) != option(opts, "--config-hash"))
+      throw Error(file + ": a worker composed another config than the run started with (was the file or one "
+                  "of its defaults edited since?); rerun the command");
+    const auto pipeline = Pipeline::build(config, PluginRegistry::global());
+    if (!pipeline->environment) throw ConfigError("pipeline.environment: 'qnav eval' needs an environment");
+    EvaluationOptions opt = eval_options(pipeline->settings, *pipeline->environment, option(opts, "--out"));
+    opt.progress = false;
+    Dataset dataset;
+    const std::string why = load_matching_dataset(opt.dataset_dir, file, config, pipeline->settings, dataset);
+    if (!why.empty()) throw Error(why);
+    if (dataset_fingerprint(dataset) != option(opts, "--dataset-fingerprint"))
+      throw Error(opt.dataset_dir.string() + ": the dataset changed since the run started; rerun the command");
+    serve_episodes(*pipeline, dataset, opt, kWorkerFd);
+    return 0;
+  } catch (const std::exception& e) {
+    send_worker_fatal(kWorkerFd, e.what());
+    return 1;
+  }
 }
 
 }  // namespace qnav::cli

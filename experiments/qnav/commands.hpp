@@ -33,6 +33,10 @@ void help_dataset();
 int run_dataset(const Args& args);
 void help_eval();
 int run_eval(const Args& args);
+// The worker process of `qnav eval` (eval.workers): hidden from the help, started by run_eval.
+int run_eval_worker(const Args& args);
+void help_merge();
+int run_merge(const Args& args);
 void help_explore();
 int run_explore(const Args& args);
 void help_perception();

@@ -21,6 +21,8 @@ const Command kCommands[] = {
      qnav::cli::help_dataset},
     {"eval", "run the pipeline on a dataset: SR / SPL / CFR per difficulty, pictures", qnav::cli::run_eval,
      qnav::cli::help_eval},
+    {"merge", "join the shard folders of 'qnav eval --shard K/N' into one results folder and summary",
+     qnav::cli::run_merge, qnav::cli::help_merge},
     {"explore", "exploration benchmark: explored fraction against distance flown, AUC", qnav::cli::run_explore,
      qnav::cli::help_explore},
     {"perception", "detector precision and recall per category against the simulator's instance masks",
@@ -63,6 +65,9 @@ int main(int argc, char** argv) {
     std::cout << "qnav " << qnav::version_string() << " (plugin ABI " << qnav::abi_version() << ")\n";
     return 0;
   }
+  // A worker process of `qnav eval`, started by it with a socket on fd 3; not for people, so
+  // not in the table (nor the help). It reports its own errors to the parent.
+  if (name == "eval-worker") return qnav::cli::run_eval_worker(qnav::cli::Args(argv + 2, argv + argc));
   for (const auto& c : kCommands) {
     if (name != c.name) continue;
     const qnav::cli::Args args(argv + 2, argv + argc);

@@ -24,7 +24,6 @@ std::string slurp(const fs::path& f) {
 }
 }  // namespace
 
-namespace {
 // The config without its `eval` section: which episodes run, pictures and the output folder
 // do not change a result, so a rerun on a subset or with pictures off still resumes.
 std::string result_identity(const std::string& yaml) {
@@ -38,6 +37,8 @@ std::string result_identity(const std::string& yaml) {
     return yaml;
   }
 }
+
+namespace {
 
 nlohmann::json stamp_json(const DatasetStamp& d) {
   nlohmann::json j{{"fingerprint", d.fingerprint}, {"dir", d.dir.string()}, {"dataset", d.name},
@@ -105,6 +106,9 @@ void write_atomic(const fs::path& file, const std::string& text) {
   fs::rename(tmp, file);
 }
 }  // namespace
+
+DatasetStamp read_dataset_stamp(const fs::path& file) { return read_stamp(file); }
+std::string describe_dataset(const DatasetStamp& dataset) { return describe(dataset); }
 
 DatasetStamp dataset_stamp(const Dataset& dataset, const fs::path& dir) {
   DatasetStamp d;
@@ -216,8 +220,8 @@ void ResultsFolder::write_summary(const Summary& summary, const std::string& tit
   write_atomic("summary.md", summary_markdown(summary, title));
 }
 
-fs::path ResultsFolder::picture_path(const std::string& episode_id) const {
-  return dir_ / "pictures" / (episode_id + ".png");
+fs::path ResultsFolder::picture_path(const fs::path& dir, const std::string& episode_id) {
+  return dir / "pictures" / (episode_id + ".png");
 }
 
 }  // namespace qnav

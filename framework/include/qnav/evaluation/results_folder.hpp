@@ -29,6 +29,14 @@ struct DatasetStamp {
   std::map<std::string, double> episode_settings;
 };
 DatasetStamp dataset_stamp(const Dataset& dataset, const std::filesystem::path& dir);
+// Reads a folder's dataset.json; throws Error naming the file when it is not a stamp.
+DatasetStamp read_dataset_stamp(const std::filesystem::path& file);
+// "DIR (name/split, seed S, N episodes, fingerprint F)", for messages.
+std::string describe_dataset(const DatasetStamp& dataset);
+// The config text without its `eval` section: which episodes run, pictures, workers and the
+// output folder do not change a result, so records of configs with equal identities belong
+// together (a resume, the shards of one run).
+std::string result_identity(const std::string& config_yaml);
 
 class ResultsFolder {
  public:
@@ -49,7 +57,10 @@ class ResultsFolder {
   // Appends one record and flushes it to disk before returning.
   void append(const EpisodeRecord& record);
   void write_summary(const Summary& summary, const std::string& title) const;
-  std::filesystem::path picture_path(const std::string& episode_id) const;
+  std::filesystem::path picture_path(const std::string& episode_id) const { return picture_path(dir_, episode_id); }
+  // The same for a folder not opened here: worker processes write pictures while only the
+  // parent owns episodes.jsonl.
+  static std::filesystem::path picture_path(const std::filesystem::path& dir, const std::string& episode_id);
   size_t dropped_lines() const { return dropped_; }
 
  private:
