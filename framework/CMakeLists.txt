@@ -22,7 +22,10 @@ add_library(qnav SHARED
   src/evaluation/success.cpp
   src/evaluation/results_folder.cpp
   src/evaluation/evaluator.cpp
+  src/evaluation/workers.cpp
+  src/evaluation/shards.cpp
   src/evaluation/topdown_picture.cpp
+  src/evaluation/flight_picture.cpp
   src/evaluation/map_picture.cpp
   src/evaluation/exploration.cpp
   src/evaluation/perception_matching.cpp

@@ -9,6 +9,8 @@ qnav_add_plugin(NAME test_oracle SOURCES plugins/test_oracle.cpp OUTPUT_DIRECTOR
 qnav_add_plugin(NAME test_stop_copy SOURCES plugins/test_stop.cpp OUTPUT_DIRECTORY "${QNAV_TEST_PLUGIN_ROOT}/shadow" NO_INSTALL)
 qnav_add_plugin(NAME abi_mismatch SOURCES plugins/abi_mismatch.cpp OUTPUT_DIRECTORY "${QNAV_TEST_PLUGIN_ROOT}/abi" NO_INSTALL)
 qnav_add_plugin(NAME undefined_symbol SOURCES plugins/undefined_symbol.cpp OUTPUT_DIRECTORY "${QNAV_TEST_PLUGIN_ROOT}/undefined" NO_INSTALL)
+# A stop criterion that kills its worker once (sim/eval_scale_test.cpp), in a folder of its own.
+qnav_add_plugin(NAME test_crash SOURCES plugins/test_crash.cpp OUTPUT_DIRECTORY "${QNAV_TEST_PLUGIN_ROOT}/crash" NO_INSTALL)
 set(QNAV_TEST_PLUGINS qnav_plugin_test_stop qnav_plugin_test_oracle qnav_plugin_test_stop_copy
     qnav_plugin_abi_mismatch qnav_plugin_undefined_symbol)
 
@@ -59,9 +61,11 @@ add_executable(qnav_sim_tests
   sim/episodes_test.cpp
   sim/evaluation_test.cpp
   sim/map_agreement_test.cpp
-  sim/perception_report_test.cpp)
+  sim/perception_report_test.cpp
+  sim/eval_scale_test.cpp)
 target_link_libraries(qnav_sim_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)
 target_compile_definitions(qnav_sim_tests PRIVATE
+  QNAV_TEST_PLUGIN_ROOT="${QNAV_TEST_PLUGIN_ROOT}"
   QNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}"
   QNAV_CLI="$<TARGET_FILE:qnav_cli>")
@@ -69,6 +73,8 @@ add_dependencies(qnav_sim_tests qnav_plugin_apartment qnav_plugin_scene_file qna
   qnav_plugin_greedy_score qnav_plugin_octomap_map qnav_plugin_nearest_frontier qnav_plugin_astar_follower
   qnav_plugin_orb_matcher qnav_plugin_feature_match_stop qnav_plugin_match_approach qnav_plugin_voxel_grid_map
   qnav_plugin_frontier_viewpoints qnav_plugin_frontier_centroids qnav_plugin_nearest_node)
+# Worker processes, shards through GNU parallel, the time limit and a killed worker (sim/eval_scale_test.cpp).
+add_dependencies(qnav_sim_tests qnav_plugin_test_crash)
 # `qnav perception` on configs/methods/ours_greedy.yaml (sim/perception_report_test.cpp).
 add_dependencies(qnav_sim_tests qnav_cli qnav_plugin_simulated_detector qnav_plugin_histogram_encoders
   qnav_plugin_wordnet_label qnav_plugin_object_viewpoints qnav_plugin_memory_greedy qnav_plugin_goal_object_stop)
@@ -129,7 +135,10 @@ add_executable(qnav_planning_tests
   planning/esdf_test.cpp
   planning/kinodynamic_astar_test.cpp
   planning/uniform_bspline_test.cpp
-  planning/bspline_optimizer_test.cpp)
+  planning/bspline_optimizer_test.cpp
+  planning/planner_plugins_test.cpp)
 target_link_libraries(qnav_planning_tests PRIVATE qnav_trajectory qnav qnav_warnings GTest::gtest_main)
 target_include_directories(qnav_planning_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(qnav_planning_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
+add_dependencies(qnav_planning_tests qnav_plugin_bspline qnav_plugin_direct_velocity qnav_plugin_astar_follower)
 gtest_discover_tests(qnav_planning_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)

@@ -21,6 +21,10 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<double>("depth_noise_std", 0.0, "standard deviation of Gaussian depth noise, metres").range(0.0, 1.0)}},
       {"task",
        {param<int>("step_limit", 150, "maximum number of decisions per episode (paper: 150)").range(1, 100000),
+        param<double>("max_flight_time", 0.0,
+                      "the episode also ends (as step_limit) after this many seconds of flight, 0 = no limit: a "
+                      "budget that is the same for planners whose decisions cover different flight times")
+            .at_least(0),
         param<double>("success_distance", 1.5, "success radius around the goal instance, metres (paper: 1.5)")
             .range(0.1, 20)}},
       {"agent",
@@ -64,7 +68,17 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<int>("max_planning_failures", 5, "end an episode after this many decisions without a trajectory")
             .range(1, 1000),
         param<bool>("memory_json", false,
-                    "write the memory graph after every decision as <out>/memory/<episode>/decision_NNN.json")}},
+                    "write the memory graph after every decision as <out>/memory/<episode>/decision_NNN.json"),
+        param<bool>("flight_pictures", false,
+                    "write pictures/<episode>_flight.png: speed and acceleration over time, flown and commanded"),
+        param<int>("workers", 0,
+                   "episodes run at once, each in its own worker process (0 = the cores this process may use; 1 "
+                   "without a time limit runs in the qnav process itself)")
+            .range(0, 1024),
+        param<double>("episode_time_limit_s", 0.0,
+                      "wall-clock seconds an episode may take before its worker is killed and the episode recorded "
+                      "as time_limit (0 = no limit; runs episodes in worker processes)")
+            .at_least(0)}},
       {"explore",
        {param<std::string>("out", "", "results folder of `qnav explore` ('' = results/explore_<config names>)"),
         param<double>("max_path_length", 40.0, "each exploration run ends once this far has been flown, m").range(0.5, 10000),
@@ -179,6 +193,7 @@ Settings Settings::from_config(const Config& config) {
   const Params task = section("task");
   s.task.step_limit = task.get_int("step_limit");
   s.task.success_distance = task.get_double("success_distance");
+  s.task.max_flight_time = task.get_double("max_flight_time");
   const Params agent = section("agent");
   s.agent.body_radius = agent.get_double("body_radius");
   s.agent.v_max = agent.get_double("v_max");
@@ -215,6 +230,9 @@ Settings Settings::from_config(const Config& config) {
   s.eval.map_pictures = ev.get<std::string>("map_pictures");
   s.eval.max_planning_failures = ev.get_int("max_planning_failures");
   s.eval.memory_json = ev.get<bool>("memory_json");
+  s.eval.flight_pictures = ev.get<bool>("flight_pictures");
+  s.eval.workers = ev.get_int("workers");
+  s.eval.episode_time_limit_s = ev.get_double("episode_time_limit_s");
   const Params ex = section("explore");
   s.explore.out = ex.get<std::string>("out");
   s.explore.max_path_length = ex.get_double("max_path_length");

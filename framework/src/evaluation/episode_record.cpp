@@ -11,13 +11,17 @@ namespace qnav {
 using nlohmann::json;
 
 namespace {
-const char* const kTerminations[] = {"stopped", "collision", "step_limit", "no_action_nodes", "planning_failed", "error"};
+// In the order of the enum.
+const char* const kTerminations[] = {"stopped",         "collision", "step_limit", "no_action_nodes",
+                                     "planning_failed", "error",     "time_limit"};
+constexpr int kTerminationCount = static_cast<int>(sizeof(kTerminations) / sizeof(kTerminations[0]));
+static_assert(kTerminationCount == static_cast<int>(Termination::time_limit) + 1, "a termination without its name");
 }
 
 const char* to_string(Termination t) { return kTerminations[static_cast<int>(t)]; }
 
 Termination termination_from_string(const std::string& s) {
-  for (int i = 0; i < 6; ++i)
+  for (int i = 0; i < kTerminationCount; ++i)
     if (s == kTerminations[i]) return static_cast<Termination>(i);
   throw Error("unknown termination '" + s + "'");
 }
@@ -58,6 +62,12 @@ std::string to_json_line(const EpisodeRecord& r) {
          {"object_nodes", r.object_nodes},
          {"observation_nodes", r.observation_nodes},
          {"shortcut_triggers", r.shortcut_triggers},
+         {"flight_time", r.flight_time},
+         {"max_speed", r.max_speed},
+         {"max_acceleration", r.max_acceleration},
+         {"max_reference_speed", r.max_reference_speed},
+         {"max_reference_acceleration", r.max_reference_acceleration},
+         {"min_clearance", r.min_clearance},
          {"trajectory", traj}};
   return j.dump();
 }
@@ -93,6 +103,13 @@ EpisodeRecord record_from_json_line(const std::string& line) {
     r.object_nodes = j.value("object_nodes", 0);
     r.observation_nodes = j.value("observation_nodes", 0);
     r.shortcut_triggers = j.value("shortcut_triggers", 0);
+    // ... and records written before flight records existed no flight figures.
+    r.flight_time = j.value("flight_time", 0.0);
+    r.max_speed = j.value("max_speed", 0.0);
+    r.max_acceleration = j.value("max_acceleration", 0.0);
+    r.max_reference_speed = j.value("max_reference_speed", 0.0);
+    r.max_reference_acceleration = j.value("max_reference_acceleration", 0.0);
+    r.min_clearance = j.value("min_clearance", -1.0);
     for (const auto& t : j.at("trajectory"))
       r.trajectory.emplace_back(t.at(0).get<double>(), t.at(1).get<double>(), t.at(2).get<double>());
     return r;

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "qnav/error.hpp"
+#include "qnav/evaluation/flight_picture.hpp"
 #include "qnav/evaluation/map_picture.hpp"
 #include "qnav/evaluation/success.hpp"
 #include "qnav/evaluation/topdown_picture.hpp"
@@ -87,6 +90,20 @@ class MapPictureRecorder final : public NavigationObserver {
 
 }  // namespace
 
+// The smallest distance between the flown path and the true geometry, the body's centre to the
+// nearest surface: the frames' positions (camera rate) joined by straight chords, each sampled
+// every 5 cm (at 2 m/s and 10 Hz a chord is 0.2 m and bends from the flown curve by millimetres).
+double min_clearance(const GroundTruth& truth, const std::vector<Eigen::Vector3d>& path) {
+  if (path.empty()) return -1.0;
+  double best = truth.clearance(path.front());
+  for (size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector3d d = path[i] - path[i - 1];
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / 0.05)));
+    for (int k = 1; k <= n; ++k) best = std::min(best, truth.clearance(path[i - 1] + d * (static_cast<double>(k) / n)));
+  }
+  return best;
+}
+
 EpisodeRecord judge_episode(const Episode& episode, const NavigationOutcome& o, const GroundTruth& truth,
                             double success_distance) {
   EpisodeRecord r = base_record(episode);
@@ -99,6 +116,12 @@ EpisodeRecord judge_episode(const Episode& episode, const NavigationOutcome& o, 
   r.object_nodes = o.object_nodes;
   r.observation_nodes = o.observation_nodes;
   r.shortcut_triggers = o.shortcut_triggers;
+  r.flight_time = o.flight.flight_time;
+  r.max_speed = o.flight.max_speed;
+  r.max_acceleration = o.flight.max_acceleration;
+  r.max_reference_speed = o.flight.max_reference_speed;
+  r.max_reference_acceleration = o.flight.max_reference_acceleration;
+  r.min_clearance = min_clearance(truth, o.trajectory);
   r.final_pose = o.final_observation.pose;
   r.stopped = o.termination == Termination::stopped;
   r.collided = o.termination == Termination::collision;
@@ -117,23 +140,107 @@ std::vector<OracleStage> oracle_stages(const std::vector<PipelineEntry>& entries
   return out;
 }
 
-EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dataset& dataset,
-                          const EvaluationOptions& opt) {
-  if (!p.environment) throw ConfigError("pipeline.environment: evaluation needs an environment");
-  const DatasetStamp stamp = dataset_stamp(dataset, opt.dataset_dir);
-  ResultsFolder results(opt.out_dir, config_yaml, &stamp);
-
+std::vector<const Episode*> select_episodes(const Dataset& dataset, const EvaluationOptions& opt,
+                                            std::vector<const Episode*>* unsharded) {
   std::vector<const Episode*> selected;
   for (const auto& e : dataset.episodes)
     if (std::find(opt.difficulties.begin(), opt.difficulties.end(), e.difficulty) != opt.difficulties.end())
       selected.push_back(&e);
   if (opt.max_episodes > 0 && static_cast<int>(selected.size()) > opt.max_episodes) selected.resize(opt.max_episodes);
+  if (unsharded) *unsharded = selected;
+  if (!opt.shard.active()) return selected;
+  std::vector<const Episode*> mine;
+  for (size_t i = 0; i < selected.size(); ++i)
+    if (opt.shard.contains(i)) mine.push_back(selected[i]);
+  return mine;
+}
+
+EpisodeRecord unjudged_record(const Episode& episode, Termination termination, const std::string& reason) {
+  EpisodeRecord r = base_record(episode);
+  r.termination = termination;
+  r.reason = reason;
+  return r;
+}
+
+EpisodeRecord run_episode(Pipeline& p, const Episode& episode, const EvaluationOptions& opt) {
+  const Episode* ep = &episode;
+  NavigatorOptions nav;
+  nav.step_limit = p.settings.task.step_limit;
+  nav.max_flight_time = p.settings.task.max_flight_time;
+  nav.max_planning_failures = p.settings.eval.max_planning_failures;
+  const auto t0 = std::chrono::steady_clock::now();
+  EpisodeRecord record;
+  ImageRGB goal, final_view;
+  const bool map_pictures = opt.pictures && opt.map_pictures != "none" && p.occupancy_map;
+  const std::filesystem::path picture = ResultsFolder::picture_path(opt.out_dir, ep->episode_id);
+  MapPictureRecorder recorder(picture.parent_path() / ep->episode_id, opt.map_pictures == "decisions",
+                              p.settings.eval.memory_json ? opt.out_dir / "memory" / ep->episode_id
+                                                          : std::filesystem::path());
+  const bool observe = map_pictures || p.settings.eval.memory_json;
+  std::vector<TelemetrySample> telemetry;
+  try {
+    goal = p.environment->goal_image(*ep, opt.dataset_dir);
+    NavigationOutcome outcome = navigate(p, *ep, goal, nav, observe ? &recorder : nullptr);
+    final_view = outcome.final_observation.rgb;
+    telemetry = std::move(outcome.flight.telemetry);
+    const GroundTruth* truth = p.environment->ground_truth();
+    if (!truth) throw Error("environment '" + p.environment->dataset_name() + "' has no ground truth to judge episodes");
+    record = judge_episode(*ep, outcome, *truth, p.settings.task.success_distance);
+  } catch (const ConfigError&) {
+    throw;  // a broken pipeline fails every episode: stop now, keep what is finished
+  } catch (const std::exception& e) {
+    record = unjudged_record(*ep, Termination::error, e.what());
+  }
+  record.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (opt.pictures && record.termination != Termination::error) {  // the scene may not have loaded
+    try {
+      if (const GroundTruth* truth = p.environment->ground_truth())
+        write_png(picture, draw_topdown_picture(truth->top_down_map(), record, truth->instance(ep->goal_object_id),
+                                                *ep, goal, final_view));
+      if (map_pictures)
+        recorder.write_final(picture.parent_path() / (ep->episode_id + "_map.png"), *p.occupancy_map,
+                             record.final_pose);
+      if (!recorder.error().empty()) throw Error("decision pictures: " + recorder.error());
+      if (p.settings.eval.flight_pictures && !telemetry.empty())
+        write_png(picture.parent_path() / (ep->episode_id + "_flight.png"),
+                  draw_flight_picture(telemetry, p.settings.agent.v_max, p.settings.agent.a_max));
+    } catch (const std::exception& e) {
+      record.reason += std::string(record.reason.empty() ? "" : "; ") + "picture failed: " + e.what();
+    }
+  }
+  return record;
+}
+
+Summary write_run_summary(const ResultsFolder& results, const std::vector<const Episode*>& selected,
+                          std::vector<OracleStage> oracles, const std::string& title) {
+  std::map<std::string, const EpisodeRecord*> by_id;
+  for (const auto& r : results.finished()) by_id.emplace(r.episode_id, &r);
+  std::vector<EpisodeRecord> in_set;
+  for (const Episode* ep : selected) {
+    const auto it = by_id.find(ep->episode_id);
+    if (it != by_id.end()) in_set.push_back(*it->second);
+  }
+  Summary summary = summarize(in_set);
+  summary.oracles = std::move(oracles);
+  results.write_summary(summary, title);
+  return summary;
+}
+
+EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dataset& dataset,
+                          const EvaluationOptions& opt) {
+  if (!p.environment) throw ConfigError("pipeline.environment: evaluation needs an environment");
+  const DatasetStamp stamp = dataset_stamp(dataset, opt.dataset_dir);
+  ResultsFolder results(opt.out_dir, config_yaml, &stamp);
+  std::vector<const Episode*> unsharded;
+  const std::vector<const Episode*> selected = select_episodes(dataset, opt, &unsharded);
+  if (opt.shard.active()) {
+    std::vector<std::string> ids;
+    for (const Episode* e : unsharded) ids.push_back(e->episode_id);
+    write_shard_stamp(opt.out_dir, opt.shard, ids);
+  }
 
   EvaluationReport report;
   report.episodes = static_cast<int>(selected.size());
-  NavigatorOptions nav;
-  nav.step_limit = p.settings.task.step_limit;
-  nav.max_planning_failures = p.settings.eval.max_planning_failures;
   Progress progress("eval", report.episodes, stderr);
 
   for (const Episode* ep : selected) {
@@ -142,44 +249,8 @@ EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dat
       if (opt.progress) progress.tick(ep->episode_id + ": already done");
       continue;
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    EpisodeRecord record;
-    ImageRGB goal, final_view;
-    const bool map_pictures = opt.pictures && opt.map_pictures != "none" && p.occupancy_map;
-    const std::filesystem::path picture = results.picture_path(ep->episode_id);
-    MapPictureRecorder recorder(picture.parent_path() / ep->episode_id, opt.map_pictures == "decisions",
-                                p.settings.eval.memory_json ? opt.out_dir / "memory" / ep->episode_id
-                                                            : std::filesystem::path());
-    const bool observe = map_pictures || p.settings.eval.memory_json;
-    try {
-      goal = p.environment->goal_image(*ep, opt.dataset_dir);
-      const NavigationOutcome outcome = navigate(p, *ep, goal, nav, observe ? &recorder : nullptr);
-      final_view = outcome.final_observation.rgb;
-      const GroundTruth* truth = p.environment->ground_truth();
-      if (!truth) throw Error("environment '" + p.environment->dataset_name() + "' has no ground truth to judge episodes");
-      record = judge_episode(*ep, outcome, *truth, p.settings.task.success_distance);
-    } catch (const ConfigError&) {
-      throw;  // a broken pipeline fails every episode: stop now, keep what is finished
-    } catch (const std::exception& e) {
-      record = base_record(*ep);
-      record.termination = Termination::error;
-      record.reason = e.what();
-      ++report.errors;
-    }
-    record.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (opt.pictures && record.termination != Termination::error) {  // the scene may not have loaded
-      try {
-        if (const GroundTruth* truth = p.environment->ground_truth())
-          write_png(picture, draw_topdown_picture(truth->top_down_map(), record, truth->instance(ep->goal_object_id),
-                                                  *ep, goal, final_view));
-        if (map_pictures)
-          recorder.write_final(picture.parent_path() / (ep->episode_id + "_map.png"), *p.occupancy_map,
-                               record.final_pose);
-        if (!recorder.error().empty()) throw Error("decision pictures: " + recorder.error());
-      } catch (const std::exception& e) {
-        record.reason += std::string(record.reason.empty() ? "" : "; ") + "picture failed: " + e.what();
-      }
-    }
+    const EpisodeRecord record = run_episode(p, *ep, opt);
+    if (record.termination == Termination::error) ++report.errors;
     results.append(record);
     ++report.run;
     if (opt.progress)
@@ -187,13 +258,7 @@ EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dat
   }
   if (opt.progress) progress.finish();
 
-  std::vector<EpisodeRecord> in_set;
-  for (const Episode* ep : selected)
-    for (const auto& r : results.finished())
-      if (r.episode_id == ep->episode_id) in_set.push_back(r);
-  report.summary = summarize(in_set);
-  report.summary.oracles = oracle_stages(p.entries);
-  results.write_summary(report.summary, opt.title);
+  report.summary = write_run_summary(results, selected, oracle_stages(p.entries), opt.title);
   return report;
 }
 

@@ -42,6 +42,13 @@ SplitMetrics metrics_of(const std::vector<const EpisodeRecord*>& rs) {
     objects += r->object_nodes;
     observations += r->observation_nodes;
     triggers += r->shortcut_triggers;
+    m.mean_flight_time += r->flight_time;
+    m.max_speed = std::max(m.max_speed, r->max_speed);
+    m.max_acceleration = std::max(m.max_acceleration, r->max_acceleration);
+    m.max_reference_speed = std::max(m.max_reference_speed, r->max_reference_speed);
+    m.max_reference_acceleration = std::max(m.max_reference_acceleration, r->max_reference_acceleration);
+    if (r->min_clearance >= 0 && (m.min_clearance < 0 || r->min_clearance < m.min_clearance))
+      m.min_clearance = r->min_clearance;
     if (r->success) {
       ++m.successes;
     } else {
@@ -63,6 +70,7 @@ SplitMetrics metrics_of(const std::vector<const EpisodeRecord*>& rs) {
   m.mean_object_nodes = objects / m.n;
   m.mean_observation_nodes = observations / m.n;
   m.mean_shortcut_triggers = triggers / m.n;
+  m.mean_flight_time /= m.n;
   return m;
 }
 
@@ -81,7 +89,13 @@ nlohmann::json to_json(const SplitMetrics& m) {
           {"mean_path_length", m.mean_path_length},
           {"mean_object_nodes", m.mean_object_nodes},
           {"mean_observation_nodes", m.mean_observation_nodes},
-          {"mean_shortcut_triggers", m.mean_shortcut_triggers}};
+          {"mean_shortcut_triggers", m.mean_shortcut_triggers},
+          {"mean_flight_time", m.mean_flight_time},
+          {"max_speed", m.max_speed},
+          {"max_acceleration", m.max_acceleration},
+          {"max_reference_speed", m.max_reference_speed},
+          {"max_reference_acceleration", m.max_reference_acceleration},
+          {"min_clearance", m.min_clearance}};
 }
 
 }  // namespace
@@ -93,6 +107,7 @@ Summary summarize(const std::vector<EpisodeRecord>& records) {
     all.push_back(&r);
     by[static_cast<int>(r.difficulty)].push_back(&r);
     if (r.object_nodes != 0 || r.observation_nodes != 0 || r.shortcut_triggers != 0) s.has_memory = true;
+    if (r.flight_time > 0) s.has_flight = true;
   }
   s.overall = metrics_of(all);
   s.easy = metrics_of(by[0]);
@@ -149,6 +164,24 @@ std::string summary_markdown(const Summary& s, const std::string& title) {
   if (s.has_memory)
     os << "Memory columns: object and observation nodes of the memory graph at the end of an episode,\n"
           "and shortcut triggers (goal matches that named a suspected object), means per episode.\n";
+  if (s.has_flight) {
+    os << "\n## Flight\n\n"
+       << "| split | mean flight time (s) | max speed (m/s) | max acceleration (m/s^2) | max reference speed | "
+          "max reference acceleration | min clearance (m) |\n"
+       << "|---|---|---|---|---|---|---|\n";
+    auto flight = [&](const char* name, const SplitMetrics& m) {
+      std::snprintf(buf, sizeof buf, "| %s | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name, m.mean_flight_time,
+                    m.max_speed, m.max_acceleration, m.max_reference_speed, m.max_reference_acceleration, m.min_clearance);
+      os << buf;
+    };
+    flight("easy", s.easy);
+    flight("medium", s.medium);
+    flight("hard", s.hard);
+    flight("overall", s.overall);
+    os << "\nFlown: the vehicle's own state (the tracking model). Reference: the planners' output up to\n"
+          "each commit time. Clearance: the flown path's smallest distance to the true geometry (body\n"
+          "centre to surface; the body radius is agent.body_radius); ground truth, evaluator side.\n";
+  }
   return os.str();
 }
 

@@ -1,5 +1,6 @@
 #include "qnav/navigation/navigator.hpp"
 
+#include <algorithm>
 #include <functional>
 
 #include "qnav/error.hpp"
@@ -22,6 +23,25 @@ std::uint64_t episode_seed(std::uint64_t seed, const std::string& id) {
 }  // namespace
 
 NavigationObserver::~NavigationObserver() = default;
+
+namespace {
+// Adds one execution to the episode's flight record.
+void record_flight(FlightRecord& f, const Trajectory& traj, const ExecutionResult& res) {
+  const double t0 = traj.samples.front().t;
+  for (const TrajectorySample& s : traj.samples) {
+    if (traj.commit_time > 0 && s.t - t0 > traj.commit_time + 1e-9) break;  // never flown
+    f.max_reference_speed = std::max(f.max_reference_speed, s.velocity.norm());
+    f.max_reference_acceleration = std::max(f.max_reference_acceleration, s.acceleration.norm());
+  }
+  f.max_speed = std::max(f.max_speed, res.max_speed);
+  f.max_acceleration = std::max(f.max_acceleration, res.max_acceleration);
+  for (TelemetrySample t : res.telemetry) {
+    t.t += f.flight_time;
+    f.telemetry.push_back(t);
+  }
+  f.flight_time += res.duration;
+}
+}  // namespace
 
 NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& goal_image,
                            const NavigatorOptions& options, NavigationObserver* observer) {
@@ -71,7 +91,8 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     return p.stop_criterion->decide(in);
   };
   integrate(obs);
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), acceleration = Eigen::Vector3d::Zero();
+  double yaw_rate = 0.0;
   int planning_failures = 0;
   FramePerception frame;
   const int stride = p.settings.memory.frame_stride;
@@ -118,6 +139,8 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       PlannerInput pin;
       pin.start = obs.pose;
       pin.start_velocity = velocity;
+      pin.start_acceleration = acceleration;
+      pin.start_yaw_rate = yaw_rate;
       pin.goal = nodes[chosen].viewpoint;
       pin.map = p.occupancy_map.get();
       traj = p.trajectory_planner->plan(pin);
@@ -150,12 +173,17 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
         perception.observe(res.frames[i], step);
     }
     out.path_length = before + res.path_length;
+    record_flight(out.flight, traj, res);
     velocity = res.velocity;
+    acceleration = res.acceleration;
+    yaw_rate = res.yaw_rate;
     if (!res.frames.empty()) obs = res.frames.back();
     if (res.collided) return finish(Termination::collision, "collision", step + 1);
     // An inspection viewpoint was reached: if the stop does not fire at the next decision,
     // this suspect counts one inspection more (Perception drops it after max_inspections).
     if (flown_node.kind == ActionNode::Kind::shortcut) perception.inspected(flown_node.cluster);
+    if (options.max_flight_time > 0 && out.flight.flight_time >= options.max_flight_time)
+      return finish(Termination::step_limit, "flight-time budget reached", step + 1);
     if (options.max_path_length > 0 && out.path_length >= options.max_path_length)
       return finish(Termination::step_limit, "distance budget reached", step + 1);
   }

@@ -57,6 +57,15 @@ FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const Fligh
     return r;
   }
   const Eigen::Vector3d goal = ref.samples.empty() ? s.position : ref.samples.back().position;
+  // A committed execution ends after commit_time with the drone moving (the next plan continues
+  // from its state); one that commits past the reference's end settles as a full one does.
+  const bool committed = ref.commit_time > 0 && t0 + ref.commit_time < t_end + 1e-9;
+  double next_telemetry = 0.0;
+  auto record = [&](const TrajectorySample& ref_s) {
+    if (time + 1e-9 < next_telemetry) return;
+    next_telemetry += o.telemetry_period;
+    r.telemetry.push_back({time, s.velocity.norm(), s.acceleration.norm(), ref_s.velocity.norm(), ref_s.acceleration.norm()});
+  };
   while (time < o.max_duration) {
     const TrajectorySample ref_s = sample_at(ref, t0 + time);
     // PD tracking with feed-forward acceleration, then the limits of the vehicle.
@@ -86,6 +95,9 @@ FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const Fligh
     s.yaw_rate = yaw_rate;
     time += o.dt;
     s.t = start.t + time;
+    r.max_speed = std::max(r.max_speed, v.norm());
+    r.max_acceleration = std::max(r.max_acceleration, a.norm());
+    record(ref_s);
     if (hit) {
       r.path_length += done;
       r.collided = true;
@@ -109,6 +121,7 @@ FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const Fligh
       r.frames.push_back(s);
       next_frame += frame_dt;
     }
+    if (committed && time + 1e-9 >= ref.commit_time) break;
     const bool after_end = t0 + time >= t_end;
     const bool settled = (s.position - goal).norm() < 0.03 && s.velocity.norm() < 0.05 &&
                          std::abs(wrap(ref_s.yaw - s.yaw)) < 0.02;

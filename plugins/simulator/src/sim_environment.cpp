@@ -255,6 +255,9 @@ ExecutionResult SimEnvironment::execute(const Trajectory& trajectory) {
         !std::isfinite(s.t) || (i > 0 && s.t < trajectory.samples[i - 1].t))
       throw Error("environment: trajectory sample " + std::to_string(i) + " is not finite or goes back in time");
   }
+  if (!std::isfinite(trajectory.commit_time) || trajectory.commit_time < 0)
+    throw Error("environment: trajectory commit_time " + std::to_string(trajectory.commit_time) +
+                " is not a finite number of seconds >= 0");
   ExecutionResult r;
   const Renderer& renderer = *current().renderer;
   const FlightResult f = fly(state_, trajectory, options_.flight, [&](const Eigen::Vector3d& p, double cap) {
@@ -263,8 +266,14 @@ ExecutionResult SimEnvironment::execute(const Trajectory& trajectory) {
   for (const auto& s : f.frames) r.frames.push_back(observe(s));
   r.collided = f.collided;
   r.path_length = f.path_length;
+  r.duration = f.final_state.t - state_.t;
   state_ = f.final_state;
   r.velocity = state_.velocity;
+  r.acceleration = state_.acceleration;
+  r.yaw_rate = state_.yaw_rate;
+  r.max_speed = f.max_speed;
+  r.max_acceleration = f.max_acceleration;
+  r.telemetry = f.telemetry;
   return r;
 }
 

@@ -179,5 +179,74 @@ TEST(Flight, StartTimeCarriesIntoFrames) {
   EXPECT_GT(r.final_state.t, 12.5);
 }
 
+// A constant-velocity reference of `seconds` from `p` along `v`.
+Trajectory cruise(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double seconds, double t0 = 0.0) {
+  Trajectory t;
+  for (int i = 0; i <= 20; ++i) {
+    TrajectorySample s;
+    s.t = t0 + seconds * i / 20.0;
+    s.position = p + v * (s.t - t0);
+    s.velocity = v;
+    t.samples.push_back(s);
+  }
+  return t;
+}
+
+TEST(Flight, CommittedExecutionHandsBackAMovingDrone) {
+  const World w;
+  FlightOptions o;
+  QuadrotorState s = at({0, -3, 1});
+  s.velocity = Eigen::Vector3d(1.5, 0, 0);  // already moving as the reference does
+  Trajectory ref = cruise(s.position, s.velocity, 3.0);
+  ref.commit_time = 1.0;
+  const FlightResult r = fly(s, ref, o, w.query());
+  ASSERT_FALSE(r.collided);
+  // Stopped after the commit time, not at the reference's end, and still at cruise speed.
+  EXPECT_NEAR(r.final_state.t, 1.0, o.dt + 1e-9);
+  EXPECT_NEAR(r.final_state.velocity.x(), 1.5, 0.02);
+  EXPECT_NEAR(r.final_state.position.x(), 1.5, 0.02);
+  EXPECT_NEAR(r.path_length, 1.5, 0.02);
+  EXPECT_NEAR(r.max_speed, 1.5, 0.02);
+  // The next execution continues from that state: no jump in position or velocity, and the
+  // telemetry of both halves joins up.
+  Trajectory next = cruise(r.final_state.position, r.final_state.velocity, 3.0);
+  next.commit_time = 1.0;
+  const FlightResult r2 = fly(r.final_state, next, o, w.query());
+  ASSERT_FALSE(r2.telemetry.empty());
+  EXPECT_NEAR(r2.telemetry.front().speed, 1.5, 0.02);
+  EXPECT_NEAR(r2.final_state.position.x(), 3.0, 0.03);
+  // Without a commit time the same reference is flown to its end (4.5 m) and held there.
+  ref.commit_time = 0.0;
+  const FlightResult full = fly(s, ref, o, w.query());
+  EXPECT_GE(full.final_state.t, 3.0 - 1e-9);
+  EXPECT_GT(full.final_state.position.x(), 4.4);
+  // A commit time past the reference's end settles as a full execution does.
+  ref.commit_time = 10.0;
+  const FlightResult past = fly(s, ref, o, w.query());
+  EXPECT_NEAR(past.final_state.t, full.final_state.t, 1e-9);
+}
+
+TEST(Flight, RecordsTheLargestSpeedAndAcceleration) {
+  const World w;
+  FlightOptions o;
+  const Trajectory ref = straight({0, -3, 1}, {5, -3, 1});
+  const FlightResult r = fly(at({0, -3, 1}), ref, o, w.query());
+  double ref_v = 0, ref_a = 0;
+  for (const auto& x : ref.samples) {
+    ref_v = std::max(ref_v, x.velocity.norm());
+    ref_a = std::max(ref_a, x.acceleration.norm());
+  }
+  // The tracked flight follows the time-parametrised reference closely.
+  EXPECT_NEAR(r.max_speed, ref_v, 0.1);
+  EXPECT_GT(r.max_acceleration, 0.5 * ref_a);
+  EXPECT_LE(r.max_acceleration, 1.5 * o.a_max + 1e-9);  // the vehicle's own clamp
+  // Telemetry every telemetry_period over the whole flight, its maximum the recorded one.
+  ASSERT_GE(r.telemetry.size(), static_cast<size_t>(r.final_state.t / o.telemetry_period) - 1);
+  double tel_v = 0;
+  for (const auto& x : r.telemetry) tel_v = std::max(tel_v, x.speed);
+  EXPECT_LE(tel_v, r.max_speed + 1e-12);
+  EXPECT_NEAR(tel_v, r.max_speed, 0.05);
+}
+
 }  // namespace
 }  // namespace qnav::sim

@@ -28,6 +28,7 @@ struct CameraSettings {
 struct TaskSettings {
   int step_limit = 150;           // decisions per episode
   double success_distance = 1.5;  // epsilon of the success condition, metres
+  double max_flight_time = 0.0;   // seconds of flight per episode, 0 = no limit
 };
 
 struct AgentSettings {
@@ -75,7 +76,10 @@ struct EvalSettings {
   bool pictures = true;
   std::string map_pictures = "episode";  // "episode", "decisions" or "none"
   int max_planning_failures = 5;
-  bool memory_json = false;  // write the memory graph per decision: <out>/memory/<episode>/decision_NNN.json
+  bool memory_json = false;
+  bool flight_pictures = false;  // pictures/<episode>_flight.png: speed and acceleration over time  // write the memory graph per decision: <out>/memory/<episode>/decision_NNN.json
+  int workers = 0;                    // worker processes; 0 = the cores available (available_cores())
+  double episode_time_limit_s = 0.0;  // per episode, enforced by killing its worker; 0 = none
 };
 
 // `qnav explore`: the exploration benchmark (explored fraction against distance flown).

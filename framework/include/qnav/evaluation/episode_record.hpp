@@ -17,6 +17,7 @@ enum class Termination {
   no_action_nodes,  // the node generators had nothing left to offer
   planning_failed,  // the planner found no trajectory too many times in a row
   error,            // a plugin threw; `reason` holds the message
+  time_limit,       // eval.episode_time_limit_s passed: the evaluator killed the worker running it
 };
 const char* to_string(Termination t);
 Termination termination_from_string(const std::string& s);
@@ -41,6 +42,12 @@ struct EpisodeRecord {
   double wall_seconds = 0.0;
   // The memory graph at the end of the episode, and shortcut triggers (0 without memory).
   int object_nodes = 0, observation_nodes = 0, shortcut_triggers = 0;
+  // Flight: time in the air, the vehicle's largest speed and acceleration, the references'
+  // (planner output up to each commit time), and the smallest distance between the flown path
+  // and the true geometry (evaluator side, ground truth; -1 unknown).
+  double flight_time = 0.0, max_speed = 0.0, max_acceleration = 0.0;
+  double max_reference_speed = 0.0, max_reference_acceleration = 0.0;
+  double min_clearance = -1.0;
 };
 
 // Paper, "Evaluation Metrics": SPL_i = S_i * L_i / max(P_i, L_i).

@@ -25,6 +25,12 @@ struct SplitMetrics {
   // The memory graph at the end of an episode, averaged over the split's episodes (paper,
   // "Environment Memory Graph Update"), and the shortcut triggers per episode.
   double mean_object_nodes = 0.0, mean_observation_nodes = 0.0, mean_shortcut_triggers = 0.0;
+  // Flight: mean time in the air, the largest speed and acceleration flown and commanded (the
+  // references) over the split's episodes, and the smallest clearance to the true geometry
+  // (-1 when no record has one).
+  double mean_flight_time = 0.0, max_speed = 0.0, max_acceleration = 0.0;
+  double max_reference_speed = 0.0, max_reference_acceleration = 0.0;
+  double min_clearance = -1.0;
 };
 
 // A pipeline stage whose plugin reads simulator ground truth (PluginInfo::oracle).
@@ -38,6 +44,8 @@ struct Summary {
   // True when any record has a memory graph (non-zero node or trigger counts): the tables then
   // show the memory columns.
   bool has_memory = false;
+  // True when any record has flight figures (flight_time > 0): the tables then add the flight table.
+  bool has_flight = false;
   // The stages of the config that produced the records which read ground truth. Every table
   // names them, so an oracle row is never read as a result of the method alone.
   std::vector<OracleStage> oracles;

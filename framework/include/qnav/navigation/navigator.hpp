@@ -11,6 +11,17 @@
 
 namespace qnav {
 
+// What was flown in an episode: the vehicle's own largest speed and acceleration, those of the
+// references it was given (up to each reference's commit time), the time in the air, and the
+// telemetry for the speed/acceleration-over-time picture. No ground truth: a real drone's
+// state estimator gives the same.
+struct FlightRecord {
+  double flight_time = 0.0;  // seconds
+  double max_speed = 0.0, max_acceleration = 0.0;
+  double max_reference_speed = 0.0, max_reference_acceleration = 0.0;
+  std::vector<TelemetrySample> telemetry;  // t since the episode's start
+};
+
 struct NavigationOutcome {
   Termination termination = Termination::step_limit;
   std::string reason;
@@ -23,6 +34,7 @@ struct NavigationOutcome {
   int object_nodes = 0;
   int observation_nodes = 0;
   int shortcut_triggers = 0;
+  FlightRecord flight;
 };
 
 struct NavigatorOptions {
@@ -30,6 +42,7 @@ struct NavigatorOptions {
   int max_planning_failures = 5;  // consecutive decisions without a trajectory
   int reselections = 5;           // nodes tried per decision when the planner finds no path
   double max_path_length = 0.0;   // metres; the episode ends once flown (0: no limit)
+  double max_flight_time = 0.0;   // seconds; the episode ends once flown (0: no limit)
   bool require_stop_criterion = true;  // false: run without one (exploration runs)
 };
 

@@ -17,7 +17,14 @@ struct ExecutionResult {
   std::vector<Observation> frames;  // camera frames along the flight at camera.rate_hz, in time order
   bool collided = false;            // the body touched an obstacle; the episode ends
   double path_length = 0.0;         // metres actually flown
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // at the end of the execution
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // at the end of the execution
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // at the end of the execution
+  double yaw_rate = 0.0;                                   // at the end of the execution, rad/s
+  double duration = 0.0;                                   // seconds flown
+  // The vehicle's largest speed and acceleration during the execution (a real drone's state
+  // estimator reports the same), and a decimated record of both for pictures.
+  double max_speed = 0.0, max_acceleration = 0.0;
+  std::vector<TelemetrySample> telemetry;  // t relative to the execution's start
 };
 
 // What `qnav dataset` asks an environment for.

@@ -10,7 +10,11 @@ class OccupancyMap;
 
 struct PlannerInput {
   Pose start;
+  // The vehicle's state at the start (the end of the last execution): planners that continue
+  // a moving drone (commit_time > 0) start their reference from it.
   Eigen::Vector3d start_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d start_acceleration = Eigen::Vector3d::Zero();
+  double start_yaw_rate = 0.0;
   Viewpoint goal;
   const OccupancyMap* map = nullptr;  // null if the pipeline has no map
 };

@@ -1,6 +1,7 @@
 #pragma once
 // Plain image containers shared by all stages. They carry no OpenCV or Torch types so that
 // framework headers stay light; plugins wrap the buffers without copying (cv::Mat, torch::from_blob).
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

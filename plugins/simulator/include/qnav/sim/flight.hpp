@@ -28,10 +28,13 @@ struct FlightOptions {
   double kp = 16.0, kd = 8.0;  // critically damped tracking (natural frequency 4 rad/s)
   double settle_time = 1.0;  // extra time after the reference ends to come to rest
   double max_duration = 120.0;
+  double telemetry_period = 0.05;  // seconds between telemetry samples
 };
 
 struct FlightResult {
   std::vector<QuadrotorState> frames;  // at frame_rate; the last one is the final state
+  double max_speed = 0.0, max_acceleration = 0.0;  // over every integration step
+  std::vector<TelemetrySample> telemetry;          // every telemetry_period seconds (t from the start)
   bool collided = false;
   Eigen::Vector3d collision_point = Eigen::Vector3d::Zero();
   double path_length = 0.0;
@@ -41,6 +44,8 @@ struct FlightResult {
 // Distance from a point to the nearest surface, capped at `cap`.
 using ClearanceQuery = std::function<double(const Eigen::Vector3d& p, double cap)>;
 
+// Flies `reference` from `start`: all of it and settling at its end, or, when the reference's
+// commit_time is > 0, for commit_time seconds only, handing back a moving state.
 FlightResult fly(const QuadrotorState& start, const Trajectory& reference, const FlightOptions& options,
                  const ClearanceQuery& clearance);
 

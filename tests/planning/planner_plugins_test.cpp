@@ -1,0 +1,236 @@
+// The planner plugins on hand-built maps, flown with perfect tracking (each decision starts at
+// the last reference's state at its commit time): `bspline` (hybrid A* + Ceres B-spline + ESDF,
+// continuous replanning), `direct_velocity` (the "w/o Trajectory Planner" ablation) and the
+// parameters' errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "planning/planning_maps.hpp"
+#include "qnav/config/settings.hpp"
+#include "qnav/error.hpp"
+#include "qnav/planning/map_safety.hpp"
+#include "qnav/plugin/registry.hpp"
+#include "qnav/stages/trajectory_planner.hpp"
+
+namespace qnav {
+namespace {
+
+using test::TestGrid;
+using V = Eigen::Vector3d;
+
+PluginRegistry& registry() {
+  static PluginRegistry reg({QNAV_BUILD_PLUGIN_DIR});
+  return reg;
+}
+
+std::unique_ptr<TrajectoryPlanner> planner(const std::string& type, const YAML::Node& extra = YAML::Node()) {
+  static const Settings settings;
+  StageConfig sc = StageConfig::of_type(type);
+  sc.key_path = "pipeline.trajectory_planner";
+  if (extra.IsMap())
+    for (const auto& kv : extra) sc.node[kv.first.as<std::string>()] = kv.second;
+  return registry().create<TrajectoryPlanner>(sc, settings);
+}
+
+// The sample of `t` at its commit time (the last sample when it is flown to the end).
+const TrajectorySample& committed(const Trajectory& t) {
+  if (t.commit_time <= 0) return t.samples.back();
+  for (const auto& s : t.samples)
+    if (s.t - t.samples.front().t >= t.commit_time - 1e-9) return s;
+  return t.samples.back();
+}
+
+// What every reference the planner delivers must satisfy: the body clear of occupied and
+// unknown voxels at every sample, |v| <= v_max, |a| <= a_max, |yaw rate| <= the limit.
+void expect_flyable(const Trajectory& t, const OccupancyMap& map, const V& start, const std::string& what) {
+  const Settings s;
+  MapSafety safety;
+  safety.radius = s.agent.body_radius + 0.1 - 1e-6;
+  safety.start = start;
+  safety.min_z = 0.3 - 1e-6;
+  safety.max_z = 2.4 + 1e-6;
+  ASSERT_GE(t.samples.size(), 2u) << what;
+  for (const auto& x : t.samples) {
+    ASSERT_TRUE(body_fits(map, x.position, safety)) << what << ": sample at t=" << x.t << " " << x.position.transpose();
+    ASSERT_LE(x.velocity.norm(), s.agent.v_max + 1e-6) << what << " t=" << x.t;
+    ASSERT_LE(x.acceleration.norm(), s.agent.a_max + 1e-6) << what << " t=" << x.t;
+    ASSERT_LE(std::abs(x.yaw_rate), s.agent.yaw_rate_max_deg * M_PI / 180 + 1e-6) << what << " t=" << x.t;
+  }
+}
+
+struct Flight {
+  int plans = 0;
+  bool arrived = false;
+  V final_position = V::Zero();
+};
+
+// Flies decisions to `goal` with perfect tracking until a reference is flown to its end.
+Flight fly_to(TrajectoryPlanner& p, const OccupancyMap& map, const V& from, const Viewpoint& goal,
+              const std::string& what) {
+  PlannerInput in;
+  in.start = Pose::from_position_yaw(from, 0.0);
+  in.goal = goal;
+  in.map = &map;
+  Flight f;
+  for (; f.plans < 40; ++f.plans) {
+    const Trajectory t = p.plan(in);
+    expect_flyable(t, map, in.start.position, what + " plan " + std::to_string(f.plans));
+    if (::testing::Test::HasFatalFailure()) return f;
+    // Continuity: the reference starts at the state the drone is in.
+    EXPECT_NEAR((t.samples.front().position - in.start.position).norm(), 0.0, 1e-6) << what;
+    EXPECT_NEAR((t.samples.front().velocity - in.start_velocity).norm(), 0.0, 1e-6) << what;
+    const TrajectorySample& c = committed(t);
+    in.start = Pose::from_position_yaw(c.position, c.yaw);
+    in.start_velocity = c.velocity;
+    in.start_acceleration = c.acceleration;
+    in.start_yaw_rate = c.yaw_rate;
+    if (t.commit_time <= 0) {
+      f.arrived = true;
+      ++f.plans;
+      break;
+    }
+  }
+  f.final_position = in.start.position;
+  return f;
+}
+
+TEST(BsplinePlanner, FliesThroughADoorwayWithoutStoppingBetweenDecisions) {
+  TestGrid map;
+  test::wall_room(map, 1.0);
+  auto p = planner("bspline");
+  Viewpoint goal;
+  goal.position = V(7, 2, 1.2);
+  goal.yaw = M_PI / 2;
+  const Flight f = fly_to(*p, map, V(1, 1, 1.2), goal, "doorway");
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_TRUE(f.arrived);
+  EXPECT_GE(f.plans, 3);  // 6+ m at 2 m/s with 1.5 s commits: several decisions, none from rest
+  EXPECT_LT((f.final_position - goal.position).norm(), 0.05);
+}
+
+TEST(BsplinePlanner, FliesThroughAClutteredRoom) {
+  TestGrid map;
+  test::cluttered_room(map);
+  auto p = planner("bspline");
+  Viewpoint goal;
+  goal.position = V(7.5, 3, 1.2);
+  goal.yaw = 0;
+  const Flight f = fly_to(*p, map, V(0.5, 3, 1.2), goal, "cluttered");
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_TRUE(f.arrived);
+  EXPECT_LT((f.final_position - goal.position).norm(), 0.05);
+}
+
+TEST(BsplinePlanner, ContinuesAClearReferenceAndReplansWhenAnObstacleAppearsOnIt) {
+  TestGrid map;
+  test::free_room(map, V(10, 4, 2.5));
+  auto p = planner("bspline", YAML::Load("{horizon: 8.0}"));
+  PlannerInput in;
+  in.start = Pose::from_position_yaw(V(1, 2, 1.2), 0.0);
+  in.goal.position = V(9, 2, 1.2);
+  in.map = &map;
+  const Trajectory first = p->plan(in);
+  ASSERT_GT(first.commit_time, 0.0);
+  const TrajectorySample c = committed(first);
+  in.start = Pose::from_position_yaw(c.position, c.yaw);
+  in.start_velocity = c.velocity;
+  in.start_acceleration = c.acceleration;
+  // Nothing changed: the rest of the first reference is flown on, sample for sample.
+  const Trajectory second = p->plan(in);
+  ASSERT_GE(second.samples.size(), 2u);
+  size_t k = 0;
+  while (k < first.samples.size() && first.samples[k].t < c.t - 1e-9) ++k;
+  for (size_t i = 0; i < 10 && i < second.samples.size(); ++i)
+    EXPECT_NEAR((second.samples[i].position - first.samples[k + i].position).norm(), 0.0, 1e-9) << i;
+  // A new obstacle on the remaining part (far enough ahead to swerve at 2 m/s): a replan from
+  // the same state goes around it.
+  const TrajectorySample c2 = committed(second);
+  ASSERT_LT(c2.position.x(), 5.0);
+  map.set(V(c2.position.x() + 2.5, 1.5, 0), V(c2.position.x() + 2.9, 2.5, 2.5), VoxelState::occupied);
+  in.start = Pose::from_position_yaw(c2.position, c2.yaw);
+  in.start_velocity = c2.velocity;
+  in.start_acceleration = c2.acceleration;
+  const Trajectory third = p->plan(in);
+  expect_flyable(third, map, in.start.position, "after the new obstacle");
+  EXPECT_NEAR((third.samples.front().position - c2.position).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((third.samples.front().velocity - c2.velocity).norm(), 0.0, 1e-6);
+  double off_axis = 0;
+  for (const auto& s : third.samples) off_axis = std::max(off_axis, std::abs(s.position.y() - 2.0));
+  EXPECT_GT(off_axis, 0.5);  // the block spans y 1.5..2.5: the new reference leaves the straight line
+}
+
+TEST(BsplinePlanner, FallsBackWhenTheFrontEndFails) {
+  TestGrid map;
+  test::wall_room(map, 1.0);
+  // One expansion, 4.2 m from the node (beyond the 3 m one-shot distance): the front end cannot
+  // succeed, so the geometric route seeds the spline.
+  auto p = planner("bspline", YAML::Load("{kinodynamic_expansions: 1}"));
+  Viewpoint goal;
+  goal.position = V(6, 2, 1.2);
+  const Flight f = fly_to(*p, map, V(2, 0.8, 1.2), goal, "fallback");
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_TRUE(f.arrived);
+  EXPECT_LT((f.final_position - goal.position).norm(), 0.05);
+}
+
+TEST(BsplinePlanner, UnreachableNodeGivesNoTrajectory) {
+  TestGrid map;
+  test::wall_room(map, 0.0);  // the wall has no opening
+  auto p = planner("bspline", YAML::Load("{partial_min_progress: 0.0}"));
+  PlannerInput in;
+  in.start = Pose::from_position_yaw(V(1, 2, 1.2), 0.0);
+  in.goal.position = V(7, 2, 1.2);
+  in.map = &map;
+  EXPECT_TRUE(p->plan(in).samples.empty());
+  in.map = nullptr;
+  EXPECT_TRUE(p->plan(in).samples.empty());
+}
+
+TEST(BsplinePlanner, ParametersAreChecked) {
+  try {
+    planner("bspline", YAML::Load("{knot_interval: 0.0}"));
+    FAIL() << "knot_interval 0 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("pipeline.trajectory_planner.knot_interval"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DirectVelocity, HoldsOneVelocityAndYawRateCommandForOneControlPeriod) {
+  const Settings s;
+  auto p = planner("direct_velocity", YAML::Load("{control_period: 0.5}"));
+  PlannerInput in;
+  in.start = Pose::from_position_yaw(V(0, 0, 1), 0.0);
+  in.goal.position = V(3, 4, 1);  // 5 m away: full speed along (0.6, 0.8)
+  in.goal.yaw = M_PI;             // a half turn: yaw rate at its limit
+  const Trajectory far = p->plan(in);  // no map needed: no search
+  ASSERT_GE(far.samples.size(), 2u);
+  EXPECT_DOUBLE_EQ(far.commit_time, 0.5);
+  EXPECT_NEAR(far.duration(), 0.5, 1e-9);
+  for (const auto& x : far.samples) {
+    EXPECT_NEAR((x.velocity - V(0.6, 0.8, 0) * s.agent.v_max).norm(), 0.0, 1e-9);
+    EXPECT_NEAR(std::abs(x.yaw_rate), s.agent.yaw_rate_max_deg * M_PI / 180, 1e-9);
+    EXPECT_NEAR((x.position - (in.start.position + x.velocity * x.t)).norm(), 0.0, 1e-9);
+  }
+  // Near the node the command reaches it within the period instead of overshooting.
+  in.goal.position = V(0.4, 0, 1);
+  in.goal.yaw = 0.1;
+  const Trajectory near = p->plan(in);
+  EXPECT_NEAR((near.samples.back().position - in.goal.position).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(near.samples.back().yaw, 0.1, 1e-9);
+  // At the node already: no command (the loop drops the node and asks the policy again).
+  in.start = Pose::from_position_yaw(V(0.4, 0, 1), 0.1);
+  EXPECT_TRUE(p->plan(in).samples.empty());
+  // It does not look at the map: a wall in the way is flown into (what the ablation measures).
+  TestGrid map;
+  test::wall_room(map, 0.0);
+  in.map = &map;
+  in.start = Pose::from_position_yaw(V(3.5, 2, 1.2), 0.0);
+  in.goal.position = V(6, 2, 1.2);
+  const Trajectory blind = p->plan(in);
+  EXPECT_GT(blind.samples.back().position.x(), 3.9 - 0.3);  // into the wall's clearance
+}
+
+}  // namespace
+}  // namespace qnav
