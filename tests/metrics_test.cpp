@@ -115,4 +115,35 @@ TEST(Metrics, MemoryColumnsAppearOnlyWithAMemory) {
   EXPECT_DOUBLE_EQ(j["overall"]["mean_observation_nodes"].get<double>(), 23.0);
 }
 
+TEST(Metrics, FlightTableShowsMeansMaximaAndTheSmallestClearance) {
+  std::vector<EpisodeRecord> rs = {rec(Difficulty::easy, true, false, 2.0, 2.0), rec(Difficulty::easy, false, false, 2.0, 3.0),
+                                   rec(Difficulty::hard, false, true, 8.0, 9.0)};
+  EXPECT_FALSE(summarize(rs).has_flight);
+  EXPECT_EQ(summary_markdown(summarize(rs), "t").find("## Flight"), std::string::npos);
+  rs[0].flight_time = 10, rs[0].max_speed = 1.5, rs[0].max_acceleration = 2.5, rs[0].min_clearance = 0.4;
+  rs[0].max_reference_speed = 1.4, rs[0].max_reference_acceleration = 1.9;
+  rs[1].flight_time = 30, rs[1].max_speed = 2.1, rs[1].max_acceleration = 1.0, rs[1].min_clearance = 0.25;
+  rs[1].max_reference_speed = 2.0, rs[1].max_reference_acceleration = 2.0;
+  rs[2].flight_time = 5, rs[2].max_speed = 0.5, rs[2].min_clearance = -1;  // clearance unknown
+  const Summary s = summarize(rs);
+  EXPECT_TRUE(s.has_flight);
+  EXPECT_DOUBLE_EQ(s.easy.mean_flight_time, 20.0);
+  EXPECT_DOUBLE_EQ(s.easy.max_speed, 2.1);
+  EXPECT_DOUBLE_EQ(s.easy.max_acceleration, 2.5);
+  EXPECT_DOUBLE_EQ(s.easy.max_reference_acceleration, 2.0);
+  EXPECT_DOUBLE_EQ(s.easy.min_clearance, 0.25);
+  EXPECT_DOUBLE_EQ(s.hard.min_clearance, -1.0);     // no record knows it
+  EXPECT_DOUBLE_EQ(s.overall.min_clearance, 0.25);  // unknown ones are skipped, not taken as -1
+  EXPECT_DOUBLE_EQ(s.overall.mean_flight_time, 15.0);
+  const std::string md = summary_markdown(s, "t");
+  EXPECT_NE(md.find("| easy | 20.0 | 2.10 | 2.50 | 2.00 | 2.00 | 0.25 |"), std::string::npos) << md;
+  const auto j = nlohmann::json::parse(summary_json(s));
+  EXPECT_DOUBLE_EQ(j["overall"]["max_speed"].get<double>(), 2.1);
+  // The record's flight fields survive the JSON line round trip.
+  const EpisodeRecord back = record_from_json_line(to_json_line(rs[1]));
+  EXPECT_DOUBLE_EQ(back.flight_time, 30);
+  EXPECT_DOUBLE_EQ(back.max_reference_acceleration, 2.0);
+  EXPECT_DOUBLE_EQ(back.min_clearance, 0.25);
+}
+
 }  // namespace

@@ -145,6 +145,14 @@ TEST(Evaluation, OracleSucceedsEverywhere) {
     EXPECT_NEAR(rec.spl, rec.geodesic_distance / std::max(rec.path_length, rec.geodesic_distance), 1e-9);
     EXPECT_FALSE(rec.trajectory.empty());
     EXPECT_TRUE(fs::exists(out / "pictures" / (rec.episode_id + ".png")));
+    // Flight records: time in the air, speeds within the vehicle's 1.1 v_max clamp, and the
+    // oracle's true-geometry path keeps more than the body radius from every surface.
+    EXPECT_GT(rec.flight_time, 0.0);
+    EXPECT_GT(rec.max_speed, 0.0);
+    EXPECT_LE(rec.max_speed, 1.1 * 2.0 + 1e-9);
+    EXPECT_LE(rec.max_reference_speed, 2.0 + 1e-6);
+    EXPECT_GT(rec.min_clearance, 0.2);
+    EXPECT_LE(rec.min_clearance, 10.0);
   }
   EXPECT_TRUE(fs::exists(out / "summary.json"));
   EXPECT_TRUE(fs::exists(out / "summary.md"));

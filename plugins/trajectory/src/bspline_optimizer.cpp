@@ -14,6 +14,7 @@
 // the 2 ms goal. phi(z) = max(0, z)^2 is C1, which L-BFGS's line search tolerates.
 #include "qnav/trajectory/bspline_optimizer.hpp"
 
+#include <glog/logging.h>
 #include <ceres/ceres.h>
 
 #include <algorithm>
@@ -330,7 +331,16 @@ BsplineOptimizerReport optimize_bspline(UniformBspline& spline, const DistanceQu
   so.minimizer_progress_to_stdout = false;
   ceres::GradientProblemSolver::Summary summary;
   const auto t0 = std::chrono::steady_clock::now();
-  ceres::Solve(so, problem, x.data(), &summary);
+  {
+    // Ceres' line search logs a glog WARNING whenever its interpolating polynomial degenerates
+    // (flat cost along the step, common near convergence): harmless, but thousands per episode
+    // would bury every other message. Only errors are let through while it runs (worker
+    // processes are single-threaded around this call, so the global flag is safe to swap).
+    const int level = FLAGS_minloglevel;
+    FLAGS_minloglevel = google::GLOG_ERROR;
+    ceres::Solve(so, problem, x.data(), &summary);
+    FLAGS_minloglevel = level;
+  }
   report.solver_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report.iterations = static_cast<int>(summary.iterations.size());
   report.converged = summary.termination_type == ceres::CONVERGENCE;

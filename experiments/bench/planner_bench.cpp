@@ -1,0 +1,68 @@
+// planning/full: one whole decision of the `bspline` planner plugin ("Flying to Image-Specified
+// Objects: 3D Quadrotor Navigation via Cross-Graph Memory and Viewpoint Planning", Sec. V.B):
+// geometric route, ESDF over the window, hybrid A*, B-spline fit + Ceres optimisation,
+// feasibility pass, collision check and yaw, from rest, on the 5 m pairs of planning_pairs()
+// (voxel_grid map of the whole recorded flight). planning/full_astar_follower is the baseline
+// planner on the same pairs. median_ms per plan; planned = fraction of pairs with a trajectory.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "bench_scene.hpp"
+#include "planning_pairs.hpp"
+#include "qnav/config/settings.hpp"
+#include "qnav/plugin/registry.hpp"
+#include "qnav/stages/trajectory_planner.hpp"
+
+using namespace qnav;
+using namespace qnav::bench;
+
+namespace {
+
+void full_plan(benchmark::State& state, const std::string& type) {
+  const Scenario* sc = nullptr;
+  std::unique_ptr<TrajectoryPlanner> planner;
+  try {
+    sc = &planning_pairs();
+    StageConfig cfg = StageConfig::of_type(type);
+    cfg.key_path = "pipeline.trajectory_planner";
+    planner = plugin_registry().create<TrajectoryPlanner>(cfg, default_settings());
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  if (sc->pairs.empty()) {
+    state.SkipWithError("no 5 m pair on the flight's map");
+    return;
+  }
+  std::vector<double> ms;
+  size_t i = 0, planned = 0;
+  for (auto _ : state) {
+    const Pair& p = sc->pairs[i++ % sc->pairs.size()];
+    planner->reset();  // every plan from rest, nothing to continue
+    PlannerInput in;
+    in.start = Pose::from_position_yaw(p.start, 0.0);
+    in.goal.position = p.goal;
+    in.goal.yaw = 1.0;
+    in.map = sc->map.get();
+    const auto t0 = std::chrono::steady_clock::now();
+    const Trajectory t = planner->plan(in);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    planned += t.samples.size() >= 2 ? 1 : 0;
+    benchmark::DoNotOptimize(t.samples.data());
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["median_ms"] = ms[ms.size() / 2];
+  state.counters["planned"] = static_cast<double>(planned) / static_cast<double>(std::max<size_t>(i, 1));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(full_plan, bspline, std::string("bspline"))->Name("planning/full")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(full_plan, astar_follower, std::string("astar_follower"))
+    ->Name("planning/full_astar_follower")
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
