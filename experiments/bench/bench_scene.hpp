@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 // The scene every stage benchmark runs on: the first test apartment (seed 900000) with its
 // renderer, and a recorded flight through it (frames rendered once, then replayed).
 #include <benchmark/benchmark.h>
@@ -56,6 +57,14 @@ std::unique_ptr<StageT> make_stage(benchmark::State& state, const std::string& y
     state.SkipWithError(e.what());
     return nullptr;
   }
+}
+
+// The median of per-call timings (the upper one of an even count): the statistic of the
+// per-decision benchmarks' median_ms counters. 0 for none.
+inline double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
 }
 
 }  // namespace qnav::bench

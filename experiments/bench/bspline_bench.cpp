@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "bench_scene.hpp"
+#include "planning_pairs.hpp"
 #include "qnav/config/settings.hpp"
 #include "qnav/planning/grid_search.hpp"
 #include "qnav/planning/map_safety.hpp"
@@ -44,12 +45,6 @@ using namespace qnav::bench;
 namespace {
 
 constexpr double kInterval = 0.15;
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -105,65 +100,34 @@ void run_plans(benchmark::State& state, const std::vector<Plan>& plans) {
 // ---- the recorded flight's map -------------------------------------------------------------
 
 struct MapScenario {
-  std::unique_ptr<OccupancyMap> map;
   std::vector<std::unique_ptr<Esdf>> fields;
   std::vector<Plan> plans;
 };
 
-MapSafety safety_at(const Eigen::Vector3d& start) {
-  MapSafety s;
-  s.radius = default_settings().agent.body_radius + 0.1;
-  s.unknown_is_free = false;
-  s.start = start;
-  s.min_z = 0.4;
-  s.max_z = 2.2;
-  return s;
-}
-
+// The 5 m pairs of planning/hybrid_astar (planning_pairs()), each seeded by hybrid A* and
+// given an ESDF over its window (all untimed).
 const MapScenario& map_scenario() {
   static const MapScenario sc = [] {
     MapScenario out;
-    StageConfig cfg = StageConfig::of_type("voxel_grid");
-    cfg.key_path = "pipeline.occupancy_map";
-    out.map = plugin_registry().create<OccupancyMap>(cfg, default_settings());
-    const auto& frames = recorded_flight();
-    for (const auto& f : frames) out.map->integrate(f.depth, f.pose, camera());
-    const OccupancyMap& map = *out.map;
-    const Eigen::AlignedBox3d known = map.known_bounds();
+    const Scenario& pairs = planning_pairs();
+    const OccupancyMap& map = *pairs.map;
     const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-    for (size_t i = 0; i < frames.size(); i += 8) {  // each distinct recorded pose
-      const Eigen::Vector3d a = frames[i].pose.position;
-      const MapSafety s = safety_at(a);
-      std::vector<Eigen::Vector3d> goals;
-      for (double x = known.min().x(); x <= known.max().x(); x += 0.25)
-        for (double y = known.min().y(); y <= known.max().y(); y += 0.25) {
-          const Eigen::Vector3d b(x, y, a.z());
-          const double d = (b - a).norm();
-          if (d >= 4.8 && d <= 5.2 && map.state(b) == VoxelState::free && body_fits(map, b, s)) goals.push_back(b);
-        }
-      std::stable_sort(goals.begin(), goals.end(), [&](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
-        return std::abs((u - a).norm() - 5.0) < std::abs((v - a).norm() - 5.0);
-      });
-      for (size_t k = 0; k < goals.size() && k < 24; ++k) {
-        const Eigen::Vector3d& b = goals[k];
-        const GridShape grid = planning_grid(map, a, b, 0.5);
-        if (!astar(grid, grid.cell_of(a), grid.cell_of(b), map_passable(map, grid, s), 400000).reached) continue;
-        const KinodynamicResult front = kinodynamic_astar(
-            a, zero, zero, b, zero, [&map, s](const Eigen::Vector3d& q) { return body_fits(map, q, s); },
-            KinodynamicOptions{}, kInterval);
-        if (!front.reached || front.positions.size() < 2) break;  // this start's nearest pair only, as hybrid_astar
-        Eigen::AlignedBox3d box;
-        for (const auto& q : front.positions) box.extend(q);
-        box.min() -= Eigen::Vector3d::Constant(1.5);
-        box.max() += Eigen::Vector3d::Constant(1.5);
-        auto field = std::make_unique<Esdf>();
-        field->compute(map, box);
-        const Esdf* f = field.get();
-        out.fields.push_back(std::move(field));
-        out.plans.push_back({front.positions, front.sample_dt,
-                             [f](const Eigen::Vector3d& q, Eigen::Vector3d* g) { return f->distance(q, g); }});
-        break;
-      }
+    for (const Pair& p : pairs.pairs) {
+      const MapSafety s = p.safety;
+      const KinodynamicResult front = kinodynamic_astar(
+          p.start, zero, zero, p.goal, zero, [&map, s](const Eigen::Vector3d& q) { return body_fits(map, q, s); },
+          KinodynamicOptions{}, kInterval);
+      if (!front.reached || front.positions.size() < 2) continue;
+      Eigen::AlignedBox3d box;
+      for (const auto& q : front.positions) box.extend(q);
+      box.min() -= Eigen::Vector3d::Constant(1.5);
+      box.max() += Eigen::Vector3d::Constant(1.5);
+      auto field = std::make_unique<Esdf>();
+      field->compute(map, box);
+      const Esdf* f = field.get();
+      out.fields.push_back(std::move(field));
+      out.plans.push_back({front.positions, front.sample_dt,
+                           [f](const Eigen::Vector3d& q, Eigen::Vector3d* g) { return f->distance(q, g); }});
     }
     return out;
   }();

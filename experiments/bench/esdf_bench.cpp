@@ -27,12 +27,6 @@ using namespace qnav::bench;
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 // The octomap after the whole flight, built once for both benchmarks.
 const OccupancyMap& flight_map() {
   static const std::unique_ptr<OccupancyMap> map = [] {

@@ -33,12 +33,6 @@ std::unique_ptr<OccupancyMap> make_map(const std::string& type) {
   return plugin_registry().create<OccupancyMap>(sc, Settings{});
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 // Each iteration integrates the next recorded frame; the map starts over after each pass.
 void stock_octomap(benchmark::State& state) {
   const auto& frames = recorded_flight();

@@ -39,12 +39,6 @@ using namespace qnav::bench;
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 void hybrid_astar(benchmark::State& state, const KinodynamicOptions& options) {
   const Scenario* sc = nullptr;
   try {

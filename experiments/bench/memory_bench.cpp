@@ -38,12 +38,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 const Config& method_config() {
   static const Config c = Config::load(std::string(QNAV_SOURCE_DIR) + "/configs/methods/ours_greedy.yaml");
   return c;

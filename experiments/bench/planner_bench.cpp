@@ -55,8 +55,7 @@ void full_plan(benchmark::State& state, const std::string& type) {
     planned += t.samples.size() >= 2 ? 1 : 0;
     benchmark::DoNotOptimize(t.samples.data());
   }
-  std::sort(ms.begin(), ms.end());
-  state.counters["median_ms"] = ms[ms.size() / 2];
+  state.counters["median_ms"] = median(ms);
   state.counters["planned"] = static_cast<double>(planned) / static_cast<double>(std::max<size_t>(i, 1));
   state.SetItemsProcessed(state.iterations());
 }

@@ -226,18 +226,23 @@ Summary write_run_summary(const ResultsFolder& results, const std::vector<const 
   return summary;
 }
 
-EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dataset& dataset,
-                          const EvaluationOptions& opt) {
-  if (!p.environment) throw ConfigError("pipeline.environment: evaluation needs an environment");
-  const DatasetStamp stamp = dataset_stamp(dataset, opt.dataset_dir);
-  ResultsFolder results(opt.out_dir, config_yaml, &stamp);
+std::vector<const Episode*> select_episodes_for_run(const Dataset& dataset, const EvaluationOptions& opt) {
   std::vector<const Episode*> unsharded;
-  const std::vector<const Episode*> selected = select_episodes(dataset, opt, &unsharded);
+  std::vector<const Episode*> selected = select_episodes(dataset, opt, &unsharded);
   if (opt.shard.active()) {
     std::vector<std::string> ids;
     for (const Episode* e : unsharded) ids.push_back(e->episode_id);
     write_shard_stamp(opt.out_dir, opt.shard, ids);
   }
+  return selected;
+}
+
+EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dataset& dataset,
+                          const EvaluationOptions& opt) {
+  if (!p.environment) throw ConfigError("pipeline.environment: evaluation needs an environment");
+  const DatasetStamp stamp = dataset_stamp(dataset, opt.dataset_dir);
+  ResultsFolder results(opt.out_dir, config_yaml, &stamp);
+  const std::vector<const Episode*> selected = select_episodes_for_run(dataset, opt);
 
   EvaluationReport report;
   report.episodes = static_cast<int>(selected.size());

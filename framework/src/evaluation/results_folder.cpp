@@ -15,13 +15,14 @@ namespace fs = std::filesystem;
 
 namespace qnav {
 
-namespace {
-std::string slurp(const fs::path& f) {
+std::string read_text_file(const fs::path& f) {
   std::ifstream in(f);
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
+
+namespace {
 }  // namespace
 
 // The config without its `eval` section: which episodes run, pictures and the output folder
@@ -50,7 +51,7 @@ nlohmann::json stamp_json(const DatasetStamp& d) {
 
 DatasetStamp read_stamp(const fs::path& file) {
   try {
-    const nlohmann::json j = nlohmann::json::parse(slurp(file));
+    const nlohmann::json j = nlohmann::json::parse(read_text_file(file));
     DatasetStamp d;
     d.fingerprint = j.at("fingerprint").get<std::string>();
     d.dir = j.at("dir").get<std::string>();
@@ -127,7 +128,7 @@ ResultsFolder::ResultsFolder(const fs::path& dir, const std::string& config_yaml
   fs::create_directories(dir_);
   const fs::path cfg = dir_ / "config.yaml";
   if (fs::exists(cfg)) {
-    if (result_identity(slurp(cfg)) != result_identity(config_yaml))
+    if (result_identity(read_text_file(cfg)) != result_identity(config_yaml))
       throw Error(dir_.string() + ": holds results of a different config (compare its config.yaml); "
                   "use another --out folder or delete this one");
   } else {

@@ -15,12 +15,6 @@ namespace qnav {
 
 namespace {
 
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // A whole non-negative integer, else -1.
 int whole_number(const std::string& s) {
@@ -47,7 +41,7 @@ ShardFolder read_shard_folder(const fs::path& dir) {
   ShardFolder f;
   f.dir = dir;
   try {
-    const nlohmann::json j = nlohmann::json::parse(slurp(stamp));
+    const nlohmann::json j = nlohmann::json::parse(read_text_file(stamp));
     f.shard.index = j.at("shard").get<int>();
     f.shard.count = j.at("count").get<int>();
     f.selection = j.at("selection").get<std::vector<std::string>>();
@@ -57,7 +51,7 @@ ShardFolder read_shard_folder(const fs::path& dir) {
   if (f.shard.count < 1 || f.shard.index < 1 || f.shard.index > f.shard.count)
     throw Error(stamp.string() + ": shard " + shard_text(f.shard) + " is not K/N with 1 <= K <= N");
   if (!fs::exists(dir / "config.yaml")) throw Error(dir.string() + ": no config.yaml; not a results folder");
-  f.config = slurp(dir / "config.yaml");
+  f.config = read_text_file(dir / "config.yaml");
   f.dataset = read_dataset_stamp(dir / "dataset.json");
   return f;
 }

@@ -175,13 +175,7 @@ EvaluationReport evaluate_in_workers(const std::string& config_yaml, const Datas
   const std::string executable = wo.executable.empty() ? wo.command.front() : wo.executable;
   const DatasetStamp stamp = dataset_stamp(dataset, opt.dataset_dir);
   ResultsFolder results(opt.out_dir, config_yaml, &stamp);
-  std::vector<const Episode*> unsharded;
-  const std::vector<const Episode*> selected = select_episodes(dataset, opt, &unsharded);
-  if (opt.shard.active()) {
-    std::vector<std::string> ids;
-    for (const Episode* e : unsharded) ids.push_back(e->episode_id);
-    write_shard_stamp(opt.out_dir, opt.shard, ids);
-  }
+  const std::vector<const Episode*> selected = select_episodes_for_run(dataset, opt);
   // Workers write pictures side by side; the folders exist before any of them starts.
   if (opt.pictures) std::filesystem::create_directories(opt.out_dir / "pictures");
 

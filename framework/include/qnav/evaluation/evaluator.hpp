@@ -59,6 +59,9 @@ std::vector<OracleStage> oracle_stages(const std::vector<PipelineEntry>& entries
 // selection before the shard is taken.
 std::vector<const Episode*> select_episodes(const Dataset& dataset, const EvaluationOptions& options,
                                             std::vector<const Episode*>* unsharded = nullptr);
+// select_episodes() for a run into options.out_dir: a shard also writes its stamp (the
+// unsharded selection it is a share of) there, for qnav merge.
+std::vector<const Episode*> select_episodes_for_run(const Dataset& dataset, const EvaluationOptions& options);
 
 // The record of an episode that ended without a navigation to judge (a plugin error, the time
 // limit): the episode's own fields, `termination` and `reason`.

@@ -29,6 +29,8 @@ struct DatasetStamp {
   std::map<std::string, double> episode_settings;
 };
 DatasetStamp dataset_stamp(const Dataset& dataset, const std::filesystem::path& dir);
+// The whole content of a results-folder file ("" when it cannot be read).
+std::string read_text_file(const std::filesystem::path& file);
 // Reads a folder's dataset.json; throws Error naming the file when it is not a stamp.
 DatasetStamp read_dataset_stamp(const std::filesystem::path& file);
 // "DIR (name/split, seed S, N episodes, fingerprint F)", for messages.
