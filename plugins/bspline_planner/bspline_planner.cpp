@@ -25,7 +25,7 @@
 
 #include "qnav/config/settings.hpp"
 #include "qnav/error.hpp"
-#include "qnav/planning/map_safety.hpp"
+#include "qnav/planning/geometric_route.hpp"
 #include "qnav/planning/time_parametrization.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/occupancy_map.hpp"
@@ -49,21 +49,12 @@ constexpr double kEscapeRadius = 0.5;  // metres around the start where a too-ne
 class BsplinePlanner final : public qnav::TrajectoryPlanner {
  public:
   static qnav::ParamList parameters() {
-    return {
-        qnav::param<double>("margin", 0.1, "extra clearance over the body radius, m").range(0.0, 2.0),
-        qnav::param<bool>("unknown_is_free", false, "plan through unknown space (optimistic)"),
-        qnav::param<double>("min_height", 0.3, "lowest flying height, m above floor_z").range(0.0, 10),
-        qnav::param<double>("max_height", 2.4, "highest flying height, m above floor_z").range(0.1, 10),
-        qnav::param<double>("floor_z", 0.0, "floor height of the scene, m"),
+    qnav::ParamList p = qnav::route_params();
+    qnav::ParamList own{
         qnav::param<double>("horizon", 5.0, "local target this far along the geometric route, m").range(0.5, 100),
         qnav::param<double>("commit_time", 1.5,
                             "seconds flown before the next decision (0: fly each plan to its end and stop)")
             .range(0.0, 100),
-        qnav::param<double>("partial_min_progress", 0.5,
-                            "when the node is unreachable, fly to the reachable cell nearest to it if that brings "
-                            "the drone this much closer, m (0: never)")
-            .range(0.0, 100),
-        qnav::param<int>("max_expansions", 200000, "geometric A* gives up after this many expansions").range(100, 100000000),
         qnav::param<double>("knot_interval", 0.2, "B-spline knot interval, s").range(0.02, 2.0),
         qnav::param<double>("lambda_jerk", 1.0, "Eq. 5 lambda_j").range(0.0, 1e9),
         qnav::param<double>("lambda_velocity", 100.0, "Eq. 5 lambda_v").range(0.0, 1e9),
@@ -89,22 +80,19 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
                             "continue the last reference when the drone is this close to it, m")
             .range(0.0, 10),
     };
+    p.insert(p.end(), own.begin(), own.end());
+    return p;
   }
 
   BsplinePlanner(const qnav::Params& p, const qnav::PluginContext& ctx)
       : horizon_(p.get_double("horizon")),
         commit_time_(p.get_double("commit_time")),
-        partial_progress_(p.get_double("partial_min_progress")),
-        max_expansions_(static_cast<size_t>(p.get_int("max_expansions"))),
         knot_interval_(p.get_double("knot_interval")),
         esdf_margin_(p.get_double("esdf_margin")),
         tracking_tolerance_(p.get_double("tracking_tolerance")),
         yaw_early_(p.get<std::string>("yaw") == "early") {
     const qnav::AgentSettings& agent = ctx.settings->agent;
-    safety_.radius = agent.body_radius + p.get_double("margin");
-    safety_.unknown_is_free = p.get<bool>("unknown_is_free");
-    safety_.min_z = p.get_double("floor_z") + p.get_double("min_height");
-    safety_.max_z = p.get_double("floor_z") + p.get_double("max_height");
+    route_ = qnav::route_options(p, *ctx.settings);
     v_max_ = agent.v_max;
     a_max_ = agent.a_max;
     yaw_rate_max_ = agent.yaw_rate_max_deg * M_PI / 180.0;
@@ -129,7 +117,7 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     kino_.time_weight = p.get_double("time_weight");
     kino_.max_expansions = static_cast<size_t>(p.get_int("kinodynamic_expansions"));
     kino_.resolution = ctx.settings->map.resolution;
-    esdf_options_.unknown_is_occupied = !safety_.unknown_is_free;
+    esdf_options_.unknown_is_occupied = !route_.safety.unknown_is_free;
     esdf_options_.max_distance = std::max(2.0, opt_.safe_distance + 0.5);
   }
 
@@ -148,7 +136,7 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
   Trajectory plan(const qnav::PlannerInput& in) override {
     if (!in.map) return {};
     const qnav::OccupancyMap& map = *in.map;
-    qnav::MapSafety safety = safety_;
+    qnav::MapSafety safety = route_.safety;
     safety.start = in.start.position;
     // The body must fit everywhere along a reference, except that a drone which is already too
     // near something (new observations, tracking error) may fly out of it: while the reference
@@ -180,31 +168,11 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     }
 
     // 3. Route and local target.
-    const Vec3 goal = in.goal.position;
-    const qnav::GridShape grid = qnav::planning_grid(map, start.position, goal, 1.0);
-    const qnav::Passable passable = qnav::map_passable(map, grid, safety);
-    const auto route = qnav::astar(grid, grid.cell_of(start.position), grid.cell_of(goal), passable, max_expansions_,
-                                   partial_progress_ > 0);
-    if (route.cells.empty()) return {};
-    if (!route.reached &&
-        (goal - start.position).norm() - (goal - grid.center(route.cells.back())).norm() < partial_progress_)
-      return {};
-    std::vector<Vec3> path = qnav::shortcut_path(grid, route.cells, passable);
-    path.front() = start.position;
-    if (route.reached) path.back() = goal;
-    bool final_leg = route.reached;
-    std::vector<Vec3> local{path.front()};
-    double travelled = 0;
-    for (size_t i = 1; i < path.size(); ++i) {
-      const double seg = (path[i] - path[i - 1]).norm();
-      if (travelled + seg > horizon_) {
-        local.push_back(path[i - 1] + (path[i] - path[i - 1]) * ((horizon_ - travelled) / seg));
-        final_leg = false;
-        break;
-      }
-      travelled += seg;
-      local.push_back(path[i]);
-    }
+    const qnav::Route route = qnav::geometric_route(map, start.position, in.goal.position, route_);
+    if (route.path.empty()) return {};
+    bool cut = false;
+    const std::vector<Vec3> local = qnav::path_prefix(route.path, horizon_, &cut);
+    const bool final_leg = route.reached && !cut;
     const Vec3 target = local.back();
 
     // The ESDF over the window of this plan (unknown space as obstacles unless planning
@@ -454,12 +422,11 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     if (t.samples.size() > 1) t.samples.front().yaw_rate = t.samples[1].yaw_rate;
   }
 
-  double horizon_, commit_time_, partial_progress_;
-  size_t max_expansions_;
+  double horizon_, commit_time_;
   double knot_interval_, esdf_margin_, tracking_tolerance_;
   bool yaw_early_;
   double v_max_ = 2.0, a_max_ = 2.0, yaw_rate_max_ = M_PI / 2;
-  qnav::MapSafety safety_;
+  qnav::RouteOptions route_;
   qnav::TimeParametrizationOptions timing_;
   qnav::BsplineOptimizerOptions opt_;
   qnav::KinodynamicOptions kino_;
