@@ -51,6 +51,28 @@ TEST(MapPicture, DrawsOccupiedVoxelsAndTheActionNodes) {
   EXPECT_GT(count_pixels(nothing, white), 320 * 240 * 0.9);
 }
 
+bool orange(const std::uint8_t* p) { return p[0] > 200 && p[1] > 100 && p[1] < 180 && p[2] < 60; }
+
+TEST(MapPicture, DrawsThePolicysTourInOrder) {
+  TestGrid map;
+  map.set(V(0, 0, 0), V(4, 3, 2.5), VoxelState::free);
+  map.set(V(0, 0, 0), V(4, 3, 0.05), VoxelState::occupied);
+  const Pose pose = Pose::from_position_yaw(V(0.5, 0.5, 1.2), 0.0);
+  MapPictureOptions o;
+  o.width = 320;
+  o.height = 240;
+  std::vector<ActionNode> nodes(2);
+  nodes[0].viewpoint.position = V(3.5, 0.5, 1.2);
+  nodes[1].viewpoint.position = V(3.5, 2.5, 1.2);
+  const ImageRGB plain = draw_map_picture(map, nodes, 0, {}, pose, o);
+  const std::vector<Viewpoint> tour{nodes[0].viewpoint, nodes[1].viewpoint};
+  const ImageRGB toured = draw_map_picture(map, nodes, 0, {}, pose, o, nullptr, &tour);
+  EXPECT_EQ(count_pixels(plain, orange), 0);
+  EXPECT_GT(count_pixels(toured, orange), 200);  // two legs of about 100 pixels
+  const std::vector<Viewpoint> empty;
+  EXPECT_EQ(count_pixels(draw_map_picture(map, nodes, 0, {}, pose, o, nullptr, &empty), orange), 0);
+}
+
 ExplorationCurve curve(std::vector<std::pair<double, double>> pts) {
   ExplorationCurve c;
   c.points = std::move(pts);

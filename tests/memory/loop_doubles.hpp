@@ -32,6 +32,7 @@ class ScriptedEnvironment final : public Environment {
     o.depth = DepthImage(8, 8, 2.0f);
     r.frames.push_back(o);
     r.path_length = t.length();
+    r.velocity = Eigen::Vector3d(0.5 * executions, 0, 0);  // the state the next decision starts from
     r.collided = collide_on > 0 && executions == collide_on;
     return r;
   }

@@ -48,7 +48,9 @@ struct DecisionLog final : NavigationObserver {
     flown.push_back(chosen);
   }
   void on_memory(int, const MemoryGraph& m) override { memory_objects.push_back(m.objects().size()); }
+  void on_tour(int, const std::vector<Viewpoint>& tour) override { tours.push_back(tour.size()); }
   std::vector<size_t> offered;
+  std::vector<size_t> tours;
   std::vector<int> flown;
   std::vector<size_t> memory_objects;
 };
@@ -116,6 +118,44 @@ TEST(Navigator, CollisionAndStepLimit) {
   EXPECT_EQ(o.termination, Termination::step_limit);
   EXPECT_EQ(o.steps, 4);
   EXPECT_EQ(m.env->executions, 4);
+}
+
+// A policy that plans a tour over every node and records what the loop gave it.
+class TouringPolicy final : public SelectionPolicy {
+ public:
+  int select(const SelectionInput& in) override {
+    velocities.push_back(in.velocity);
+    tour.clear();
+    for (const auto& n : *in.nodes) tour.push_back(n.viewpoint);
+    return 0;
+  }
+  std::vector<Viewpoint> planned_tour() const override { return tour; }
+  std::vector<Eigen::Vector3d> velocities;
+  std::vector<Viewpoint> tour;
+};
+
+TEST(Navigator, PoliciesSeeTheVelocityAndObserversTheirTour) {
+  Loop l;
+  l.gen->nodes = {Loop::node(1, 1.0), Loop::node(2, 0.5), Loop::node(3, 0.2)};
+  auto policy = std::make_unique<TouringPolicy>();
+  TouringPolicy* tp = policy.get();
+  l.p.selection_policy = std::move(policy);
+  l.options.step_limit = 3;
+  DecisionLog log;
+  l.run(&log);
+  // The velocity the last flight ended with is the next decision's start state.
+  ASSERT_EQ(tp->velocities.size(), 3u);
+  EXPECT_EQ(tp->velocities[0], Eigen::Vector3d::Zero());
+  EXPECT_EQ(tp->velocities[1], Eigen::Vector3d(0.5, 0, 0));
+  EXPECT_EQ(tp->velocities[2], Eigen::Vector3d(1.0, 0, 0));
+  EXPECT_EQ(log.tours, (std::vector<size_t>{3, 3, 3}));
+  // A policy without a plan reports an empty one.
+  Loop m;
+  m.gen->nodes = {Loop::node(1, 1.0)};
+  m.options.step_limit = 2;
+  DecisionLog plain;
+  m.run(&plain);
+  EXPECT_EQ(plain.tours, (std::vector<size_t>{0, 0}));
 }
 
 TEST(Navigator, WithoutPerceptionStagesThereIsNoMemory) {

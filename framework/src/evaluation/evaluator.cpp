@@ -58,21 +58,23 @@ class MapPictureRecorder final : public NavigationObserver {
                    int chosen) override {
     nodes_ = nodes;
     chosen_ = chosen;
+    if (chosen < 0) tour_.clear();
     if (!per_decision_ || !map || !error_.empty()) return;
     try {  // a picture that cannot be written must not end the episode
       std::filesystem::create_directories(dir_);
       char name[32];
       std::snprintf(name, sizeof(name), "decision_%03d.png", step);
-      write_png(dir_ / name, draw_map_picture(*map, nodes, chosen, trail_, obs.pose, {}, memory()));
+      write_png(dir_ / name, draw_map_picture(*map, nodes, chosen, trail_, obs.pose, {}, memory(), &tour_));
     } catch (const std::exception& e) {
       error_ = e.what();
     }
   }
+  void on_tour(int, const std::vector<Viewpoint>& tour) override { tour_ = tour; }
   const std::string& error() const { return error_; }
   void on_frame(const Observation& obs, const OccupancyMap*, double) override { trail_.push_back(obs.pose.position); }
   // The map at the end of the episode with the last decision's nodes.
   void write_final(const std::filesystem::path& file, const OccupancyMap& map, const Pose& pose) const {
-    write_png(file, draw_map_picture(map, nodes_, chosen_, trail_, pose, {}, memory()));
+    write_png(file, draw_map_picture(map, nodes_, chosen_, trail_, pose, {}, memory(), &tour_));
   }
 
  private:
@@ -80,6 +82,7 @@ class MapPictureRecorder final : public NavigationObserver {
   bool per_decision_;
   std::vector<ActionNode> nodes_;
   int chosen_ = -1;
+  std::vector<Viewpoint> tour_;  // the last decision's policy plan (empty: none)
   const MemoryGraph* memory() const { return has_memory_ ? &memory_ : nullptr; }
   std::vector<Eigen::Vector3d> trail_;  // every frame's position: the flown path
   std::filesystem::path memory_dir_;    // "" = no JSON

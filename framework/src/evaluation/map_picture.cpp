@@ -66,10 +66,12 @@ void draw_memory(cv::Mat& m, const MemoryGraph& memory, const Project& project) 
 
 ImageRGB draw_map_picture(const OccupancyMap& map, const std::vector<ActionNode>& nodes, int chosen,
                           const std::vector<Eigen::Vector3d>& path, const Pose& pose, const MapPictureOptions& o,
-                          const MemoryGraph* memory) {
+                          const MemoryGraph* memory, const std::vector<Viewpoint>* tour) {
   ImageRGB img(o.width, o.height, 255);
   Eigen::AlignedBox3d box = map.known_bounds();
   for (const auto& n : nodes) box.extend(n.viewpoint.position);
+  if (tour)
+    for (const auto& v : *tour) box.extend(v.position);
   box.extend(pose.position);
   if (box.isEmpty()) return img;
   // The ceiling cut (world z) applies only when it leaves something to see.
@@ -148,6 +150,18 @@ ImageRGB draw_map_picture(const OccupancyMap& map, const std::vector<ActionNode>
   std::vector<cv::Point> line;
   for (const auto& p : path) line.emplace_back(project(p));
   if (line.size() >= 2) cv::polylines(m, line, false, cv::Scalar(20, 20, 20), 2, cv::LINE_AA);
+  if (tour && !tour->empty()) {
+    // The policy's plan: legs from the drone through the ordered viewpoints, numbered.
+    std::vector<cv::Point> legs{project(pose.position)};
+    for (const auto& v : *tour) legs.emplace_back(project(v.position));
+    const cv::Scalar orange(255, 140, 0);
+    cv::polylines(m, legs, false, orange, 2, cv::LINE_AA);
+    for (size_t k = 0; k < tour->size(); ++k) {
+      cv::circle(m, legs[k + 1], 4, orange, cv::FILLED, cv::LINE_AA);
+      cv::putText(m, std::to_string(k + 1), legs[k + 1] + cv::Point(5, -5), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                  cv::Scalar(160, 80, 0), 1, cv::LINE_AA);
+    }
+  }
   if (chosen >= 0 && chosen < static_cast<int>(nodes.size())) {
     const Viewpoint& vp = nodes[chosen].viewpoint;
     const Eigen::Vector3d tip = vp.position + 0.6 * Eigen::Vector3d(std::cos(vp.yaw), std::sin(vp.yaw), 0.0);

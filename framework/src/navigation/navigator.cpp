@@ -134,6 +134,8 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       sin.pose = obs.pose;
       sin.step = step;
       sin.memory = gin.memory;
+      sin.map = p.occupancy_map.get();
+      sin.velocity = velocity;
       const int chosen = p.selection_policy->select(sin);
       if (chosen < 0 || chosen >= static_cast<int>(nodes.size())) break;
       PlannerInput pin;
@@ -152,6 +154,7 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       nodes.erase(nodes.begin() + chosen);
       origin.erase(origin.begin() + chosen);
     }
+    if (observer && flown >= 0) observer->on_tour(step, p.selection_policy->planned_tour());
     if (observer) observer->on_decision(step, obs, p.occupancy_map.get(), generated, flown);
     if (traj.samples.size() < 2) {
       if (++planning_failures >= options.max_planning_failures)

@@ -23,11 +23,14 @@ struct MapPictureOptions {
 
 class MemoryGraph;
 
+// With `tour` (a policy's plan, SelectionPolicy::planned_tour), the planned order is drawn
+// as orange legs from the drone through the viewpoints, numbered from 1.
 // With `memory`, the memory graph is drawn over the map: observation nodes as blue dots with
 // their temporal edges, object nodes as wireframe boxes coloured from grey (unlike the goal
 // object) to red (like it), labelled when similar, and object–observation edges as thin lines.
 ImageRGB draw_map_picture(const OccupancyMap& map, const std::vector<ActionNode>& nodes, int chosen,
                           const std::vector<Eigen::Vector3d>& path, const Pose& pose,
-                          const MapPictureOptions& options = {}, const MemoryGraph* memory = nullptr);
+                          const MapPictureOptions& options = {}, const MemoryGraph* memory = nullptr,
+                          const std::vector<Viewpoint>* tour = nullptr);
 
 }  // namespace qnav

@@ -55,6 +55,8 @@ class NavigationObserver {
   // and the index of the one the planner flew to (-1: none).
   virtual void on_decision(int /*step*/, const Observation& /*observation*/, const OccupancyMap* /*map*/,
                            const std::vector<ActionNode>& /*nodes*/, int /*chosen*/) {}
+  // The selected node's policy plan (SelectionPolicy::planned_tour), when it has one.
+  virtual void on_tour(int /*step*/, const std::vector<Viewpoint>& /*tour*/) {}
   // After each frame was integrated; `path_length` flown so far.
   virtual void on_frame(const Observation& /*observation*/, const OccupancyMap* /*map*/, double /*path_length*/) {}
   // The memory graph after each decision's perception (only when the pipeline builds one).
