@@ -91,11 +91,13 @@ add_executable(qnav_exploration_tests
   exploration/visibility_test.cpp
   exploration/path_field_test.cpp
   exploration/generators_test.cpp
+  exploration/tour_test.cpp
   exploration/pictures_test.cpp)
 target_link_libraries(qnav_exploration_tests PRIVATE qnav_exploration qnav_simulator qnav qnav_warnings GTest::gtest_main)
 target_compile_definitions(qnav_exploration_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
 add_dependencies(qnav_exploration_tests qnav_plugin_octomap_map qnav_plugin_voxel_grid_map qnav_plugin_frontier_viewpoints
-  qnav_plugin_frontier_centroids qnav_plugin_object_viewpoints qnav_plugin_nearest_frontier qnav_plugin_nearest_node)
+  qnav_plugin_frontier_centroids qnav_plugin_object_viewpoints qnav_plugin_nearest_frontier qnav_plugin_nearest_node
+  qnav_plugin_fuel_tour)
 gtest_discover_tests(qnav_exploration_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 
 # CenterNet (plugins/centernet): the TF.js executor on tiny graphs the test writes, decoding,

@@ -1,5 +1,6 @@
 # The paper's FUEL baseline: frontier exploration that ignores the goal image while choosing
-# where to fly (Eq. 3 viewpoints, the highest score; FUEL's global tour is a separate policy),
+# where to fly (Eq. 3 viewpoints, FUEL's hierarchical planning: the global tour through the
+# frontier clusters and the local refinement, `fuel_tour`),
 # with a goal-image detection module added so it can finish (the paper: "we add a goal-image
 # detection module so that the agent can terminate the exploration once the target instance
 # becomes visible"). The module is the same perception as ours_greedy (the simulated
@@ -11,4 +12,4 @@ shortcut:
   trigger: recognition
 pipeline:
   feature_matcher: null
-  selection_policy: {type: greedy_score}
+  selection_policy: {type: fuel_tour}

@@ -7,6 +7,9 @@
 //   viewpoint_generation          one frontier_viewpoints decision (frontiers + viewpoints + scoring)
 //   safe_astar/field              the Dijkstra field that gives D for every candidate
 //   safe_astar/pair               one bounded A* (an action-node -> observation-node edge)
+//   tour_update/warm:0|1          one fuel_tour decision over 30 clusters x 3 viewpoints: cold
+//                                 (every length computed) or warm (one cluster new, as between decisions)
+//   tour_atsp/clusters:N          the open ATSP alone on N clusters
 // Per-decision timings also report the median ("median_ms"), the goal's statistic.
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
@@ -14,9 +17,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <random>
 
 #include "bench_scene.hpp"
 #include "qnav/config/settings.hpp"
+#include "qnav/exploration/atsp.hpp"
+#include "qnav/exploration/exploration_tour.hpp"
 #include "qnav/exploration/frontier_viewpoints.hpp"
 #include "qnav/mapping/depth_endpoints.hpp"
 #include "qnav/plugin/registry.hpp"
@@ -178,5 +184,110 @@ void safe_astar(benchmark::State& state) {
   state.counters["targets"] = static_cast<double>(targets.size());
 }
 BENCHMARK(safe_astar)->Name("safe_astar")->ArgName("pair")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+namespace {
+
+// 30 clusters of 3 viewpoints at clear lattice cells of the recorded flight's map (seeded).
+struct TourScene {
+  std::unique_ptr<OccupancyMap> map;
+  Pose pose;
+  std::vector<ActionNode> nodes;
+  std::vector<Eigen::Vector3d> spare;  // clear cells for the clusters that appear later
+};
+
+const TourScene& tour_scene() {
+  static const TourScene scene = [] {
+    TourScene t;
+    t.map = make_map("voxel_grid");
+    const auto& frames = recorded_flight();
+    for (const auto& f : frames) t.map->integrate(f.depth, f.pose, camera());
+    t.pose = frames.back().pose;
+    exploration::SafePathField field(viewpoint_options().path);
+    field.sync(*t.map, t.pose.position);
+    std::vector<Eigen::Vector3d> clear;
+    const Eigen::AlignedBox3d known = t.map->known_bounds();
+    for (double x = known.min().x(); x < known.max().x(); x += 0.2)
+      for (double y = known.min().y(); y < known.max().y(); y += 0.2)
+        for (double z : {0.8, 1.2, 1.6}) {
+          const Eigen::Vector3d p = field.snap({x, y, z});
+          if (field.cell_class_at(*t.map, p) == exploration::CellClass::clear) clear.push_back(p);
+        }
+    std::mt19937_64 rng(5);
+    std::shuffle(clear.begin(), clear.end(), rng);
+    std::uniform_real_distribution<double> yaw(-M_PI, M_PI);
+    for (int c = 0; c < 30; ++c)
+      for (int k = 0; k < 3; ++k) {
+        ActionNode n;
+        n.cluster = c;
+        n.viewpoint.position = clear[3 * c + k];
+        n.viewpoint.yaw = yaw(rng);
+        n.information = 10.0 + k;
+        t.nodes.push_back(n);
+      }
+    t.spare.assign(clear.begin() + 90, clear.begin() + std::min<size_t>(clear.size(), 190));
+    return t;
+  }();
+  return scene;
+}
+
+exploration::ExplorationTourOptions tour_options() {
+  exploration::ExplorationTourOptions o;
+  o.path = viewpoint_options().path;
+  o.path.unknown_blocked = false;
+  o.path.unknown_cost = 1.0;
+  return o;
+}
+
+void tour_update(benchmark::State& state) {
+  const TourScene& t = tour_scene();
+  const bool warm = state.range(0) != 0;
+  exploration::ExplorationTour tour(tour_options());
+  std::vector<ActionNode> nodes = t.nodes;
+  tour.plan(*t.map, t.pose, Eigen::Vector3d::Zero(), nodes);
+  std::vector<double> ms;
+  int next = 0, clusters = 0;
+  for (auto _ : state) {
+    if (warm) {
+      // One cluster replaced by a new one (a new id and place), as after a flight.
+      const int c = next % 30;
+      for (int k = 0; k < 3; ++k) {
+        nodes[3 * c + k].cluster = 100 + next;
+        nodes[3 * c + k].viewpoint.position = t.spare[(3 * next + k) % t.spare.size()];
+      }
+      ++next;
+    } else {
+      tour.reset();
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const exploration::TourPlan plan = tour.plan(*t.map, t.pose, Eigen::Vector3d::Zero(), nodes);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    clusters = plan.clusters;
+    benchmark::DoNotOptimize(plan.chosen);
+  }
+  state.counters["median_ms"] = median(ms);
+  state.counters["clusters"] = clusters;
+}
+BENCHMARK(tour_update)->Name("tour_update")->ArgName("warm")->Arg(0)->Arg(1)->Iterations(30)->Unit(benchmark::kMillisecond);
+
+void tour_atsp(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 12.0);
+  std::vector<Eigen::Vector3d> p(n + 1);
+  for (auto& q : p) q = {u(rng), u(rng), 1.0};
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  for (int i = 0; i <= n; ++i)
+    for (int j = 1; j <= n; ++j)
+      if (i != j) c(i, j) = (p[i] - p[j]).norm() / 2.0 + 0.3 * ((i * 7 + j * 3) % 5);
+  double cost = 0;
+  for (auto _ : state) {
+    cost = exploration::solve_open_atsp(c).cost;
+    benchmark::DoNotOptimize(cost);
+  }
+  state.counters["tour_s"] = cost;
+}
+BENCHMARK(tour_atsp)->Name("tour_atsp")->ArgName("clusters")->Arg(10)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
 
 }  // namespace

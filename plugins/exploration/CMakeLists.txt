@@ -1,6 +1,6 @@
 # libqnav_exploration: frontiers (incremental voxels, PCL Euclidean clustering, PCA split),
 # cylindrical viewpoint sampling, occlusion-aware visibility (IG of Eq. 3, Cov of Eq. 4), the
-# safe A* path field, and the generators behind the node-generator plugins
+# safe A* path field, FUEL's global tour (open ATSP, local refinement), and the generators behind the node-generator plugins
 # `frontier_viewpoints`, `frontier_centroids`, `object_viewpoints` and `nearest_frontier`.
 # A shared library (not a plugin): benchmarks and tests call it directly. Only
 # frontier_clustering.cpp includes PCL.
@@ -12,6 +12,8 @@ add_library(qnav_exploration SHARED
   src/safe_path_field.cpp
   src/observation_nodes.cpp
   src/frontier_viewpoints.cpp
+  src/atsp.cpp
+  src/exploration_tour.cpp
   src/frontier_centroids.cpp
   src/object_viewpoints.cpp
   src/plugin_params.cpp)

@@ -34,6 +34,10 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
                    .range(0.0, 1.0),
                param<int>("max_per_cluster", 3, "most viewpoints selected per cluster").range(1, 100),
                param<int>("min_gain", 10, "viewpoints that would see fewer unknown voxels are dropped").range(0, 1000000),
+               param<std::string>("gain_scale", "frontier_cells",
+                                  "IG in Eq. 3: voxels (unknown voxels seen), frustum (that over a fully unknown "
+                                  "frustum's count, 0-1) or frontier_cells (the cluster's down-sampled frontier cells in view, FUEL)")
+                   .one_of({"voxels", "frustum", "frontier_cells"}),
                param<int>("refresh_top", 3, "the best this many nodes get a fresh IG (cached ones go stale)").range(0, 1000),
                param<bool>("turn_in_place", true, "also offer the current position with its best other yaw"),
                param<bool>("connect_observation_nodes", true,
@@ -67,6 +71,10 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
     o.max_per_cluster = p.get_int("max_per_cluster");
     o.min_gain = p.get_int("min_gain");
     o.refresh_top = p.get_int("refresh_top");
+    const std::string scale = p.get<std::string>("gain_scale");
+    o.gain_scale = scale == "frustum" ? GainScale::frustum
+                   : scale == "frontier_cells" ? GainScale::frontier_cells
+                                               : GainScale::voxels;
     o.turn_in_place = p.get<bool>("turn_in_place");
     o.connect_observation_nodes = p.get<bool>("connect_observation_nodes");
     o.weights = viewpoint_weights(s);

@@ -34,6 +34,7 @@ void half_seen_room(TestGrid& map) {
 
 FrontierViewpointOptions viewpoint_options() {
   FrontierViewpointOptions o;
+  o.gain_scale = GainScale::voxels;  // IG as unknown-voxel counts (the scales have their own test)
   o.path.radius = 0.3;
   o.path.min_z = 0.5;
   o.path.max_z = 2.0;
@@ -93,6 +94,43 @@ TEST(FrontierViewpoints, GreedySelectionIsBoundedPerClusterAndDeterministic) {
   map.set(V(4, 4.01, 0), V(8, 4.1, 2.6), VoxelState::occupied);
   EXPECT_TRUE(a.generate(map, pose).empty());
   EXPECT_TRUE(a.tracker().clusters().empty());
+}
+
+TEST(FrontierViewpoints, GainScalesPutIGOnThePathScale) {
+  TestGrid map;
+  half_seen_room(map);
+  const Pose pose = Pose::from_position_yaw(V(1.05, 2.05, 1.25), 0.0);
+  FrontierViewpointOptions o = viewpoint_options();
+  o.turn_in_place = false;
+  o.gain_scale = GainScale::voxels;
+  FrontierViewpoints voxels(o);
+  const auto raw = voxels.generate(map, pose);
+  o.gain_scale = GainScale::frustum;
+  FrontierViewpoints frustum(o);
+  const auto fr = frustum.generate(map, pose);
+  o.gain_scale = GainScale::frontier_cells;
+  FrontierViewpoints cells(o);
+  const auto fc = cells.generate(map, pose);
+  ASSERT_FALSE(raw.empty());
+  size_t samples = 0;
+  for (const auto& [id, c] : cells.tracker().clusters()) samples = std::max(samples, c.samples.size());
+  for (const auto& n : fr) {
+    EXPECT_GT(n.information, 0.0);
+    EXPECT_LE(n.information, 1.0);
+    const double dpsi = std::abs(std::remainder(n.viewpoint.yaw - pose.yaw(), 2 * M_PI));
+    EXPECT_NEAR(n.viewpoint.score, n.information + 0.3 * dpsi - 0.1 * n.path_length, 1e-9);
+  }
+  for (const auto& n : fc) {
+    EXPECT_GE(n.information, 1.0);  // a candidate covers some of its cluster's cells
+    EXPECT_LE(n.information, static_cast<double>(samples));
+    EXPECT_EQ(n.information, std::round(n.information));
+  }
+  // Raw counts are hundreds; the scaled ones are on the scale of metres of path (λ_path = 0.1).
+  double raw_top = 0, fr_top = 0;
+  for (const auto& n : raw) raw_top = std::max(raw_top, n.information);
+  for (const auto& n : fr) fr_top = std::max(fr_top, n.information);
+  EXPECT_GT(raw_top, 200);
+  EXPECT_LT(fr_top, 1.0);
 }
 
 TEST(FrontierCentroids, GiveOneReachableNodePerCluster) {
@@ -177,6 +215,39 @@ TEST(ExplorationPlugins, AreCreatedFromConfigsAndCheckTheirBand) {
       EXPECT_NE(std::string(e.what()).find("pipeline.node_generators.x.min_height"), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(FuelTourPolicy, ToursTheClustersPrefersShortcutsAndReportsItsPlan) {
+  const Settings settings;
+  StageConfig sc = StageConfig::of_type("fuel_tour");
+  sc.key_path = "pipeline.selection_policy";
+  auto policy = registry().create<SelectionPolicy>(sc, settings);
+  TestGrid map;
+  map.set(V(0, 0, 0), V(8, 4, 2.6), VoxelState::free);
+  std::vector<ActionNode> nodes(3);
+  const double xs[3] = {6.05, 2.05, 4.05};
+  for (int i = 0; i < 3; ++i) {
+    nodes[i].cluster = 10 + i;
+    nodes[i].viewpoint.position = V(xs[i], 2.05, 1.25);
+    nodes[i].information = 40;
+    nodes[i].viewpoint.score = 10.0 * i;  // greedy would take the last one
+  }
+  SelectionInput in;
+  in.nodes = &nodes;
+  in.map = &map;
+  in.pose = Pose::from_position_yaw(V(0.85, 2.05, 1.25), 0);
+  EXPECT_EQ(policy->select(in), 1);  // the nearest end of the row first
+  const auto tour = policy->planned_tour();
+  ASSERT_EQ(tour.size(), 3u);
+  EXPECT_EQ(tour[0].position, nodes[1].viewpoint.position);
+  EXPECT_EQ(tour[1].position, nodes[2].viewpoint.position);
+  EXPECT_EQ(tour[2].position, nodes[0].viewpoint.position);
+  nodes[0].kind = ActionNode::Kind::shortcut;
+  EXPECT_EQ(policy->select(in), 0);
+  // Without a map there is no tour: the best score.
+  nodes[0].kind = ActionNode::Kind::exploration;
+  in.map = nullptr;
+  EXPECT_EQ(policy->select(in), 2);
 }
 
 TEST(NearestPolicy, ChoosesTheShortestSafePathAndPrefersShortcuts) {

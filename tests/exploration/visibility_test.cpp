@@ -26,6 +26,20 @@ TEST(InformationGain, FacingAnUnknownBlockSeesMoreThanFacingAWall) {
   EXPECT_GT(g[1], 2 * g[2]);  // sideways sees only a wedge of it
 }
 
+TEST(InformationGain, TheUnknownWorldGainIsTheMostAViewpointScores) {
+  // An empty map is all unknown: every yaw scores the unknown-world gain (the frustum scale).
+  TestGrid map;
+  Frustum f;
+  InformationGain ig(f, 10.0 * M_PI / 180);
+  const int top = ig.unknown_world_gain(map.resolution());
+  EXPECT_GT(top, 1000);
+  const std::vector<int> g = ig.evaluate(map, V(0.05, 0.05, 1.05), {0.0, M_PI / 2, M_PI});
+  for (int v : g) EXPECT_NEAR(v, top, 0.05 * top);
+  // A wall 2 m ahead halves the reach: well under the scale.
+  map.set(V(2.0, -6, -4), V(2.1, 6, 6), VoxelState::occupied);
+  EXPECT_LT(ig.evaluate(map, V(0.05, 0.05, 1.05), {0.0}).front(), 0.7 * top);
+}
+
 TEST(InformationGain, OcclusionIsAwareOfNearerObstacles) {
   TestGrid map;
   map.set(V(-0.5, -3, -1), V(0.5, 3, 3), VoxelState::free);  // unknown beyond x = 0.5

@@ -25,6 +25,19 @@ size_t FrontierViewpoints::candidate_count() const {
   return n;
 }
 
+double FrontierViewpoints::scaled_gain(const OccupancyMap& map, int voxels, size_t frontier_cells) {
+  switch (options_.gain_scale) {
+    case GainScale::voxels:
+      return voxels;
+    case GainScale::frustum:
+      if (unknown_world_gain_ == 0) unknown_world_gain_ = std::max(1, gain_.unknown_world_gain(map.resolution()));
+      return static_cast<double>(voxels) / unknown_world_gain_;
+    case GainScale::frontier_cells:
+      return static_cast<double>(frontier_cells);
+  }
+  return voxels;
+}
+
 std::vector<ViewpointCandidate> FrontierViewpoints::make_candidates(const OccupancyMap& map,
                                                                      const FrontierCluster& cluster) {
   // Positions: cylinder samples in the band, snapped to the safe-A* lattice, where the body
@@ -111,7 +124,7 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
     for (auto& c : cs) {
       const double d = field_.distance(c.position);
       if (!std::isfinite(d)) continue;
-      scored.push_back({&c, d, options_.weights.exploration(c.gain, yaw_change(yaw_now, c.yaw), d)});
+      scored.push_back({&c, d, options_.weights.exploration(scaled_gain(map, c.gain, c.covers.size()), yaw_change(yaw_now, c.yaw), d)});
     }
     std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.s > b.s; });
     // Greedy coverage of the cluster's cells by descending S.
@@ -131,7 +144,7 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
       n.viewpoint.position = sc.c->position;
       n.viewpoint.yaw = sc.c->yaw;
       n.viewpoint.score = sc.s;
-      n.information = sc.c->gain;
+      n.information = scaled_gain(map, sc.c->gain, sc.c->covers.size());
       n.path_length = sc.d;
       n.cluster = static_cast<int>(id);
       nodes.push_back(n);
@@ -158,8 +171,9 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
     }
     c->gain = gain_.evaluate(map, c->position, {c->yaw}).front();
     c->evaluated_at = now;
-    nodes[best].information = c->gain;
-    nodes[best].viewpoint.score = options_.weights.exploration(c->gain, yaw_change(yaw_now, c->yaw), nodes[best].path_length);
+    nodes[best].information = scaled_gain(map, c->gain, c->covers.size());
+    nodes[best].viewpoint.score =
+        options_.weights.exploration(nodes[best].information, yaw_change(yaw_now, c->yaw), nodes[best].path_length);
     if (c->gain < options_.min_gain) {
       nodes.erase(nodes.begin() + best);
       sources.erase(sources.begin() + best);
@@ -170,19 +184,34 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
     std::vector<double> yaws = yaw_candidates(yaw_now + options_.yaw_step, options_.yaw_step);
     yaws.pop_back();  // that one is the current yaw again
     const std::vector<int> gains = gain_.evaluate(map, here, yaws);
+    // On the frontier-cell scale: the cells of every cluster this yaw would see.
+    std::vector<size_t> cells(yaws.size(), 0);
+    if (options_.gain_scale == GainScale::frontier_cells)
+      for (const auto& [id, cluster] : tracker_.clusters())
+        for (const Eigen::Vector3d& q : cluster.samples) {
+          if ((q - here).norm() > options_.frustum.range) continue;
+          bool checked = false, seen = false;
+          for (size_t y = 0; y < yaws.size(); ++y) {
+            if (!options_.frustum.contains(q - here, yaws[y])) continue;
+            if (!checked) seen = line_of_sight(map, here, q, false), checked = true;
+            cells[y] += seen;
+          }
+        }
     int best = -1;
+    std::vector<double> ig(yaws.size());
+    for (size_t i = 0; i < yaws.size(); ++i) ig[i] = scaled_gain(map, gains[i], cells[i]);
     for (int i = 0; i < static_cast<int>(yaws.size()); ++i)
       if (gains[i] >= options_.min_gain &&
-          (best < 0 || options_.weights.exploration(gains[i], yaw_change(yaw_now, yaws[i]), 0) >
-                           options_.weights.exploration(gains[best], yaw_change(yaw_now, yaws[best]), 0)))
+          (best < 0 || options_.weights.exploration(ig[i], yaw_change(yaw_now, yaws[i]), 0) >
+                           options_.weights.exploration(ig[best], yaw_change(yaw_now, yaws[best]), 0)))
         best = i;
     if (best >= 0) {
       ActionNode n;
       n.viewpoint.position = here;
       n.viewpoint.yaw = yaws[best];
-      n.information = gains[best];
+      n.information = ig[best];
       n.path_length = 0.0;
-      n.viewpoint.score = options_.weights.exploration(gains[best], yaw_change(yaw_now, yaws[best]), 0.0);
+      n.viewpoint.score = options_.weights.exploration(ig[best], yaw_change(yaw_now, yaws[best]), 0.0);
       nodes.push_back(n);
     }
   }

@@ -37,7 +37,18 @@ InformationGain::InformationGain(const Frustum& frustum, double ray_step)
 
 std::vector<int> InformationGain::evaluate(const OccupancyMap& map, const Eigen::Vector3d& position,
                                            const std::vector<double>& yaws) {
-  const double res = map.resolution();
+  return cast(map.resolution(), position, yaws, [&](const Eigen::Vector3i& k) { return map.voxel_state(k); });
+}
+
+int InformationGain::unknown_world_gain(double resolution) {
+  // Any position: a voxel centre nudged off the symmetric case, as viewpoints sit on the lattice.
+  const Eigen::Vector3d p = Eigen::Vector3d::Constant(0.5 * resolution);
+  return cast(resolution, p, {0.0}, [](const Eigen::Vector3i&) { return VoxelState::unknown; }).front();
+}
+
+template <class StateOf>
+std::vector<int> InformationGain::cast(double res, const Eigen::Vector3d& position, const std::vector<double>& yaws,
+                                       const StateOf& state_of) {
   // Rays share voxels only near the position (at the ray spacing they are a voxel apart from
   // about res / ray_step metres on): voxels are deduplicated inside that cube and counted
   // once per ray beyond it, which keeps the stamp cube small enough to stay in cache.
@@ -62,7 +73,7 @@ std::vector<int> InformationGain::evaluate(const OccupancyMap& map, const Eigen:
     if (!wanted) continue;
     int count = 0;
     traverse_voxels(position, position + dirs_[r] * frustum_.range, res, true, [&](const Eigen::Vector3i& k) {
-      const VoxelState s = map.voxel_state(k);
+      const VoxelState s = state_of(k);
       if (s == VoxelState::occupied) return false;  // occluded from here on
       if (s == VoxelState::unknown) {
         const Eigen::Vector3i l = k - c0;

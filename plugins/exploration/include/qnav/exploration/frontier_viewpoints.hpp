@@ -23,6 +23,15 @@
 
 namespace qnav::exploration {
 
+// The scale IG enters Eq. 3 with. Raw voxel counts reach thousands, so with the paper's
+// weights (λ_IG = 1, λ_path = 0.1 per metre) the path length hardly matters; the other two put
+// IG on the scale of a few metres of path.
+enum class GainScale {
+  voxels,          // unknown voxels the rays reach (the count)
+  frustum,         // that count over the count with every voxel unknown: in [0, 1]
+  frontier_cells,  // the down-sampled frontier cells in view and line of sight (FUEL's gain)
+};
+
 struct FrontierViewpointOptions {
   ClusteringOptions clustering;
   CylinderSampling sampling;
@@ -34,6 +43,7 @@ struct FrontierViewpointOptions {
   double coverage_fraction = 0.8; // greedy selection stops once this much of a cluster is covered
   int max_per_cluster = 3;
   int min_gain = 10;              // viewpoints that would see fewer unknown voxels are dropped
+  GainScale gain_scale = GainScale::frontier_cells;  // IG in S (and ActionNode::information): the exploration benchmark's choice
   int refresh_top = 3;            // the best nodes get a fresh IG before they are offered
   bool turn_in_place = true;      // also offer the current position with its best new yaw
   bool connect_observation_nodes = true;
@@ -66,11 +76,14 @@ class FrontierViewpoints {
 
  private:
   std::vector<ViewpointCandidate> make_candidates(const OccupancyMap& map, const FrontierCluster& cluster);
+  // IG of a candidate on the configured scale.
+  double scaled_gain(const OccupancyMap& map, int voxels, size_t frontier_cells);
 
   FrontierViewpointOptions options_;
   FrontierTracker tracker_;
   SafePathField field_;
   InformationGain gain_;
+  int unknown_world_gain_ = 0;    // the frustum scale, computed at the first decision
   ObservationNodes observations_;
   std::map<std::uint64_t, std::vector<ViewpointCandidate>> candidates_;  // per cluster id
 };

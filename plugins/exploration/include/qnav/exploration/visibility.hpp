@@ -32,9 +32,15 @@ class InformationGain {
  public:
   InformationGain(const Frustum& frustum, double ray_step);
   std::vector<int> evaluate(const OccupancyMap& map, const Eigen::Vector3d& position, const std::vector<double>& yaws);
+  // The IG of one yaw where every voxel is unknown: the most a viewpoint can score, the scale
+  // of the `frustum` normalisation of IG.
+  int unknown_world_gain(double resolution);
   size_t rays() const { return dirs_.size(); }
 
  private:
+  template <class StateOf>
+  std::vector<int> cast(double resolution, const Eigen::Vector3d& position, const std::vector<double>& yaws,
+                        const StateOf& state_of);
   Frustum frustum_;
   double ray_step_;
   std::vector<Eigen::Vector3d> dirs_;

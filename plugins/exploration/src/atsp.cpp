@@ -1,0 +1,202 @@
+#include "qnav/exploration/atsp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+namespace qnav::exploration {
+
+namespace {
+
+constexpr double kEps = 1e-9;
+
+// The cost matrix with unflyable legs made finite, and "the end" (no successor) as cost 0.
+class Legs {
+ public:
+  explicit Legs(const Eigen::MatrixXd& cost) : c_(cost) {
+    for (Eigen::Index i = 0; i < c_.rows(); ++i)
+      for (Eigen::Index j = 0; j < c_.cols(); ++j)
+        if (!std::isfinite(c_(i, j))) c_(i, j) = kUnreachableLeg;
+  }
+  static constexpr int kEnd = -1;
+  double operator()(int a, int b) const { return b == kEnd ? 0.0 : c_(a, b); }
+  int size() const { return static_cast<int>(c_.rows()); }
+
+ private:
+  Eigen::MatrixXd c_;
+};
+
+double tour_cost(const Legs& c, const std::vector<int>& t) {
+  double s = 0.0;
+  for (size_t k = 0; k + 1 < t.size(); ++k) s += c(t[k], t[k + 1]);
+  return s;
+}
+
+// Held-Karp over the subsets of {1 .. n-1}: best[mask][j] is the cheapest path from 0 through
+// exactly `mask`, ending at j.
+AtspTour held_karp(const Legs& c) {
+  const int m = c.size() - 1;
+  AtspTour out;
+  out.exact = true;
+  if (m <= 0) {
+    out.order = {0};
+    return out;
+  }
+  const size_t subsets = size_t{1} << m;
+  std::vector<double> best(subsets * m, std::numeric_limits<double>::infinity());
+  std::vector<std::int8_t> parent(subsets * m, -1);
+  for (int j = 0; j < m; ++j) best[(size_t{1} << j) * m + j] = c(0, j + 1);
+  for (size_t mask = 1; mask < subsets; ++mask)
+    for (int j = 0; j < m; ++j) {
+      if (!(mask >> j & 1)) continue;
+      const double here = best[mask * m + j];
+      if (!std::isfinite(here)) continue;
+      for (int k = 0; k < m; ++k) {
+        if (mask >> k & 1) continue;
+        const size_t next = mask | (size_t{1} << k);
+        const double v = here + c(j + 1, k + 1);
+        if (v < best[next * m + k] - kEps) {
+          best[next * m + k] = v;
+          parent[next * m + k] = static_cast<std::int8_t>(j);
+        }
+      }
+    }
+  const size_t full = subsets - 1;
+  int end = 0;
+  for (int j = 1; j < m; ++j)
+    if (best[full * m + j] < best[full * m + end] - kEps) end = j;
+  out.cost = best[full * m + end];
+  std::vector<int> rev;
+  size_t mask = full;
+  for (int j = end; j >= 0;) {
+    rev.push_back(j + 1);
+    const int p = parent[mask * m + j];
+    mask &= ~(size_t{1} << j);
+    j = p;
+  }
+  out.order.push_back(0);
+  out.order.insert(out.order.end(), rev.rbegin(), rev.rend());
+  return out;
+}
+
+std::vector<int> nearest_neighbour(const Legs& c) {
+  const int n = c.size();
+  std::vector<int> t{0};
+  std::vector<char> used(n, 0);
+  used[0] = 1;
+  for (int step = 1; step < n; ++step) {
+    int best = -1;
+    for (int j = 1; j < n; ++j)
+      if (!used[j] && (best < 0 || c(t.back(), j) < c(t.back(), best) - kEps)) best = j;
+    used[best] = 1;
+    t.push_back(best);
+  }
+  return t;
+}
+
+// Moves a segment of 1-3 nodes elsewhere (orientation kept); first improvement.
+bool or_opt_pass(const Legs& c, std::vector<int>& t) {
+  const int n = static_cast<int>(t.size());
+  auto at = [&](int k) { return k < n ? t[k] : Legs::kEnd; };
+  for (int len = 1; len <= 3; ++len)
+    for (int i = 1; i + len - 1 < n; ++i) {
+      const int j = i + len - 1;
+      const int p = t[i - 1], q = at(j + 1);
+      const double removed = c(p, q) - c(p, t[i]) - c(t[j], q);
+      for (int k = 0; k < n; ++k) {
+        if (k >= i - 1 && k <= j) continue;
+        const int a = t[k], b = at(k + 1);
+        const double delta = removed - c(a, b) + c(a, t[i]) + c(t[j], b);
+        if (delta < -kEps) {
+          std::vector<int> seg(t.begin() + i, t.begin() + j + 1);
+          std::vector<int> rest;
+          rest.reserve(n);
+          for (int r = 0; r < n; ++r) {
+            if (r >= i && r <= j) continue;
+            rest.push_back(t[r]);
+            if (r == k) rest.insert(rest.end(), seg.begin(), seg.end());
+          }
+          t.swap(rest);
+          return true;
+        }
+      }
+    }
+  return false;
+}
+
+// Reverses t[i..j]; on an asymmetric matrix the reversed inner legs are costed too.
+bool two_opt_pass(const Legs& c, std::vector<int>& t) {
+  const int n = static_cast<int>(t.size());
+  auto at = [&](int k) { return k < n ? t[k] : Legs::kEnd; };
+  for (int i = 1; i < n; ++i) {
+    double forward = 0.0, backward = 0.0;
+    for (int j = i + 1; j < n; ++j) {
+      forward += c(t[j - 1], t[j]);
+      backward += c(t[j], t[j - 1]);
+      const int p = t[i - 1], q = at(j + 1);
+      const double delta = c(p, t[j]) + c(t[i], q) - c(p, t[i]) - c(t[j], q) + backward - forward;
+      if (delta < -kEps) {
+        std::reverse(t.begin() + i, t.begin() + j + 1);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+void local_search(const Legs& c, std::vector<int>& t) {
+  while (or_opt_pass(c, t) || two_opt_pass(c, t)) {
+  }
+}
+
+// A C B D from A B C D (cuts after the fixed start): a kick 2-opt and Or-opt cannot undo in
+// one move.
+std::vector<int> double_bridge(const std::vector<int>& t, std::mt19937_64& rng) {
+  const int n = static_cast<int>(t.size());
+  std::uniform_int_distribution<int> pick(2, n - 1);
+  int cuts[3] = {pick(rng), pick(rng), pick(rng)};
+  std::sort(cuts, cuts + 3);
+  if (cuts[0] == cuts[1] || cuts[1] == cuts[2]) return t;
+  std::vector<int> out(t.begin(), t.begin() + cuts[0]);
+  out.insert(out.end(), t.begin() + cuts[1], t.begin() + cuts[2]);
+  out.insert(out.end(), t.begin() + cuts[0], t.begin() + cuts[1]);
+  out.insert(out.end(), t.begin() + cuts[2], t.end());
+  return out;
+}
+
+}  // namespace
+
+double open_tour_cost(const Eigen::MatrixXd& cost, const std::vector<int>& order) {
+  return tour_cost(Legs(cost), order);
+}
+
+AtspTour solve_open_atsp(const Eigen::MatrixXd& cost, const AtspOptions& options) {
+  if (cost.rows() != cost.cols() || cost.rows() == 0)
+    throw std::invalid_argument("solve_open_atsp: the cost matrix is " + std::to_string(cost.rows()) + "x" +
+                                std::to_string(cost.cols()) + ", expected square and non-empty");
+  const Legs c(cost);
+  const int n = c.size();
+  if (n - 1 <= std::min(options.exact_max, 16)) return held_karp(c);
+  std::vector<int> best = nearest_neighbour(c);
+  local_search(c, best);
+  double best_cost = tour_cost(c, best);
+  std::mt19937_64 rng(options.seed);
+  for (int r = 0; r < options.restarts && n >= 5; ++r) {
+    std::vector<int> t = double_bridge(best, rng);
+    local_search(c, t);
+    const double v = tour_cost(c, t);
+    if (v < best_cost - kEps) {
+      best = std::move(t);
+      best_cost = v;
+    }
+  }
+  AtspTour out;
+  out.order = std::move(best);
+  out.cost = best_cost;
+  return out;
+}
+
+}  // namespace qnav::exploration

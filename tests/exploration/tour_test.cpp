@@ -1,0 +1,288 @@
+// FUEL's hierarchical exploration planning (qnav/exploration/atsp.hpp, exploration_tour.hpp):
+// the open ATSP solver against brute force, the tour against greedy orders, the local
+// refinement and the tour policy's rules on hand-built maps and nodes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "qnav/exploration/atsp.hpp"
+#include "qnav/exploration/exploration_tour.hpp"
+#include "test_grid.hpp"
+
+using namespace qnav;
+using namespace qnav::exploration;
+
+namespace {
+
+// Random asymmetric costs: distances between random points plus a direction-dependent term.
+Eigen::MatrixXd random_costs(int n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 10.0), extra(0.0, 3.0);
+  std::vector<Eigen::Vector2d> p(n);
+  for (auto& q : p) q = {u(rng), u(rng)};
+  Eigen::MatrixXd c(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) c(i, j) = i == j ? 0.0 : (p[i] - p[j]).norm() + extra(rng);
+  return c;
+}
+
+double brute_force(const Eigen::MatrixXd& c) {
+  std::vector<int> rest(c.rows() - 1);
+  std::iota(rest.begin(), rest.end(), 1);
+  double best = std::numeric_limits<double>::infinity();
+  do {
+    std::vector<int> t{0};
+    t.insert(t.end(), rest.begin(), rest.end());
+    best = std::min(best, open_tour_cost(c, t));
+  } while (std::next_permutation(rest.begin(), rest.end()));
+  return best;
+}
+
+bool is_permutation_from_start(const std::vector<int>& order, int n) {
+  if (static_cast<int>(order.size()) != n || order.front() != 0) return false;
+  std::vector<int> s = order;
+  std::sort(s.begin(), s.end());
+  for (int i = 0; i < n; ++i)
+    if (s[i] != i) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST(Atsp, HeldKarpMatchesBruteForce) {
+  std::mt19937_64 rng(7);
+  for (int n = 1; n <= 9; ++n)
+    for (int trial = 0; trial < 4; ++trial) {
+      const Eigen::MatrixXd c = random_costs(n, rng);
+      const AtspTour t = solve_open_atsp(c);
+      ASSERT_TRUE(t.exact);
+      ASSERT_TRUE(is_permutation_from_start(t.order, n)) << "n=" << n;
+      EXPECT_NEAR(t.cost, brute_force(c), 1e-9) << "n=" << n << " trial " << trial;
+      EXPECT_NEAR(t.cost, open_tour_cost(c, t.order), 1e-9);
+    }
+}
+
+TEST(Atsp, LocalSearchIsNearOptimalOnSmallInstances) {
+  std::mt19937_64 rng(11);
+  AtspOptions local;
+  local.exact_max = 0;  // force the local search
+  double worst = 0.0, sum = 0.0;
+  const int trials = 20;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Eigen::MatrixXd c = random_costs(9, rng);
+    const AtspTour t = solve_open_atsp(c, local);
+    ASSERT_FALSE(t.exact);
+    ASSERT_TRUE(is_permutation_from_start(t.order, 9));
+    const double ratio = t.cost / brute_force(c);
+    EXPECT_GE(ratio, 1.0 - 1e-9);
+    worst = std::max(worst, ratio);
+    sum += ratio;
+  }
+  EXPECT_LE(sum / trials, 1.02);
+  EXPECT_LE(worst, 1.10);
+}
+
+TEST(Atsp, NeverWorseThanGreedyOrders) {
+  // 30 clusters, as in an apartment: the tour against the nearest-next order and against
+  // visiting in the order of a score (what a greedy policy does over successive decisions).
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::MatrixXd c = random_costs(31, rng);
+    const AtspTour t = solve_open_atsp(c);
+    ASSERT_TRUE(is_permutation_from_start(t.order, 31));
+    std::vector<int> nearest{0};
+    std::vector<char> used(31, 0);
+    used[0] = 1;
+    for (int k = 1; k < 31; ++k) {
+      int b = -1;
+      for (int j = 1; j < 31; ++j)
+        if (!used[j] && (b < 0 || c(nearest.back(), j) < c(nearest.back(), b))) b = j;
+      used[b] = 1;
+      nearest.push_back(b);
+    }
+    std::vector<int> by_score(30);
+    std::iota(by_score.begin(), by_score.end(), 1);
+    std::shuffle(by_score.begin(), by_score.end(), rng);
+    by_score.insert(by_score.begin(), 0);
+    EXPECT_LE(t.cost, open_tour_cost(c, nearest) + 1e-9);
+    EXPECT_LE(t.cost, open_tour_cost(c, by_score) + 1e-9);
+  }
+}
+
+TEST(Atsp, AvoidsUnflyableLegsAndRejectsABadMatrix) {
+  // 0 -> 1 -> 2 -> 3 is the only order without an infinite leg.
+  const double inf = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd c = Eigen::MatrixXd::Constant(4, 4, inf);
+  c(0, 1) = 5;
+  c(1, 2) = 5;
+  c(2, 3) = 5;
+  for (AtspOptions o : {AtspOptions{}, AtspOptions{0, 4, 1}}) {
+    const AtspTour t = solve_open_atsp(c, o);
+    EXPECT_EQ(t.order, (std::vector<int>{0, 1, 2, 3}));
+    EXPECT_DOUBLE_EQ(t.cost, 15.0);
+  }
+  EXPECT_THROW(solve_open_atsp(Eigen::MatrixXd::Zero(3, 4)), std::invalid_argument);
+}
+
+TEST(TourCosts, TimeIsTheLargerOfFlyingAndTurning) {
+  TourCostOptions o;  // 2 m/s, 90°/s
+  EXPECT_NEAR(leg_time(4.0, 0.0, 0.0, o), 2.0, 1e-12);
+  EXPECT_NEAR(leg_time(1.0, 0.0, M_PI, o), 2.0, 1e-12);  // turning half round takes longer
+  EXPECT_NEAR(leg_time(0.1, 3.0, -3.0, o), (2 * M_PI - 6.0) / (M_PI / 2), 1e-12);  // the short way round
+  // Motion consistency: flying on costs nothing extra, turning back costs w_dir·π.
+  const Viewpoint ahead{{3, 0, 1}, 0.0, 0.0}, behind{{-3, 0, 1}, 0.0, 0.0};
+  const Eigen::Vector3d here(0, 0, 1), v(1.5, 0, 0);
+  EXPECT_NEAR(first_leg_time(3.0, here, 0.0, v, ahead, o), 1.5, 1e-9);
+  EXPECT_NEAR(first_leg_time(3.0, here, 0.0, v, behind, o), 1.5 + o.w_dir * M_PI, 1e-9);
+  EXPECT_NEAR(first_leg_time(3.0, here, 0.0, Eigen::Vector3d::Zero(), behind, o), 1.5, 1e-9);
+}
+
+TEST(TourRefinement, PicksTheCheaperOfTwoOptions) {
+  // Two layers of two viewpoints. Option A is the cheaper first leg (1 + 10), option B the
+  // cheaper sequence (2 + 1): B wins; with the second layer's costs swapped, A wins.
+  auto run = [](double a_then, double b_then) {
+    return cheapest_layered_path(
+        {2, 1}, [](int j) { return j == 0 ? 1.0 : 2.0; },
+        [&](int, int i, int) { return i == 0 ? a_then : b_then; });
+  };
+  const LayeredPath b = run(10.0, 1.0);
+  EXPECT_EQ(b.chosen, (std::vector<int>{1, 0}));
+  EXPECT_DOUBLE_EQ(b.cost, 3.0);
+  const LayeredPath a = run(1.0, 10.0);
+  EXPECT_EQ(a.chosen, (std::vector<int>{0, 0}));
+  EXPECT_DOUBLE_EQ(a.cost, 2.0);
+  EXPECT_TRUE(cheapest_layered_path({2, 0}, [](int) { return 0.0; }, [](int, int, int) { return 0.0; }).chosen.empty());
+}
+
+namespace {
+
+// A 12 x 4 m room, known free between 0.2 and 2.6 m, walls around it.
+void free_room(test::TestGrid& g) {
+  g.set({-0.5, -0.5, -0.1}, {12.5, 4.5, 3.0}, VoxelState::occupied);
+  g.set({0.0, 0.0, 0.2}, {12.0, 4.0, 2.6}, VoxelState::free);
+}
+
+ExplorationTourOptions tour_options() {
+  ExplorationTourOptions o;
+  o.path.min_z = 0.4;
+  o.path.max_z = 2.2;
+  o.path.extent = {30, 30};
+  o.cost.w_dir = 0.0;
+  return o;
+}
+
+ActionNode node(int cluster, Eigen::Vector3d p, double yaw, double information, double d = -1.0) {
+  ActionNode n;
+  n.cluster = cluster;
+  n.viewpoint.position = p;
+  n.viewpoint.yaw = yaw;
+  n.information = information;
+  n.path_length = d;
+  return n;
+}
+
+Pose pose_at(const Eigen::Vector3d& p, double yaw = 0.0) {
+  Pose q;
+  q.position = p;
+  q.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  return q;
+}
+
+}  // namespace
+
+TEST(ExplorationTour, VisitsClustersAlongTheRoomNotBackAndForth) {
+  test::TestGrid g;
+  free_room(g);
+  ExplorationTour tour(tour_options());
+  // Clusters at x = 9, 3, 6 (ids out of order); the drone at x = 1: the tour goes 3, 6, 9.
+  std::vector<ActionNode> nodes{node(1, {9.1, 2.1, 1.3}, 0.0, 50), node(2, {3.1, 2.1, 1.3}, 0.0, 50),
+                                node(3, {6.1, 2.1, 1.3}, 0.0, 50)};
+  const TourPlan plan = tour.plan(g, pose_at({1.1, 2.1, 1.3}), Eigen::Vector3d::Zero(), nodes);
+  EXPECT_EQ(plan.clusters, 3);
+  EXPECT_EQ(plan.chosen, 1);
+  EXPECT_EQ(plan.tour, (std::vector<int>{1, 2, 0}));
+  EXPECT_NEAR(plan.cost, 8.0 / 2.0, 1e-6);  // 8 m of straight flight at 2 m/s, no turning
+}
+
+TEST(ExplorationTour, RefinementPicksTheViewpointOnTheWay) {
+  test::TestGrid g;
+  free_room(g);
+  ExplorationTour tour(tour_options());
+  // Cluster 1 offers a viewpoint slightly nearer the drone but behind it (x = 0.3) and one on
+  // the way to cluster 2 (x = 2.5); the global tour stands for cluster 1 with the one that sees
+  // most (the one behind), the refinement takes the one on the way.
+  std::vector<ActionNode> nodes{node(1, {0.3, 2.1, 1.3}, 0.0, 80), node(1, {2.5, 2.1, 1.3}, 0.0, 60),
+                                node(2, {8.1, 2.1, 1.3}, 0.0, 50)};
+  const TourPlan plan = tour.plan(g, pose_at({1.3, 2.1, 1.3}), Eigen::Vector3d::Zero(), nodes);
+  EXPECT_EQ(plan.chosen, 1);
+  ASSERT_GE(plan.tour.size(), 2u);
+  EXPECT_EQ(plan.tour[1], 2);
+}
+
+TEST(ExplorationTour, IgnoresShortcutAndClusterlessNodes) {
+  test::TestGrid g;
+  free_room(g);
+  ExplorationTour tour(tour_options());
+  std::vector<ActionNode> nodes{node(-1, {1.5, 2.1, 1.3}, 1.0, 500), node(4, {7.1, 2.1, 1.3}, 0.0, 20)};
+  ActionNode shortcut = node(9, {1.9, 2.1, 1.3}, 0.0, 1.0);
+  shortcut.kind = ActionNode::Kind::shortcut;
+  nodes.push_back(shortcut);
+  const TourPlan plan = tour.plan(g, pose_at({1.1, 2.1, 1.3}), Eigen::Vector3d::Zero(), nodes);
+  EXPECT_EQ(plan.chosen, 1);
+  EXPECT_EQ(plan.clusters, 1);
+  ExplorationTour none(tour_options());
+  EXPECT_EQ(none.plan(g, pose_at({1.1, 2.1, 1.3}), Eigen::Vector3d::Zero(), {nodes[0], nodes[2]}).chosen, -1);
+}
+
+TEST(ExplorationTour, AReachedViewpointOfAnUnchangedClusterIsNotChosenAgain) {
+  test::TestGrid g;
+  free_room(g);
+  ExplorationTourOptions o = tour_options();
+  ExplorationTour tour(o);
+  std::vector<ActionNode> nodes{node(1, {2.1, 2.1, 1.3}, 0.0, 50), node(2, {9.1, 2.1, 1.3}, 0.0, 50)};
+  EXPECT_EQ(tour.plan(g, pose_at({1.1, 2.1, 1.3}), Eigen::Vector3d::Zero(), nodes).chosen, 0);
+  // The drone flew there; cluster 1 kept its id (its frontier was not seen from there).
+  const TourPlan again = tour.plan(g, pose_at({2.1, 2.1, 1.3}), Eigen::Vector3d::Zero(), nodes);
+  EXPECT_EQ(again.chosen, 1);
+  EXPECT_EQ(again.exhausted, 1);
+  // Once cluster 1 changes (a new id), it is toured again.
+  nodes[0].cluster = 5;
+  EXPECT_EQ(tour.plan(g, pose_at({9.1, 2.1, 1.3}), Eigen::Vector3d::Zero(), nodes).chosen, 0);
+}
+
+TEST(ExplorationTour, KeepsFlyingToTheLastViewpointUntilReached) {
+  test::TestGrid g;
+  free_room(g);
+  ExplorationTourOptions o = tour_options();
+  ExplorationTour tour(o);
+  const std::vector<ActionNode> first{node(1, {4.1, 2.1, 1.3}, 0.0, 50), node(2, {0.5, 2.1, 1.3}, 0.0, 50)};
+  const Eigen::Vector3d start(2.1, 2.1, 1.3);
+  ASSERT_EQ(tour.plan(g, pose_at(start), Eigen::Vector3d::Zero(), first).chosen, 1);  // the near end first
+  // Part way there, cluster 1 was seen and a new one appears 0.8 m behind the drone: from
+  // here the open tour would turn round (0.8 + 1.8 m against 1.0 + 1.8 m).
+  const std::vector<ActionNode> second{first[1], node(3, {2.3, 2.1, 1.3}, 0.0, 50)};
+  const Pose mid = pose_at({1.5, 2.1, 1.3});
+  const TourPlan kept = tour.plan(g, mid, Eigen::Vector3d::Zero(), second);
+  EXPECT_TRUE(kept.committed);
+  EXPECT_EQ(kept.chosen, 0);
+  o.commit = false;
+  ExplorationTour free_mind(o);
+  free_mind.plan(g, pose_at(start), Eigen::Vector3d::Zero(), first);
+  const TourPlan turned = free_mind.plan(g, mid, Eigen::Vector3d::Zero(), second);
+  EXPECT_FALSE(turned.committed);
+  EXPECT_EQ(turned.chosen, 1);
+}
+
+TEST(ExplorationTour, LengthsGoAroundWalls) {
+  test::TestGrid g;
+  free_room(g);
+  g.set({5.9, 0.0, 0.0}, {6.1, 3.0, 3.0}, VoxelState::occupied);  // a wall with a 1 m gap at y > 3
+  ExplorationTour tour(tour_options());
+  const double straight = tour.length(g, {3.1, 2.1, 1.3}, {4.1, 2.1, 1.3});
+  EXPECT_NEAR(straight, 1.0, 1e-9);
+  const double around = tour.length(g, {3.1, 1.1, 1.3}, {9.1, 1.1, 1.3});
+  // Via the gap: the body (0.3 m) passes at y >= 3.3, so at least 2·|(2.9, 2.2)| ≈ 7.3 m.
+  EXPECT_GT(around, 7.2);
+  EXPECT_LT(around, 9.0);
+}
