@@ -1,5 +1,6 @@
-// Simulator benchmarks: scene build, a 256x256 RGB + depth + instance render, collision
-// queries (nearest-surface distance, a checked flight), and episode generation.
+// Simulator benchmarks: scene build, a 256x256 RGB + depth + instance render, one simulated
+// frame as an episode pays it (render + map integration), collision queries (nearest-surface
+// distance, a checked flight), and episode generation.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "qnav/sim/flight.hpp"
 #include "qnav/sim/renderer.hpp"
 #include "qnav/sim/sim_environment.hpp"
+#include "qnav/stages/occupancy_map.hpp"
 #include "bench_scene.hpp"
 
 using namespace qnav;
@@ -73,6 +75,63 @@ void render(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(scene().mesh.triangles.size());
 }
 BENCHMARK(render)->Name("render/rgb_depth_instance_256")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The benchmark scene as a one-scene source, so frames go through SimEnvironment::observe as
+// in an episode (the Observation allocated and filled as the navigation loop receives it).
+class BenchSceneSource final : public SceneSource {
+ public:
+  std::string name() const override { return "bench"; }
+  std::vector<std::string> split(const std::string&) const override { return {"bench"}; }
+  std::shared_ptr<const Scene> load(const std::string&) override { return std::make_shared<Scene>(scene()); }
+};
+
+// One simulated frame of configs/default.yaml: SimEnvironment::observe (RGB + depth at the
+// next pose of the recorded flight) and the octomap plugin's integrate of that depth (0.1 m,
+// max_range 4.5 m, every pixel), the two things the navigation loop does per frame. The map
+// has seen the whole flight once before the timing starts and keeps growing, as a map does
+// in the middle of an episode (about 1100 frames in one map). Args: render threads, and
+// rgb = 0 for a depth-only render (what a frame costs when nobody looks at its colours).
+void frame(benchmark::State& state) {
+  const auto& flight = qnav::bench::recorded_flight();
+  SimOptions o;
+  o.camera = qnav::bench::camera();
+  o.render.threads = static_cast<int>(state.range(0));
+  const bool rgb = state.range(1) != 0;
+  SimEnvironment env(std::make_unique<BenchSceneSource>(), o);
+  Episode ep;
+  ep.episode_id = "bench";
+  ep.scene_id = "bench";
+  ep.start = flight.front().pose;
+  ep.goal_object_id = scene().objects().front().id;
+  env.reset(ep);
+  StageConfig sc = StageConfig::of_type("octomap");
+  sc.key_path = "pipeline.occupancy_map";
+  auto map = qnav::bench::plugin_registry().create<OccupancyMap>(sc, qnav::bench::default_settings());
+  const CameraModel cam = qnav::bench::camera();
+  for (const auto& f : flight) map->integrate(f.depth, f.pose, cam);
+  size_t i = 0;
+  for (auto _ : state) {
+    const Pose& pose = flight[i++ % flight.size()].pose;
+    if (rgb) {
+      const Observation obs = env.observe_at(pose);
+      map->integrate(obs.depth, obs.pose, cam);
+      benchmark::DoNotOptimize(obs.rgb.data.data());
+    } else {
+      DepthImage depth;
+      env.current().renderer->render(pose, cam, nullptr, &depth, nullptr);
+      map->integrate(depth, pose, cam);
+    }
+  }
+  state.SetItemsProcessed(state.iterations());  // frames per second
+}
+BENCHMARK(frame)
+    ->Name("frame/render_integrate_octomap")
+    ->ArgNames({"threads", "rgb"})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({1, 0})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void distance_query(benchmark::State& state) {
   const Eigen::AlignedBox3d b = scene().bounds();

@@ -6,6 +6,9 @@
 // max_range clears space up to max_range only, zero (too near to measure) is skipped.
 // The tree holds the log-odds; a dense byte mirror of the voxel states around the first pose
 // answers state() in O(1), since frontier detection and planning ask it millions of times.
+// Beside the mirror, each 2x2x2 block of voxels keeps the tree node whose children are its
+// leaves, so a frame updates a leaf it has seen before without two descents from the root
+// (OcTree::updateNode searches, then descends again); the update itself is OctoMap's own.
 #include <octomap/OcTree.h>
 
 #include <unordered_set>
@@ -58,6 +61,7 @@ class OctomapMap final : public qnav::OccupancyMap {
     tree_.clear();
     mirror_.clear();
     stamp_.clear();
+    parents_.clear();
     history_.clear();
     frames_since_inner_ = 0;
     outside_mirror_ = false;
@@ -89,7 +93,7 @@ class OctomapMap final : public qnav::OccupancyMap {
     auto trace = [&](const octomap::OcTreeKey& k, bool include_end) {
       if (!tree_.computeRayKeys(origin, tree_.keyToCoord(k), ray_)) return;
       for (const auto& f : ray_)
-        if (!has(f, kHit) && mark(f, kFree)) free_keys_.push_back(f);
+        if (mark_unless(f, kFree, kHit)) free_keys_.push_back(f);
       if (include_end && mark(k, kFree)) free_keys_.push_back(k);
     };
     for (const auto& k : hit_keys_) trace(k, false);
@@ -97,8 +101,8 @@ class OctomapMap final : public qnav::OccupancyMap {
     // Lazy updates: inner nodes are refreshed below, every inner_update_interval frames. Queries
     // read leaves (the mirror, or OcTree::search, which never returns a stale inner node of a
     // tree that is not pruned), so only exports of the tree need them.
-    for (const auto& k : free_keys_) mirror(k, tree_.updateNode(k, false, true));
-    for (const auto& k : hit_keys_) mirror(k, tree_.updateNode(k, true, true));
+    for (const auto& k : free_keys_) mirror(k, update(k, false));
+    for (const auto& k : hit_keys_) mirror(k, update(k, true));
     if (++frames_since_inner_ >= inner_interval_) {
       tree_.updateInnerOccupancy();
       frames_since_inner_ = 0;
@@ -155,6 +159,42 @@ class OctomapMap final : public qnav::OccupancyMap {
                    static_cast<std::uint8_t>(qnav::VoxelState::unknown));
     stamp_.assign(mirror_.size(), 0u);
     tag_ = 0;
+    // Blocks on the tree's own 2x2x2 grouping (even keys first), covering the mirror.
+    for (int a = 0; a < 3; ++a) block_key0_[a] = mirror_key0_[a] & ~1;
+    block_dims_ = (mirror_dims_.array() + 1) / 2 + 1;
+    parents_.assign(static_cast<size_t>(block_dims_.x()) * static_cast<size_t>(block_dims_.y()) *
+                        static_cast<size_t>(block_dims_.z()),
+                    nullptr);
+  }
+  // OcTree::updateNode(k, occupied, lazy = true), the same log-odds arithmetic on the same
+  // leaf, reaching a known leaf through its parent. Tree nodes are never freed here (lazy
+  // updates do not prune, and nothing else prunes or deletes) until reset() clears the tree
+  // and the parents with it, so a kept parent pointer stays valid.
+  octomap::OcTreeNode* update(const octomap::OcTreeKey& k, bool occupied) {
+    const Eigen::Vector3i b((static_cast<int>(k[0]) - block_key0_[0]) >> 1, (static_cast<int>(k[1]) - block_key0_[1]) >> 1,
+                            (static_cast<int>(k[2]) - block_key0_[2]) >> 1);
+    if ((b.array() < 0).any() || (b.array() >= block_dims_.array()).any()) return tree_.updateNode(k, occupied, true);
+    octomap::OcTreeNode*& parent =
+        parents_[(static_cast<size_t>(b.z()) * block_dims_.y() + b.y()) * block_dims_.x() + b.x()];
+    if (parent) {
+      // The child index of a leaf under its parent: the lowest bit of each key coordinate.
+      const unsigned pos = (k[0] & 1u) | ((k[1] & 1u) << 1) | ((k[2] & 1u) << 2);
+      if (tree_.nodeChildExists(parent, pos)) {
+        octomap::OcTreeNode* leaf = tree_.getNodeChild(parent, pos);
+        // updateNode's early abort (a leaf already at the clamp the update pushes towards),
+        // then its updateNodeLogOdds.
+        const float change = occupied ? tree_.getProbHitLog() : tree_.getProbMissLog();
+        const float value = leaf->getLogOdds();
+        if ((change >= 0 && value >= tree_.getClampingThresMaxLog()) ||
+            (change <= 0 && value <= tree_.getClampingThresMinLog()))
+          return leaf;
+        tree_.updateNodeLogOdds(leaf, change);
+        return leaf;
+      }
+    }
+    octomap::OcTreeNode* leaf = tree_.updateNode(k, occupied, true);
+    if (!parent) parent = tree_.search(k, tree_.getTreeDepth() - 1);
+    return leaf;
   }
   using KeySet = std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash>;
   // Per-frame flags of a key: a stamp array beside the mirror, hash sets outside it.
@@ -187,6 +227,15 @@ class OctomapMap final : public qnav::OccupancyMap {
       return true;
     }
     return outside(flag).insert(k).second;
+  }
+  // mark(k, flag) for a key without `unless`, with one look-up of its stamp: !has(k, unless) && mark(k, flag).
+  bool mark_unless(const octomap::OcTreeKey& k, std::uint32_t flag, std::uint32_t unless) {
+    if (std::uint32_t* s = stamp_of(k)) {
+      if (*s & (flag | unless)) return false;
+      *s |= flag;
+      return true;
+    }
+    return outside(unless).count(k) == 0 && outside(flag).insert(k).second;
   }
   size_t index(const Eigen::Vector3i& c) const {
     return (static_cast<size_t>(c.z()) * mirror_dims_.y() + c.y()) * mirror_dims_.x() + c.x();
@@ -224,6 +273,8 @@ class OctomapMap final : public qnav::OccupancyMap {
   qnav::DepthEndpoints rays_;
   std::vector<octomap::OcTreeKey> hit_keys_, end_keys_, free_keys_;
   std::vector<std::uint32_t> stamp_;  // (frame tag << kFlagBits) | flags, beside the mirror
+  std::vector<octomap::OcTreeNode*> parents_;  // per 2x2x2 block: the leaves' parent, or null
+  Eigen::Vector3i block_key0_ = Eigen::Vector3i::Zero(), block_dims_ = Eigen::Vector3i::Zero();
   std::uint32_t tag_ = 0;
   KeySet outside_flags_[3];
   octomap::KeyRay ray_;

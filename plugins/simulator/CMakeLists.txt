@@ -12,6 +12,7 @@ add_library(qnav_simulator SHARED
   src/floor_plan.cpp
   src/furnishing.cpp
   src/apartment_generator.cpp
+  src/parallel_ranges.cpp
   src/renderer.cpp
   src/scene_io.cpp
   src/true_map.cpp

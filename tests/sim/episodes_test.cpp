@@ -205,5 +205,49 @@ TEST(Episodes, SameRequestGivesTheSameEpisodes) {
   EXPECT_TRUE(differs);
 }
 
+// set_rgb_stride: frames a navigation loop does not look at may go without colour; every frame
+// keeps its depth and pose, the last frame of a flight always has RGB, and the frames that
+// have RGB are the very images of a full-colour run.
+TEST(Episodes, RgbStrideLeavesOutColourOnlyWhereAsked) {
+  Generated& g = generated();
+  ASSERT_FALSE(g.episodes.empty());
+  sim::SimEnvironment& env = g.sim();
+  const Episode& ep = g.episodes.front();
+  // Hover at the start and turn a quarter turn in 2 s: 20 frames at camera.rate_hz = 10.
+  Trajectory turn;
+  for (int k = 0; k <= 20; ++k) {
+    TrajectorySample s;
+    s.t = 0.1 * k;
+    s.position = ep.start.position;
+    s.yaw = ep.start.yaw() + (M_PI / 2) * k / 20.0;
+    s.yaw_rate = (M_PI / 2) / 2.0;
+    turn.samples.push_back(s);
+  }
+  auto fly = [&](int stride) {
+    env.set_rgb_stride(stride);
+    env.reset(ep);
+    ExecutionResult r = env.execute(turn);
+    env.set_rgb_stride(1);
+    return r;
+  };
+  const ExecutionResult all = fly(1), none = fly(0), third = fly(3);
+  ASSERT_FALSE(all.collided);
+  ASSERT_GE(all.frames.size(), 10u);
+  ASSERT_EQ(none.frames.size(), all.frames.size());
+  ASSERT_EQ(third.frames.size(), all.frames.size());
+  for (size_t i = 0; i < all.frames.size(); ++i) {
+    const bool last = i + 1 == all.frames.size();
+    ASSERT_EQ(all.frames[i].rgb.data.size(), 256u * 256u * 3u) << "frame " << i;
+    for (const ExecutionResult* r : {&none, &third}) {
+      const Observation& o = r->frames[i];
+      EXPECT_EQ(o.depth.data, all.frames[i].depth.data) << "frame " << i;  // no NaN in a noise-free render
+      EXPECT_EQ(o.pose.position, all.frames[i].pose.position) << "frame " << i;
+      const bool coloured = last || (r == &third && (i + 1) % 3 == 0);
+      if (coloured) EXPECT_EQ(o.rgb.data, all.frames[i].rgb.data) << "frame " << i;
+      else EXPECT_TRUE(o.rgb.data.empty()) << "frame " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace qnav

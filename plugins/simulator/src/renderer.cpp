@@ -2,8 +2,14 @@
 
 #include <embree3/rtcore.h>
 
+#include <sched.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "qnav/sim/parallel_ranges.hpp"
 #include "qnav/error.hpp"
@@ -31,11 +37,67 @@ Eigen::Vector3f closest_point_on_triangle(const Eigen::Vector3f& p, const Eigen:
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
+PointLights::PointLights(const std::vector<Eigen::Vector3f>& lights, float intensity, float range)
+    : count_(lights.size()), intensity_(intensity), range_(range) {
+  // Padded to whole groups of four; padding lanes are never added (see add()).
+  const size_t padded = (count_ + 3) / 4 * 4;
+  x_.assign(padded, 0.0f);
+  y_.assign(padded, 0.0f);
+  z_.assign(padded, 0.0f);
+  for (size_t i = 0; i < count_; ++i) {
+    x_[i] = lights[i].x();
+    y_[i] = lights[i].y();
+    z_[i] = lights[i].z();
+  }
+}
+
+// Each term is the Eigen expression it replaces, operation for operation:
+//   to = l - p; dist = to.norm(); skip if dist < 1e-3; ndl = n.dot(to / dist);
+//   if (ndl > 0) light += intensity * ndl / (1 + (dist / range) * (dist / range))
+// with Eigen's sum order for three terms, a + (b + c), in squaredNorm() and dot(). Four lights
+// are computed at once (SSE's add, mul, div and sqrt round exactly as the scalar ones), and
+// the terms are added to `light` one by one in the lights' order, so the sum is the same float.
+float PointLights::add(float light, const Eigen::Vector3f& p, const Eigen::Vector3f& n) const {
+#if defined(__SSE2__)
+  const __m128 px = _mm_set1_ps(p.x()), py = _mm_set1_ps(p.y()), pz = _mm_set1_ps(p.z());
+  const __m128 nx = _mm_set1_ps(n.x()), ny = _mm_set1_ps(n.y()), nz = _mm_set1_ps(n.z());
+  const __m128 intensity = _mm_set1_ps(intensity_), range = _mm_set1_ps(range_), one = _mm_set1_ps(1.0f),
+               nearest = _mm_set1_ps(1e-3f), zero = _mm_setzero_ps();
+  alignas(16) float term[4];
+  for (size_t j = 0; j < count_; j += 4) {
+    const __m128 tx = _mm_sub_ps(_mm_loadu_ps(&x_[j]), px), ty = _mm_sub_ps(_mm_loadu_ps(&y_[j]), py),
+                 tz = _mm_sub_ps(_mm_loadu_ps(&z_[j]), pz);
+    const __m128 dist =
+        _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(tx, tx), _mm_add_ps(_mm_mul_ps(ty, ty), _mm_mul_ps(tz, tz))));
+    const __m128 ux = _mm_div_ps(tx, dist), uy = _mm_div_ps(ty, dist), uz = _mm_div_ps(tz, dist);
+    const __m128 ndl = _mm_add_ps(_mm_mul_ps(nx, ux), _mm_add_ps(_mm_mul_ps(ny, uy), _mm_mul_ps(nz, uz)));
+    const __m128 q = _mm_div_ps(dist, range);
+    _mm_store_ps(term, _mm_div_ps(_mm_mul_ps(intensity, ndl), _mm_add_ps(one, _mm_mul_ps(q, q))));
+    // Not (dist < 1e-3) and ndl > 0; a NaN distance fails both, as it fails ndl > 0 in the scalar form.
+    const int use = _mm_movemask_ps(_mm_and_ps(_mm_cmpge_ps(dist, nearest), _mm_cmpgt_ps(ndl, zero)));
+    const size_t lanes = std::min<size_t>(4, count_ - j);
+    for (size_t k = 0; k < lanes; ++k)
+      if (use & (1 << k)) light += term[k];
+  }
+  return light;
+#else
+  for (size_t j = 0; j < count_; ++j) {
+    const Eigen::Vector3f to = Eigen::Vector3f(x_[j], y_[j], z_[j]) - p;
+    const float dist = to.norm();
+    if (dist < 1e-3f) continue;
+    const float ndl = n.dot(to / dist);
+    if (ndl > 0) light += intensity_ * ndl / (1.0f + (dist / range_) * (dist / range_));
+  }
+  return light;
+#endif
+}
+
 struct Renderer::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  std::vector<Eigen::Vector3f> lights;
+  PointLights point_lights;
   RenderOptions options;
+  int threads = 1;  // render_threads_for(options.threads), fixed at construction
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -62,24 +124,50 @@ bool point_query_callback(RTCPointQueryFunctionArguments* args) {
   return false;
 }
 
+// k / 255.0f for every byte: the same quotients the division gives, without dividing.
+struct ByteToUnit {
+  float v[256];
+  ByteToUnit() {
+    for (int k = 0; k < 256; ++k) v[k] = static_cast<float>(k) / 255.0f;
+  }
+};
+const ByteToUnit kByteToUnit;
+
+// i mod n in [0, n) (textures repeat). Texture coordinates of a hit land within one period of
+// the image almost always, so the two integer divisions are kept for the rest.
+inline int wrap(int i, int n) {
+  if (i >= 0 && i < n) return i;
+  if (i < 0 && i >= -n) return i + n;
+  if (i >= n && i - n < n) return i - n;
+  return ((i % n) + n) % n;
+}
+
 Eigen::Vector3f sample_texture(const Texture& tex, float u, float v) {
   // OBJ convention: v = 0 at the bottom row; textures are stored top row first.
   const float x = (u - std::floor(u)) * tex.width - 0.5f;
   const float y = (1.0f - (v - std::floor(v))) * tex.height - 0.5f;
   const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
   const float fx = x - x0, fy = y - y0;
-  auto texel = [&](int xi, int yi) {
-    xi = ((xi % tex.width) + tex.width) % tex.width;
-    yi = ((yi % tex.height) + tex.height) % tex.height;
-    const std::uint8_t* p = tex.rgb.data() + (static_cast<size_t>(yi) * tex.width + xi) * 3;
-    return Eigen::Vector3f(p[0] / 255.0f, p[1] / 255.0f, p[2] / 255.0f);
-  };
-  const Eigen::Vector3f t00 = texel(x0, y0), t10 = texel(x0 + 1, y0), t01 = texel(x0, y0 + 1),
-                        t11 = texel(x0 + 1, y0 + 1);
+  const int xa = wrap(x0, tex.width), xb = wrap(x0 + 1, tex.width);
+  const int ya = wrap(y0, tex.height), yb = wrap(y0 + 1, tex.height);
+  const std::uint8_t* rows[2] = {tex.rgb.data() + static_cast<size_t>(ya) * tex.width * 3,
+                                 tex.rgb.data() + static_cast<size_t>(yb) * tex.width * 3};
+  const std::uint8_t *p00 = rows[0] + xa * 3, *p10 = rows[0] + xb * 3, *p01 = rows[1] + xa * 3, *p11 = rows[1] + xb * 3;
+  const float* unit = kByteToUnit.v;
   Eigen::Vector3f out;
   for (int k = 0; k < 3; ++k)
-    out[k] = (1 - fy) * ((1 - fx) * t00[k] + fx * t10[k]) + fy * ((1 - fx) * t01[k] + fx * t11[k]);
+    out[k] = (1 - fy) * ((1 - fx) * unit[p00[k]] + fx * unit[p10[k]]) + fy * ((1 - fx) * unit[p01[k]] + fx * unit[p11[k]]);
   return out;
+}
+
+// std::lround for a colour channel in [0, 255]: floor plus one from a fraction of one half up
+// (exact: c - floor(c) has no rounding error there). Anything else (NaN) goes to std::lround.
+inline std::uint8_t round_channel(float c) {
+  if (c >= 0.0f && c <= 255.0f) {
+    const int i = static_cast<int>(c);
+    return static_cast<std::uint8_t>(i + (c - static_cast<float>(i) >= 0.5f ? 1 : 0));
+  }
+  return static_cast<std::uint8_t>(std::lround(c));
 }
 
 void init_ray(RTCRayHit& rh, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float tmax) {
@@ -102,12 +190,30 @@ void init_ray(RTCRayHit& rh, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
 
 }  // namespace
 
+int render_threads_for(int requested) {
+  int threads = std::max(1, requested);
+  // A worker process of `qnav eval` shares the machine's cores with the other workers; its
+  // parent says how many threads each may use (docs/evaluation_at_scale.md).
+  if (const char* env = std::getenv("QNAV_RENDER_THREADS")) {
+    char* end = nullptr;
+    const long n = std::strtol(env, &end, 10);
+    if (end != env && *end == '\0' && n >= 1 && n <= 64) threads = static_cast<int>(n);
+  }
+  // More threads than the CPUs this process may run on (taskset, a container, Slurm's
+  // --cpus-per-task) only take turns on them, and each frame waits for the slowest slice.
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) threads = std::min(threads, CPU_COUNT(&set));
+  return threads;
+}
+
 Renderer::Renderer(std::shared_ptr<const TriMesh> mesh, std::vector<Eigen::Vector3f> lights, RenderOptions options)
     : mesh_(std::move(mesh)), impl_(std::make_unique<Impl>()) {
   if (!mesh_ || mesh_->triangles.empty()) throw Error("renderer: the scene mesh has no triangles");
   mesh_->validate("renderer scene");
-  impl_->lights = std::move(lights);
+  impl_->point_lights = PointLights(lights, options.light_intensity, options.light_range);
   impl_->options = options;
+  impl_->threads = render_threads_for(options.threads);
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw Error("renderer: cannot create an Embree device");
   impl_->scene = rtcNewScene(impl_->device);
@@ -143,6 +249,12 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
   const RenderOptions& opt = impl_->options;
   const float max_t = static_cast<float>(cam.max_depth), min_t = static_cast<float>(cam.min_depth);
 
+  // The direction's image-plane offsets depend on the column or the row alone: once per frame.
+  std::vector<float> col_a(static_cast<size_t>(std::max(0, cam.width))), row_b(static_cast<size_t>(std::max(0, cam.height)));
+  for (int u = 0; u < cam.width; ++u) col_a[u] = static_cast<float>((u - cam.cx) / cam.fx);
+  for (int v = 0; v < cam.height; ++v) row_b[v] = static_cast<float>((v - cam.cy) / cam.fy);
+  const PointLights& point_lights = impl_->point_lights;
+
   auto rows = [&](int v0, int v1) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -151,7 +263,7 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
       for (int u = 0; u < cam.width; ++u) {
         // Optical axis = body x; image right = -body y; image down = -body z. The forward
         // component of the direction is 1, so the hit distance t is the z-depth itself.
-        const float a = static_cast<float>((u - cam.cx) / cam.fx), b = static_cast<float>((v - cam.cy) / cam.fy);
+        const float a = col_a[u], b = row_b[v];
         const Eigen::Vector3f dir = fwd - a * left - b * up;
         init_ray(rh, origin, dir, max_t);
         rtcIntersect1(impl_->scene, &ctx, &rh);
@@ -177,20 +289,13 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
         const Eigen::Vector3f view = -dir.normalized();
         if (n.dot(view) < 0) n = -n;  // two-sided: models are not always closed or consistently wound
         const Eigen::Vector3f p = origin + rh.ray.tfar * dir;
-        float light = opt.ambient + opt.headlight * n.dot(view);
-        for (const auto& l : impl_->lights) {
-          const Eigen::Vector3f to = l - p;
-          const float dist = to.norm();
-          if (dist < 1e-3f) continue;
-          const float ndl = n.dot(to / dist);
-          if (ndl > 0) light += opt.light_intensity * ndl / (1.0f + (dist / opt.light_range) * (dist / opt.light_range));
-        }
+        const float light = point_lights.add(opt.ambient + opt.headlight * n.dot(view), p, n);
         const Eigen::Vector3f c = (albedo * light).cwiseMin(1.0f).cwiseMax(0.0f) * 255.0f;
         std::uint8_t* px = rgb->at(u, v);
-        for (int k = 0; k < 3; ++k) px[k] = static_cast<std::uint8_t>(std::lround(c[k]));
+        for (int k = 0; k < 3; ++k) px[k] = round_channel(c[k]);
       }
   };
-  const int threads = std::max(1, std::min(opt.threads, cam.height));
+  const int threads = std::max(1, std::min(impl_->threads, cam.height));
   parallel_ranges(static_cast<size_t>(cam.height), threads,
                   [&](size_t a, size_t b) { rows(static_cast<int>(a), static_cast<int>(b)); });
 }

@@ -211,11 +211,11 @@ const GoalRegion& SimEnvironment::goal_region() const {
   return *goal_region_;
 }
 
-Observation SimEnvironment::observe(const QuadrotorState& state) {
+Observation SimEnvironment::observe(const QuadrotorState& state, bool rgb) {
   Observation o;
   o.pose = state.pose();
   o.time = state.t;
-  current().renderer->render(o.pose, options_.camera, &o.rgb, &o.depth, nullptr);
+  current().renderer->render(o.pose, options_.camera, rgb ? &o.rgb : nullptr, &o.depth, nullptr);
   if (options_.depth_noise_std > 0) {
     std::normal_distribution<float> noise(0.0f, static_cast<float>(options_.depth_noise_std));
     for (float& d : o.depth.data)
@@ -263,7 +263,12 @@ ExecutionResult SimEnvironment::execute(const Trajectory& trajectory) {
   const FlightResult f = fly(state_, trajectory, options_.flight, [&](const Eigen::Vector3d& p, double cap) {
     return static_cast<double>(renderer.distance(p.cast<float>(), static_cast<float>(cap)));
   });
-  for (const auto& s : f.frames) r.frames.push_back(observe(s));
+  r.frames.reserve(f.frames.size());
+  for (size_t i = 0; i < f.frames.size(); ++i) {
+    const bool last = i + 1 == f.frames.size();
+    const bool rgb = last || (rgb_stride_ > 0 && (i + 1) % static_cast<size_t>(rgb_stride_) == 0);
+    r.frames.push_back(observe(f.frames[i], rgb));
+  }
   r.collided = f.collided;
   r.path_length = f.path_length;
   r.duration = f.final_state.t - state_.t;

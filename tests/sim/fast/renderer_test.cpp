@@ -1,7 +1,11 @@
 // Embree renderer on a hand-built analytic scene: z-depth, instance ids, pinhole extents, yaw, RGB, distance, occlusion.
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <random>
@@ -337,6 +341,58 @@ TEST(ClosestPointOnTriangle, AgreesWithDenseSamplingOnRandomTriangles) {
     EXPECT_LE(got, best + 1e-4f);
     EXPECT_GE(got, best - 0.03f);  // the sampling grid is within ~2 cm of every point
   }
+}
+
+// The renderer adds the point lights four at a time; the sum must be the float the plain
+// per-light Eigen loop (the lighting model as first written) gives, bit for bit, for any
+// number of lights, lights within 1 mm of the point and lights behind the surface.
+TEST(PointLights, AddTheSameFloatAsThePerLightLoop) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-4.0f, 4.0f), s(0.0f, 1.0f);
+  const float intensity = 0.55f, range = 4.0f;
+  int compared = 0, lit = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const Eigen::Vector3f p(u(rng), u(rng), u(rng));
+    const Eigen::Vector3f n = Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized();
+    std::vector<Eigen::Vector3f> lights(static_cast<size_t>(trial % 11));
+    for (auto& l : lights) l = s(rng) < 0.1f ? p + Eigen::Vector3f::Constant(2e-4f) : Eigen::Vector3f(u(rng), u(rng), u(rng));
+    const float start = 0.45f + 0.35f * s(rng);
+    float expected = start;
+    for (const auto& l : lights) {
+      const Eigen::Vector3f to = l - p;
+      const float dist = to.norm();
+      if (dist < 1e-3f) continue;
+      const float ndl = n.dot(to / dist);
+      if (ndl > 0) expected += intensity * ndl / (1.0f + (dist / range) * (dist / range));
+    }
+    const float got = PointLights(lights, intensity, range).add(start, p, n);
+    std::uint32_t a, b;
+    std::memcpy(&a, &expected, 4);
+    std::memcpy(&b, &got, 4);
+    ASSERT_EQ(a, b) << "trial " << trial << ": " << expected << " vs " << got << " with " << lights.size() << " lights";
+    ++compared;
+    lit += got != start;
+  }
+  EXPECT_EQ(compared, 4000);
+  EXPECT_GT(lit, 2000);  // most points are lit by some light
+}
+
+TEST(RenderThreads, EnvironmentOverridesAndTheAffinityMaskCaps) {
+  const char* before = std::getenv("QNAV_RENDER_THREADS");
+  const std::string saved = before ? before : "";
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  ASSERT_EQ(::sched_getaffinity(0, sizeof set, &set), 0);
+  const int cpus = CPU_COUNT(&set);
+  ::unsetenv("QNAV_RENDER_THREADS");
+  EXPECT_EQ(render_threads_for(1), 1);
+  EXPECT_EQ(render_threads_for(64), std::min(64, cpus));
+  ::setenv("QNAV_RENDER_THREADS", "1", 1);
+  EXPECT_EQ(render_threads_for(8), 1);
+  ::setenv("QNAV_RENDER_THREADS", "not a number", 1);  // ignored
+  EXPECT_EQ(render_threads_for(1), 1);
+  if (before) ::setenv("QNAV_RENDER_THREADS", saved.c_str(), 1);
+  else ::unsetenv("QNAV_RENDER_THREADS");
 }
 
 }  // namespace

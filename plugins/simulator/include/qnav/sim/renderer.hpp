@@ -18,7 +18,30 @@ struct RenderOptions {
   float headlight = 0.35f;        // a light at the camera, so no view is ever black
   float light_intensity = 0.55f;  // each point light, at distance 0
   float light_range = 4.0f;       // metres at which a point light falls to half
-  int threads = 2;                // rows are split among this many threads
+  int threads = 2;                // rows are split among this many threads (see render_threads_for)
+};
+
+// The threads a renderer asked for `requested` uses: QNAV_RENDER_THREADS (1..64) instead when
+// it is set, and never more than the CPUs this process may run on (its affinity mask). The
+// image does not depend on it: each pixel is computed alike on whichever thread renders it.
+int render_threads_for(int requested);
+
+// The scene's point lights as the renderer adds them to a surface point's light: stored by
+// coordinate, so that four lights are computed at once.
+class PointLights {
+ public:
+  PointLights() = default;
+  PointLights(const std::vector<Eigen::Vector3f>& lights, float intensity, float range);
+  // `light` plus each light's diffuse term at surface point p with unit normal n, in the lights'
+  // order: intensity * max(0, n . (l - p) / |l - p|) / (1 + (|l - p| / range)^2), lights
+  // nearer than 1 mm skipped. The same float as the scalar Eigen loop, bit for bit.
+  float add(float light, const Eigen::Vector3f& p, const Eigen::Vector3f& n) const;
+  size_t size() const { return count_; }
+
+ private:
+  std::vector<float> x_, y_, z_;  // padded with zeros to a multiple of four
+  size_t count_ = 0;
+  float intensity_ = 0.0f, range_ = 1.0f;
 };
 
 class Renderer {

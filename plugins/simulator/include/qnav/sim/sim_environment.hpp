@@ -99,7 +99,14 @@ class SimEnvironment : public Environment {
   const SimOptions& options() const { return options_; }
   const Episode& episode() const { return episode_; }
   const GoalRegion& goal_region() const;  // of the current episode (built on first use)
-  Observation observe(const QuadrotorState& state);
+  // RGB + depth at `state`; depth only (an empty rgb) when `rgb` is false.
+  Observation observe(const QuadrotorState& state, bool rgb = true);
+  // Which frames of execute() get RGB: the last of each flight always, and of the others every
+  // `every`-th (1, the default: all; 0: none). Colour is half of a frame's render time, and a
+  // navigation loop that perceives only some frames (the frame of each decision, every
+  // memory.frame_stride-th) can say so; the frames it does look at are rendered exactly as
+  // before (qnav::Environment::set_rgb_stride; docs/evaluation_at_scale.md, "Where the time goes").
+  void set_rgb_stride(int every) override { rgb_stride_ = every < 0 ? 0 : every; }
 
  private:
   friend class SimGroundTruth;
@@ -113,6 +120,7 @@ class SimEnvironment : public Environment {
   mutable std::unique_ptr<GoalRegion> goal_region_;
   std::vector<ObjectInstance> objects_;
   std::mt19937_64 noise_rng_;
+  int rgb_stride_ = 1;
 };
 
 // A sub-mesh holding only the triangles of one instance (for unoccluded pixel counts).
