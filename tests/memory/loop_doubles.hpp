@@ -37,6 +37,8 @@ class ScriptedEnvironment final : public Environment {
     return r;
   }
   std::string dataset_name() const override { return "scripted"; }
+  void set_rgb_stride(int every) override { rgb_stride = every; }
+  int rgb_stride = -1;  // what the loop asked for (-1: never asked)
   int executions = 0;
   int collide_on = 0;  // 0: never
   std::vector<Eigen::Vector3d> targets;

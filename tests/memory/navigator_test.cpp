@@ -168,6 +168,7 @@ TEST(Navigator, WithoutPerceptionStagesThereIsNoMemory) {
   EXPECT_FALSE(l.stop->saw_memory);
   EXPECT_TRUE(log.memory_objects.empty());
   EXPECT_EQ(o.object_nodes, 0);
+  EXPECT_EQ(l.env->rgb_stride, 0);  // colour only on the decision frames
 }
 
 // A detector in the pipeline makes the loop build the memory graph every decision and hand
@@ -196,6 +197,7 @@ TEST(Navigator, PerceptionFeedsTheMemoryAndShortcutSuspects) {
   EXPECT_EQ(detector->goal_calls, 1);  // I_g went through the same detector once
   EXPECT_TRUE(l.gen->saw_memory);
   EXPECT_TRUE(l.stop->saw_memory);
+  EXPECT_EQ(l.env->rgb_stride, l.p.settings.memory.frame_stride);  // colour where perception looks
   ASSERT_EQ(log.memory_objects.size(), 3u);  // decisions 0, 1 and the stopping one
   EXPECT_EQ(o.object_nodes, 1);
   EXPECT_EQ(o.observation_nodes, 1);

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -85,6 +86,7 @@ struct Worker {
   bool ready = false;
   bool draining = false;  // told there is no more work (its end of the socket shut)
   const Episode* episode = nullptr;
+  std::string scene;  // of the last episode it was given (its scene cache holds it)
   Clock::time_point started;
 };
 
@@ -197,6 +199,21 @@ EvaluationReport evaluate_in_workers(const std::string& config_yaml, const Datas
 
   Pool pool;
   const size_t slots = std::min(pending.size(), static_cast<size_t>(wo.workers));
+  // Each worker renders on its share of the cores: N workers with a renderer each on every
+  // core would oversubscribe them (the thread count does not change what is rendered). The
+  // children inherit the variable; a value the user set is kept, and the parent's is restored.
+  const char* user_threads = std::getenv("QNAV_RENDER_THREADS");
+  const std::string saved_threads = user_threads ? user_threads : "";
+  if (!user_threads && slots > 0)
+    ::setenv("QNAV_RENDER_THREADS", std::to_string(std::max(1, available_cores() / static_cast<int>(slots))).c_str(), 1);
+  struct RestoreThreads {
+    bool had;
+    std::string value;
+    ~RestoreThreads() {
+      if (had) ::setenv("QNAV_RENDER_THREADS", value.c_str(), 1);
+      else ::unsetenv("QNAV_RENDER_THREADS");
+    }
+  } restore_threads{user_threads != nullptr, saved_threads};
   for (size_t i = 0; i < slots; ++i) pool.workers.push_back(spawn(executable, wo.command));
   int startup_deaths = 0;
 
@@ -210,9 +227,15 @@ EvaluationReport evaluate_in_workers(const std::string& config_yaml, const Datas
   // Gives an idle worker the next episode, or tells it there is none.
   auto assign = [&](Worker& w) {
     while (!pending.empty()) {
-      const Episode* ep = pending.front();
-      pending.pop_front();
+      // The next episode of the scene this worker has loaded, if one is pending (a scene costs
+      // seconds to build); else the next in order. Records do not depend on the order.
+      auto it = std::find_if(pending.begin(), pending.end(),
+                             [&](const Episode* e) { return !w.scene.empty() && e->scene_id == w.scene; });
+      if (it == pending.end()) it = pending.begin();
+      const Episode* ep = *it;
+      pending.erase(it);
       w.episode = ep;
+      w.scene = ep->scene_id;
       w.started = Clock::now();
       if (send_all(w.fd, ep->episode_id + "\n")) return;
       // The worker is gone; its end of file comes next. The episode was never started.

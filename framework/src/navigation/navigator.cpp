@@ -63,6 +63,10 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
   if (p.stop_criterion) p.stop_criterion->reset(goal_image);
 
   Observation obs = p.environment->reset(episode);
+  // Colour is read at decisions (the last frame of each flight) and, with a memory graph, on
+  // every memory.frame_stride-th frame of a flight: the other frames need depth only.
+  const int stride = p.settings.memory.frame_stride;
+  p.environment->set_rgb_stride(has_memory && stride > 0 ? stride : 0);
   // After the environment's reset: a simulated detector reads the new episode's goal image.
   perception.reset(goal_image, episode_seed(static_cast<std::uint64_t>(p.settings.seed), episode.episode_id));
   auto integrate = [&](const Observation& o) {
@@ -95,7 +99,6 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
   double yaw_rate = 0.0;
   int planning_failures = 0;
   FramePerception frame;
-  const int stride = p.settings.memory.frame_stride;
 
   for (int step = 0; step < options.step_limit; ++step) {
     // Detector + encoders -> memory update; matcher -> shortcut suspects.

@@ -50,6 +50,11 @@ class Environment : public Plugin {
   // flying there: trainers (the learned stop's pair sampling) label views anywhere. Call after
   // reset(); environments that cannot place the camera freely (a real drone) throw qnav::Error.
   virtual Observation observe_at(const Pose& pose);
+  // Which frames of execute() need colour: the last one always, and every `every`-th (0: only
+  // the last). The loop calls this after reset() with what its perception reads (the decision
+  // frame and memory.frame_stride), so a simulator may leave out colour nobody looks at; depth
+  // and poses are never affected. The default renders colour on every frame.
+  virtual void set_rgb_stride(int /*every*/) {}
   // Ground truth of the current episode, or null (a real drone has none).
   virtual const GroundTruth* ground_truth() const { return nullptr; }
   // Generates a benchmark split; environments that cannot (a real drone) throw Error.
