@@ -65,6 +65,7 @@ class FuelTour final : public qnav::SelectionPolicy {
   void reset() override {
     tour_.reset();
     planned_.clear();
+    last_step_ = -1;
   }
 
   int select(const qnav::SelectionInput& in) override {
@@ -76,6 +77,17 @@ class FuelTour final : public qnav::SelectionPolicy {
         planned_.push_back(nodes[s].viewpoint);
         return s;
       }
+    }
+    // Asked again in the same decision: the planner found no trajectory to the tour's choice
+    // (the tour measures through unknown space, the planner may not). The best-scoring of the
+    // nodes left (the turn in place among them) rather than the tour's next guess, so a start
+    // boxed in by unknown space looks around instead of failing decision after decision.
+    const bool reselection = in.step == last_step_;
+    last_step_ = in.step;
+    if (reselection) {
+      const int b = best_by_score(nodes, [](const qnav::ActionNode&) { return true; });
+      if (b >= 0) planned_.push_back(nodes[b].viewpoint);
+      return b;
     }
     if (in.map) {
       const TourPlan plan = tour_.plan(*in.map, in.pose, in.velocity, nodes);
@@ -129,6 +141,7 @@ class FuelTour final : public qnav::SelectionPolicy {
   bool debug_ = std::getenv("QNAV_DEBUG_TOUR") != nullptr;  // one line per decision on stderr
   ExplorationTour tour_;
   std::vector<qnav::Viewpoint> planned_;
+  int last_step_ = -1;  // the decision of the last select()
 };
 
 }  // namespace

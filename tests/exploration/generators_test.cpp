@@ -242,11 +242,15 @@ TEST(FuelTourPolicy, ToursTheClustersPrefersShortcutsAndReportsItsPlan) {
   EXPECT_EQ(tour[0].position, nodes[1].viewpoint.position);
   EXPECT_EQ(tour[1].position, nodes[2].viewpoint.position);
   EXPECT_EQ(tour[2].position, nodes[0].viewpoint.position);
+  // Asked again in the same decision (the planner could not reach the choice): the best score.
+  EXPECT_EQ(policy->select(in), 2);
+  in.step = 1;
   nodes[0].kind = ActionNode::Kind::shortcut;
   EXPECT_EQ(policy->select(in), 0);
   // Without a map there is no tour: the best score.
   nodes[0].kind = ActionNode::Kind::exploration;
   in.map = nullptr;
+  in.step = 2;
   EXPECT_EQ(policy->select(in), 2);
 }
 
