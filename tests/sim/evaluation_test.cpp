@@ -248,7 +248,10 @@ TEST(Evaluation, FrontierBaselineIsDeterministic) {
 
 TEST(Evaluation, ViewpointBaselineWritesMapPicturesPerDecision) {
   TinyDataset& t = tiny();
-  Built b(compose("baselines/frontier_viewpoints.yaml", t.root, "task:\n  step_limit: 4\n"));
+  // Twelve decisions: with IG counted in frontier cells the first decisions turn in place
+  // (the current position sees the cells of every cluster in view, a viewpoint only its own
+  // cluster's), then it flies.
+  Built b(compose("baselines/frontier_viewpoints.yaml", t.root, "task:\n  step_limit: 12\n"));
   EvaluationOptions o;
   o.dataset_dir = t.dir;
   o.out_dir = t.root / "results_viewpoints";
