@@ -45,14 +45,19 @@ Eigen::AlignedBox3d planning_window() {
   return Eigen::AlignedBox3d(c - half, c + half);
 }
 
-void esdf_compute(benchmark::State& state) {
-  const OccupancyMap* map = nullptr;
+// The recorded flight's map, or null with the benchmark marked as skipped (and why).
+const OccupancyMap* flight_map_or_skip(benchmark::State& state) {
   try {
-    map = &flight_map();
+    return &flight_map();
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
-    return;
+    return nullptr;
   }
+}
+
+void esdf_compute(benchmark::State& state) {
+  const OccupancyMap* map = flight_map_or_skip(state);
+  if (!map) return;
   const Eigen::AlignedBox3d window = planning_window();
   Esdf esdf;
   esdf.compute(*map, window);  // buffers allocated once, as in the planner
@@ -73,13 +78,8 @@ void esdf_compute(benchmark::State& state) {
 BENCHMARK(esdf_compute)->Name("planning/esdf")->Unit(benchmark::kMillisecond);
 
 void esdf_query(benchmark::State& state) {
-  const OccupancyMap* map = nullptr;
-  try {
-    map = &flight_map();
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
+  const OccupancyMap* map = flight_map_or_skip(state);
+  if (!map) return;
   const Eigen::AlignedBox3d window = planning_window();
   Esdf esdf;
   esdf.compute(*map, window);

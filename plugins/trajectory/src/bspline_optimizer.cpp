@@ -98,30 +98,19 @@ BsplineCostTerms evaluate(const Eigen::MatrixX3d& q, double ts, const DistanceQu
       }
     }
     for (int k = 0; k < S; ++k) {
-      if (lw.velocity > 0.0) {
-        const auto& b = basis.v[k];
-        const Eigen::Vector3d v = b[0] * q0 + b[1] * q1 + b[2] * q2 + b[3] * q3;
-        const double n = v.norm(), e = n - o.v_max;
-        if (e > 0.0) {
-          c.velocity += lw.velocity * w * e * e;
-          if (grad) {
-            const Eigen::RowVector3d g = (2.0 * lw.velocity * w * e / n) * v.transpose();
-            for (int m = 0; m < 4; ++m) grad->row(i + m) += b[m] * g;
-          }
+      // Eq. 5's hinge φ(|x| - limit) on speed and acceleration, with its gradient.
+      auto hinge = [&](const auto& b, double weight, double limit, double& term) {
+        const Eigen::Vector3d x = b[0] * q0 + b[1] * q1 + b[2] * q2 + b[3] * q3;
+        const double n = x.norm(), e = n - limit;
+        if (e <= 0.0) return;
+        term += weight * w * e * e;
+        if (grad) {
+          const Eigen::RowVector3d g = (2.0 * weight * w * e / n) * x.transpose();
+          for (int m = 0; m < 4; ++m) grad->row(i + m) += b[m] * g;
         }
-      }
-      if (lw.acceleration > 0.0) {
-        const auto& b = basis.a[k];
-        const Eigen::Vector3d a = b[0] * q0 + b[1] * q1 + b[2] * q2 + b[3] * q3;
-        const double n = a.norm(), e = n - o.a_max;
-        if (e > 0.0) {
-          c.acceleration += lw.acceleration * w * e * e;
-          if (grad) {
-            const Eigen::RowVector3d g = (2.0 * lw.acceleration * w * e / n) * a.transpose();
-            for (int m = 0; m < 4; ++m) grad->row(i + m) += b[m] * g;
-          }
-        }
-      }
+      };
+      if (lw.velocity > 0.0) hinge(basis.v[k], lw.velocity, o.v_max, c.velocity);
+      if (lw.acceleration > 0.0) hinge(basis.a[k], lw.acceleration, o.a_max, c.acceleration);
       if (use_distance) {
         const auto& b = basis.p[k];
         const Eigen::Vector3d p = b[0] * q0 + b[1] * q1 + b[2] * q2 + b[3] * q3;
