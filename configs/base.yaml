@@ -45,6 +45,7 @@ policy:                    # graph encoder + pointer-network decoder
   layers: 2
   heads: 4
   decoder_layers: 2
+  cross_layer: true        # Eq. 7: object-to-observation passing (false: the fusion ablation)
 
 memory:                    # the memory graph's update rules (Eq. 1, 2); defaults documented in docs/perception.md
   observation_similarity: 0.9

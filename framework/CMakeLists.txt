@@ -30,6 +30,8 @@ add_library(qnav SHARED
   src/evaluation/exploration.cpp
   src/evaluation/perception_matching.cpp
   src/evaluation/perception_report.cpp
+  src/evaluation/paper_tables.cpp
+  src/evaluation/results_table.cpp
   src/planning/grid_search.cpp
   src/planning/time_parametrization.cpp
   src/planning/map_safety.cpp

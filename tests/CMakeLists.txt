@@ -28,6 +28,8 @@ add_executable(qnav_tests
   label_encoders_test.cpp
   metrics_test.cpp
   results_folder_test.cpp
+  results_table_test.cpp
+  table_cli_test.cpp
   perception_report_test.cpp
   success_test.cpp
   memory/memory_graph_test.cpp
@@ -120,6 +122,15 @@ target_compile_definitions(qnav_siamese_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${Q
 target_include_directories(qnav_siamese_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(qnav_siamese_tests qnav_plugin_siamese_stop qnav_plugin_orb_matcher)
 gtest_discover_tests(qnav_siamese_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+
+# The learned action-node policy (plugins/gnn_policy): the graph it reads, the network,
+# checkpoints, the expert, GAE, training steps on a synthetic problem and the plugin.
+add_executable(qnav_gnn_tests test_util.cpp policy/gnn_policy_test.cpp)
+target_link_libraries(qnav_gnn_tests PRIVATE qnav_gnn qnav qnav_warnings GTest::gtest_main)
+target_compile_definitions(qnav_gnn_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
+target_include_directories(qnav_gnn_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(qnav_gnn_tests qnav_plugin_gnn_pointer)
+gtest_discover_tests(qnav_gnn_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 
 # The `torchscript` detector and feature matcher (plugins/torchscript_detector,
 # plugins/torchscript_matcher) on small TorchScript models the test defines and saves itself.

@@ -264,6 +264,11 @@ EvaluationOptions eval_options(const Settings& s, const Environment& environment
 
 }  // namespace
 
+std::string eval_results_folder(const std::string& file, const Settings& settings) {
+  if (!settings.eval.out.empty()) return settings.eval.out;
+  return (fs::path("results") / fs::path(file).stem()).string();
+}
+
 int run_eval(const Args& args) {
   std::vector<std::pair<std::string, std::string>> opts;
   const Args rest = take_options(args, opts, {"--out", "--shard"}, {});
@@ -298,8 +303,7 @@ int run_eval(const Args& args) {
   }
   if (!environment) return fail("pipeline.environment: 'qnav eval' needs an environment");
   std::string out = option(opts, "--out");
-  if (out.empty()) out = settings.eval.out;
-  if (out.empty()) out = (fs::path("results") / fs::path(file).stem()).string();
+  if (out.empty()) out = eval_results_folder(file, settings);
   if (sharded) out = (fs::path(out) / shard_folder_name(shard)).string();
   EvaluationOptions opt = eval_options(settings, *environment, out);
   opt.shard = shard;

@@ -35,6 +35,10 @@ void help_eval();
 int run_eval(const Args& args);
 // The worker process of `qnav eval` (eval.workers): hidden from the help, started by run_eval.
 int run_eval_worker(const Args& args);
+// The folder `qnav eval FILE` writes into without --out: eval.out, else results/<file's stem>.
+std::string eval_results_folder(const std::string& file, const Settings& settings);
+void help_table();
+int run_table(const Args& args);
 void help_merge();
 int run_merge(const Args& args);
 void help_explore();
@@ -44,6 +48,8 @@ int run_perception(const Args& args);
 void help_docs();
 void help_train_stop();
 int run_train_stop(const Args& args);
+void help_train();
+int run_train(const Args& args);
 
 // Helpers shared by the subcommands.
 bool wants_help(const Args& args);

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "qnav/error.hpp"
+
 namespace qnav {
 
 Interval wilson_interval(int k, int n, double z) {
@@ -132,6 +134,95 @@ std::string summary_json(const Summary& s) {
                    {"oracles", nlohmann::json::array()}};
   for (const auto& o : s.oracles) j["oracles"].push_back({{"key_path", o.key_path}, {"type", o.type}});
   return j.dump(2) + "\n";
+}
+
+namespace {
+
+// One split of summary_json. The rates, their intervals and the counts are required (a table
+// without them would be wrong, not short); the means and flight figures default to a summary
+// written before they existed.
+SplitMetrics split_from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw Error(where + ": not an object");
+  SplitMetrics m;
+  auto number = [&](const char* key) {
+    const auto it = j.find(key);
+    if (it == j.end()) throw Error(where + "." + key + ": missing");
+    if (!it->is_number()) throw Error(where + "." + key + ": not a number");
+    return it->get<double>();
+  };
+  auto count = [&](const char* key) {
+    const auto it = j.find(key);
+    if (it == j.end()) throw Error(where + "." + key + ": missing");
+    if (!it->is_number_integer()) throw Error(where + "." + key + ": not an integer");
+    return it->get<int>();
+  };
+  auto optional = [&](const char* key, double fallback) {
+    const auto it = j.find(key);
+    return it != j.end() && it->is_number() ? it->get<double>() : fallback;
+  };
+  auto interval = [&](const char* key) {
+    const auto it = j.find(key);
+    if (it == j.end()) throw Error(where + "." + key + ": missing");
+    if (!it->is_array() || it->size() != 2 || !(*it)[0].is_number() || !(*it)[1].is_number())
+      throw Error(where + "." + key + ": not a [lo, hi] pair of numbers");
+    return Interval{(*it)[0].get<double>(), (*it)[1].get<double>()};
+  };
+  m.n = count("n");
+  m.sr = number("SR");
+  m.spl = number("SPL");
+  m.cfr = number("CFR");
+  m.sr_ci = interval("SR_ci95");
+  m.spl_ci = interval("SPL_ci95");
+  m.cfr_ci = interval("CFR_ci95");
+  m.successes = count("successes");
+  m.failures = count("failures");
+  m.collision_failures = count("collision_failures");
+  m.errors = static_cast<int>(optional("errors", 0));
+  m.mean_path_length = optional("mean_path_length", 0.0);
+  m.mean_object_nodes = optional("mean_object_nodes", 0.0);
+  m.mean_observation_nodes = optional("mean_observation_nodes", 0.0);
+  m.mean_shortcut_triggers = optional("mean_shortcut_triggers", 0.0);
+  m.mean_flight_time = optional("mean_flight_time", 0.0);
+  m.max_speed = optional("max_speed", 0.0);
+  m.max_acceleration = optional("max_acceleration", 0.0);
+  m.max_reference_speed = optional("max_reference_speed", 0.0);
+  m.max_reference_acceleration = optional("max_reference_acceleration", 0.0);
+  m.min_clearance = optional("min_clearance", -1.0);
+  return m;
+}
+
+}  // namespace
+
+Summary summary_from_json(const std::string& text, const std::string& source) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(source + ": not JSON (" + e.what() + ")");
+  }
+  if (!j.is_object()) throw Error(source + ": not a summary (a JSON object with overall, easy, medium, hard)");
+  Summary s;
+  const std::pair<const char*, SplitMetrics*> splits[] = {
+      {"overall", &s.overall}, {"easy", &s.easy}, {"medium", &s.medium}, {"hard", &s.hard}};
+  for (const auto& [name, m] : splits) {
+    if (!j.contains(name)) throw Error(source + ": " + name + ": missing");
+    *m = split_from_json(j[name], source + ": " + name);
+    s.has_memory = s.has_memory || m->mean_object_nodes != 0 || m->mean_observation_nodes != 0 ||
+                   m->mean_shortcut_triggers != 0;
+    s.has_flight = s.has_flight || m->mean_flight_time > 0;
+  }
+  // Required: without the list an oracle run could not be told from one without oracles, and
+  // a table would show its numbers unmarked.
+  const auto it = j.find("oracles");
+  if (it == j.end()) throw Error(source + ": oracles: missing (the stages that read ground truth must be named)");
+  if (!it->is_array()) throw Error(source + ": oracles: not a list");
+  for (const auto& o : *it) {
+    if (!o.is_object() || !o.contains("key_path") || !o["key_path"].is_string() || !o.contains("type") ||
+        !o["type"].is_string())
+      throw Error(source + ": oracles: each entry needs string key_path and type");
+    s.oracles.push_back({o["key_path"].get<std::string>(), o["type"].get<std::string>()});
+  }
+  return s;
 }
 
 std::string summary_markdown(const Summary& s, const std::string& title) {

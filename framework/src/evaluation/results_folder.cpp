@@ -211,6 +211,13 @@ void ResultsFolder::append(const EpisodeRecord& record) {
   finished_.push_back(record);
 }
 
+Summary read_summary(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw Error(dir.string() + ": no such results folder");
+  const fs::path file = dir / "summary.json";
+  if (!fs::is_regular_file(file)) throw Error(file.string() + ": missing (the folder holds no summary)");
+  return summary_from_json(read_text_file(file), file.string());
+}
+
 void ResultsFolder::write_summary(const Summary& summary, const std::string& title) const {
   auto write_atomic = [&](const std::string& name, const std::string& text) {
     const fs::path tmp = dir_ / (name + ".tmp");

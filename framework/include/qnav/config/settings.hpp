@@ -59,6 +59,7 @@ struct RewardSettings {
 // Graph encoder + pointer decoder sizes ("Implementation Details").
 struct PolicySettings {
   int hidden_size = 128, layers = 2, heads = 4, decoder_layers = 2;
+  bool cross_layer = true;  // Eq. 7 (false: the "w/o Obj-to-Obs Feature Fusion" ablation)
 };
 
 // `qnav dataset`: which split to generate and where datasets live.

@@ -65,6 +65,11 @@ std::string oracle_line(const std::vector<OracleStage>& oracles);
 // {"overall": {...}, "easy": {"n", "SR", "SPL", "CFR", ...}, "medium": {...}, "hard": {...},
 //  "oracles": [{"key_path", "type"}, ...]}
 std::string summary_json(const Summary& s);
+// The inverse of summary_json, for tools that read finished results folders (`qnav table`).
+// has_memory and has_flight are derived from the numbers (non-zero memory means, flight time).
+// Throws Error ("<source>: ...") when the text is not such a summary: not JSON, a split or a
+// metric missing, a value of the wrong type.
+Summary summary_from_json(const std::string& text, const std::string& source);
 // A Markdown table of the same numbers, with the ORACLE line when oracles is not empty and the
 // memory columns when has_memory.
 std::string summary_markdown(const Summary& s, const std::string& title);

@@ -35,6 +35,9 @@ std::string read_text_file(const std::filesystem::path& file);
 DatasetStamp read_dataset_stamp(const std::filesystem::path& file);
 // "DIR (name/split, seed S, N episodes, fingerprint F)", for messages.
 std::string describe_dataset(const DatasetStamp& dataset);
+// A folder's summary.json, read back (summary_from_json). Throws Error naming the folder when
+// it does not exist, and summary.json when it is missing or not a summary.
+Summary read_summary(const std::filesystem::path& dir);
 // The config text without its `eval` section: which episodes run, pictures, workers and the
 // output folder do not change a result, so records of configs with equal identities belong
 // together (a resume, the shards of one run).

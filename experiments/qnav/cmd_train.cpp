@@ -1,0 +1,138 @@
+// qnav train CONFIG [options] [key.path=value ...]: trains the learned action-node policy
+// (selection_policy type 'gnn_pointer') on the train split: DAgger imitation of a privileged
+// expert, then PPO (libqnav_gnn does the work; this file parses and wires).
+#include <dlfcn.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "commands.hpp"
+#include "qnav/config/config.hpp"
+#include "qnav/episode_io.hpp"
+#include "qnav/gnn_policy/policy_trainer.hpp"
+#include "qnav/pipeline.hpp"
+
+namespace fs = std::filesystem;
+
+namespace qnav::cli {
+
+void help_train() {
+  const gnn::PolicyTrainingOptions d;
+  std::cout
+      << "usage: qnav train CONFIG [--out DIR] [--fresh] [--scenes N] [--dagger-iterations N]\n"
+         "                  [--episodes-per-iteration N] [--ppo-iterations N] [--ppo-episodes N]\n"
+         "                  [--validation-episodes N] [--step-limit N] [key.path=value ...]\n\n"
+         "Trains the learned action-node policy (selection_policy type 'gnn_pointer') for the config's\n"
+         "perception and node generators, on the TRAIN split only (generated first when missing). The\n"
+         "network's sizes come from the config's policy: section (policy.cross_layer=false trains the\n"
+         "w/o Obj-to-Obs Feature Fusion ablation), the rewards from reward: (Eq. 2). Phase 1 imitates a\n"
+         "privileged expert (the node with the shortest true path to the goal) with DAgger; phase 2\n"
+         "fine-tunes with PPO. A fifth of the used train scenes is held out for validation; the\n"
+         "checkpoint with the best validation SR is kept. Seeded by the config's seed; a killed run\n"
+         "rerun with the same command resumes at its last finished iteration.\n\n"
+         "  --out DIR                  output folder (default results/train/<config name>)\n"
+         "  --fresh                    start from iteration 0 (deletes the folder's state)\n"
+         "  --scenes N                 train scenes used (default "
+      << d.max_scenes << ")\n"
+      << "  --dagger-iterations N      imitation iterations (default " << d.dagger_iterations << ")\n"
+      << "  --episodes-per-iteration N episodes per imitation iteration (default " << d.episodes_per_iteration << ")\n"
+      << "  --imitation-epochs N       passes over the aggregate set per iteration (default " << d.imitation_epochs
+      << ")\n"
+      << "  --ppo-iterations N         PPO iterations (default " << d.ppo_iterations << ")\n"
+      << "  --ppo-episodes N           episodes per PPO iteration (default " << d.ppo_episodes << ")\n"
+      << "  --validation-episodes N    held-out episodes flown after each iteration (default "
+      << d.validation_episodes << ")\n"
+      << "  --step-limit N             decisions per training episode (default " << d.step_limit << ")\n\n"
+      << "Writes DIR/gnn_pointer.pt (set pipeline.selection_policy.checkpoint to it), curves.csv,\n"
+         "learning_curve.png, summary.md, and the resumable state (samples.bin, last.pt, state.txt).\n";
+}
+
+int run_train(const Args& args) {
+  Args rest;
+  gnn::PolicyTrainingOptions o;
+  std::string out;
+  auto value = [&](size_t& i, const std::string& name) -> int {
+    if (i + 1 >= args.size()) throw Error("train: " + name + " needs a value");
+    const int v = std::stoi(args[++i]);
+    if (v < 0) throw Error("train: " + name + " must be at least 0");
+    return v;
+  };
+  try {
+    for (size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (a == "--out") {
+        if (i + 1 >= args.size()) return usage_error("train: --out needs a folder", help_train);
+        out = args[++i];
+      } else if (a == "--fresh") o.resume = false;
+      else if (a == "--scenes") o.max_scenes = value(i, a);
+      else if (a == "--dagger-iterations") o.dagger_iterations = value(i, a);
+      else if (a == "--episodes-per-iteration") o.episodes_per_iteration = value(i, a);
+      else if (a == "--imitation-epochs") o.imitation_epochs = value(i, a);
+      else if (a == "--ppo-iterations") o.ppo_iterations = value(i, a);
+      else if (a == "--ppo-episodes") o.ppo_episodes = value(i, a);
+      else if (a == "--validation-episodes") o.validation_episodes = value(i, a);
+      else if (a == "--step-limit") o.step_limit = value(i, a);
+      else rest.push_back(a);
+    }
+  } catch (const std::logic_error&) {
+    return usage_error("train: a numeric option has a value that is not a number", help_train);
+  } catch (const Error& e) {
+    return usage_error(e.what(), help_train);
+  }
+  if (o.max_scenes < 2 || o.dagger_iterations + o.ppo_iterations < 1 || o.validation_episodes < 1 ||
+      o.step_limit < 1 || (o.dagger_iterations > 0 && o.episodes_per_iteration < 1) ||
+      (o.ppo_iterations > 0 && o.ppo_episodes < 1))
+    return usage_error("train: --scenes must be at least 2, the iterations at least 1 in all, and the episode "
+                       "counts and --step-limit at least 1",
+                       help_train);
+  std::string file, error;
+  std::vector<std::string> overrides;
+  if (!split_config_args(rest, file, overrides, error)) return usage_error("train: " + error, help_train);
+  for (const auto& ov : overrides)
+    if (ov.rfind("dataset.split=", 0) == 0 && ov != "dataset.split=train")
+      return fail("train: '" + ov + "': the policy is trained on the train split only (test scenes are never "
+                  "trained on)");
+  overrides.push_back("dataset.split=train");
+  // The slot is borrowed by the trainer's rollout policy; the configured one may have no
+  // checkpoint yet.
+  overrides.push_back("pipeline.selection_policy={type: nearest}");
+  const Config config = Config::load(file, overrides);
+  const auto owned = Pipeline::build(config, PluginRegistry::global());
+  Pipeline& pipeline = *owned;
+  if (!pipeline.environment) return fail("pipeline.environment: 'qnav train' needs an environment");
+  const Settings& s = pipeline.settings;
+  const fs::path dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), "train");
+  if (!fs::exists(dir / "episodes.json")) {
+    std::cout << "train: no train split at " << dir.string() << "; generating it\n";
+    Args dataset_args{file};
+    dataset_args.insert(dataset_args.end(), overrides.begin(), overrides.end());
+    if (const int rc = run_dataset(dataset_args); rc != 0) return rc;
+  }
+  Dataset dataset;
+  const std::string why = load_matching_dataset(dir, file, config, s, dataset);
+  if (!why.empty()) return fail(why);
+
+  o.out = out.empty() ? fs::path("results") / "train" / fs::path(file).stem() : fs::path(out);
+  o.seed = static_cast<std::uint64_t>(s.seed);
+  o.shape.hidden = s.policy.hidden_size;
+  o.shape.layers = s.policy.layers;
+  o.shape.heads = s.policy.heads;
+  o.shape.decoder_layers = s.policy.decoder_layers;
+  o.shape.cross_layer = s.policy.cross_layer;
+  o.reward = s.reward;
+  // libqnav_gnn (and LibTorch with it) is opened here only, never at qnav's start; it stays
+  // loaded until exit (torch keeps static state that must not be unloaded).
+  void* lib = dlopen(gnn::kTrainerLibrary, RTLD_NOW | RTLD_LOCAL);
+  if (!lib) return fail(std::string("train: cannot open the learned policy's library: ") + dlerror());
+  using EntryFn = const gnn::TrainerEntry* (*)();
+  auto entry = reinterpret_cast<EntryFn>(dlsym(lib, gnn::kTrainerEntrySymbol));
+  if (!entry || !entry()->train_policy)
+    return fail(std::string("train: ") + gnn::kTrainerLibrary + " has no " + gnn::kTrainerEntrySymbol);
+  const gnn::PolicyTrainingReport r = entry()->train_policy(pipeline, dataset, dir, o, std::cout);
+  std::cout << "\n" << std::ifstream(o.out / "summary.md").rdbuf() << "\ncheckpoint: " << r.checkpoint.string()
+            << "\nresults: " << o.out.string() << "/summary.md, curves.csv, learning_curve.png\n";
+  return 0;
+}
+
+}  // namespace qnav::cli
