@@ -64,7 +64,8 @@ add_executable(qnav_sim_tests
   sim/evaluation_test.cpp
   sim/map_agreement_test.cpp
   sim/perception_report_test.cpp
-  sim/eval_scale_test.cpp)
+  sim/eval_scale_test.cpp
+  sim/train_policy_test.cpp)
 target_link_libraries(qnav_sim_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)
 target_compile_definitions(qnav_sim_tests PRIVATE
   QNAV_TEST_PLUGIN_ROOT="${QNAV_TEST_PLUGIN_ROOT}"
@@ -80,6 +81,8 @@ add_dependencies(qnav_sim_tests qnav_plugin_test_crash)
 # `qnav perception` on configs/methods/ours_greedy.yaml (sim/perception_report_test.cpp).
 add_dependencies(qnav_sim_tests qnav_cli qnav_plugin_simulated_detector qnav_plugin_histogram_encoders
   qnav_plugin_wordnet_label qnav_plugin_object_viewpoints qnav_plugin_memory_greedy qnav_plugin_goal_object_stop)
+# `qnav train` on configs/methods/ours.yaml (sim/train_policy_test.cpp).
+add_dependencies(qnav_sim_tests qnav_gnn qnav_plugin_gnn_pointer)
 gtest_discover_tests(qnav_sim_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
 add_executable(qnav_sim_fast_tests test_util.cpp sim/fast/renderer_test.cpp sim/fast/collision_test.cpp sim/fast/scene_io_test.cpp sim/fast/grid_search_test.cpp sim/fast/parallel_ranges_test.cpp)
 target_link_libraries(qnav_sim_fast_tests PRIVATE qnav_simulator qnav qnav_warnings GTest::gtest_main)

@@ -22,12 +22,14 @@ void help_train() {
   std::cout
       << "usage: qnav train CONFIG [--out DIR] [--fresh] [--scenes N] [--dagger-iterations N]\n"
          "                  [--episodes-per-iteration N] [--ppo-iterations N] [--ppo-episodes N]\n"
-         "                  [--validation-episodes N] [--step-limit N] [key.path=value ...]\n\n"
+         "                  [--imitation-epochs N] [--validation-episodes N] [--step-limit N]\n"
+         "                  [--validation-step-limit N] [key.path=value ...]\n\n"
          "Trains the learned action-node policy (selection_policy type 'gnn_pointer') for the config's\n"
          "perception and node generators, on the TRAIN split only (generated first when missing). The\n"
          "network's sizes come from the config's policy: section (policy.cross_layer=false trains the\n"
          "w/o Obj-to-Obs Feature Fusion ablation), the rewards from reward: (Eq. 2). Phase 1 imitates a\n"
-         "privileged expert (the node with the shortest true path to the goal) with DAgger; phase 2\n"
+         "privileged expert with DAgger (its label: a softmax over each node's flight D_i plus the true\n"
+         "shortest path from it to the goal's success region); phase 2\n"
          "fine-tunes with PPO. A fifth of the used train scenes is held out for validation; the\n"
          "checkpoint with the best validation SR is kept. Seeded by the config's seed; a killed run\n"
          "rerun with the same command resumes at its last finished iteration.\n\n"
@@ -43,9 +45,10 @@ void help_train() {
       << "  --ppo-episodes N           episodes per PPO iteration (default " << d.ppo_episodes << ")\n"
       << "  --validation-episodes N    held-out episodes flown after each iteration (default "
       << d.validation_episodes << ")\n"
-      << "  --step-limit N             decisions per training episode (default " << d.step_limit << ")\n\n"
+      << "  --step-limit N             decisions per training episode (default " << d.step_limit << ")\n"
+      << "  --validation-step-limit N  decisions per validation episode (default: task.step_limit)\n\n"
       << "Writes DIR/gnn_pointer.pt (set pipeline.selection_policy.checkpoint to it), curves.csv,\n"
-         "learning_curve.png, summary.md, and the resumable state (samples.bin, last.pt, state.txt).\n";
+         "learning_curve.png, summary.md, and the resumable state (samples.bin, iteration_N.pt, state.txt).\n";
 }
 
 int run_train(const Args& args) {
@@ -73,6 +76,7 @@ int run_train(const Args& args) {
       else if (a == "--ppo-episodes") o.ppo_episodes = value(i, a);
       else if (a == "--validation-episodes") o.validation_episodes = value(i, a);
       else if (a == "--step-limit") o.step_limit = value(i, a);
+      else if (a == "--validation-step-limit") o.validation_step_limit = value(i, a);
       else rest.push_back(a);
     }
   } catch (const std::logic_error&) {

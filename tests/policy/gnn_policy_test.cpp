@@ -1,7 +1,8 @@
 // The learned action-node policy (plugins/gnn_policy): the graph it reads from a memory graph
 // the test fills, the network (probabilities, invariance to node order, batches that do not
 // leak into each other, gradients reaching every layer, the cross-layer switch), checkpoints
-// (round trip, other shapes and files refused), the expert's label, GAE, PPO and imitation
+// (round trip; missing files, files that are not checkpoints and graphs of another g^obs
+// width refused), the expert's label, GAE, PPO and imitation
 // steps on a synthetic decision problem, and the `gnn_pointer` plugin.
 #include <gtest/gtest.h>
 
@@ -262,8 +263,8 @@ TEST(PolicyNet, IsInvariantToTheOrderOfNodes) {
 }
 
 TEST(PolicyNet, GraphsInOneBatchDoNotSeeEachOther) {
-  // The imitation loss of a batch is the mean of its graphs' losses: padding, masks and the
-  // per-graph softmax keep the graphs apart.
+  // The imitation loss of a batch is the mean of its graphs' losses: the stacked node sets,
+  // offset edge indices and the per-graph softmax keep the graphs apart.
   PolicyNet net(small_shape(), 1);
   PolicyOptimizer opt(net, 1e-3);
   std::vector<Sample> s(3);

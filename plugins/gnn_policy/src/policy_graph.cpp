@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <unordered_map>
 
 #include "qnav/error.hpp"
 #include "qnav/memory/memory_graph.hpp"
@@ -36,16 +37,21 @@ PolicyGraph build_policy_graph(const SelectionInput& in, const GraphOptions& opt
 
   // ---- observation layer: f^obs = (r^obs, g^obs, c^obs) read as [cos(r^obs, g^obs),
   // c^obs in the drone frame (3), its distance, age, is-current, objects seen / 10].
-  std::vector<int> row_of_observation;
+  // Rows by node id (the memory's ids are not promised to be indices).
+  std::unordered_map<int, int> row_of_observation, row_of_object;
+  auto observation_row = [&](int id) {
+    const auto it = row_of_observation.find(id);
+    return it == row_of_observation.end() ? -1 : it->second;
+  };
   if (memory) {
     const auto& obs = memory->observations();
-    row_of_observation.assign(obs.size(), -1);
+    for (const auto& n : obs) row_of_observation.emplace(n.id, g.observations++);
+    for (const auto& n : memory->objects()) row_of_object.emplace(n.id, static_cast<int>(row_of_object.size()));
     std::vector<int> seen(obs.size(), 0);
     for (const auto& e : memory->object_edges())
-      if (e.observation >= 0 && e.observation < static_cast<int>(seen.size())) ++seen[e.observation];
+      if (observation_row(e.observation) >= 0) ++seen[observation_row(e.observation)];
     for (size_t i = 0; i < obs.size(); ++i) {
       const ObservationNode& n = obs[i];
-      row_of_observation[i] = g.observations++;
       const Eigen::Vector3d p = local(n.position, pose);
       const float row[kObservationFeatures] = {
           f(n.goal_similarity), f(p.x()), f(p.y()), f(p.z()),
@@ -54,10 +60,11 @@ PolicyGraph build_policy_graph(const SelectionInput& in, const GraphOptions& opt
       g.observation_features.insert(g.observation_features.end(), row, row + kObservationFeatures);
     }
     for (const auto& [a, b] : memory->temporal_edges()) {
-      if (a < 0 || b < 0 || a >= static_cast<int>(obs.size()) || b >= static_cast<int>(obs.size())) continue;
-      const float d = f((obs[a].position - obs[b].position).norm() / kPositionScale);
-      g.observation_edges.push_back({row_of_observation[a], row_of_observation[b], d});
-      g.observation_edges.push_back({row_of_observation[b], row_of_observation[a], d});
+      const int ra = observation_row(a), rb = observation_row(b);
+      if (ra < 0 || rb < 0) continue;
+      const float d = f((obs[ra].position - obs[rb].position).norm() / kPositionScale);
+      g.observation_edges.push_back({ra, rb, d});
+      g.observation_edges.push_back({rb, ra, d});
     }
 
     // ---- object layer: f^obj = (r^obj_t, r^obj_g, c^obj_t, c^obj_g, b^obj_t) read as
@@ -79,10 +86,10 @@ PolicyGraph build_policy_graph(const SelectionInput& in, const GraphOptions& opt
       g.object_features.insert(g.object_features.end(), row, row + kObjectFeatures);
     }
     for (const auto& e : memory->object_edges()) {
-      if (e.object < 0 || e.object >= g.objects || e.observation < 0 ||
-          e.observation >= static_cast<int>(row_of_observation.size()))
-        continue;
-      g.object_edges.push_back({e.object, row_of_observation[e.observation], f(e.distance / kPositionScale)});
+      const auto obj = row_of_object.find(e.object);
+      const int o = observation_row(e.observation);
+      if (obj == row_of_object.end() || o < 0) continue;
+      g.object_edges.push_back({obj->second, o, f(e.distance / kPositionScale)});
     }
   }
 
@@ -107,9 +114,7 @@ PolicyGraph build_policy_graph(const SelectionInput& in, const GraphOptions& opt
     const double D = n.path_length >= 0 ? n.path_length : (n.viewpoint.position - pose.position).norm();
     const double rank = hi[k] > lo[k] ? (n.viewpoint.score - lo[k]) / (hi[k] - lo[k]) : 1.0;
     const Eigen::Vector3d p = local(n.viewpoint.position, pose);
-    int link = -1;
-    if (memory && n.observation_node >= 0 && n.observation_node < static_cast<int>(row_of_observation.size()))
-      link = row_of_observation[n.observation_node];
+    const int link = memory ? observation_row(n.observation_node) : -1;
     const float row[kActionFeatures] = {
         static_cast<float>(k), f(information), f(ig), f(D / kDistanceScale),
         f(std::abs(wrap(n.viewpoint.yaw - pose.yaw())) / M_PI), link >= 0 ? f(n.edge_weight / kDistanceScale) : 0.0f,

@@ -1,6 +1,6 @@
 // The one LibTorch translation unit of the learned action-node policy: the network (Eq. 6-9,
-// pointer decoder, value head), padded batches of graphs, the checkpoint and the two training
-// steps (imitation, PPO).
+// pointer decoder, value head), batches of graphs (stacked nodes, index-list edges), the
+// checkpoint and the two training steps (imitation, PPO).
 #include "qnav/gnn_policy/policy_net.hpp"
 
 #include <torch/torch.h>
@@ -50,6 +50,20 @@ Batch collate(const std::vector<const PolicyGraph*>& graphs, int goal_width) {
   std::int64_t no = 0, nj = 0, na = 0;
   for (std::int64_t gi = 0; gi < b.graphs; ++gi) {
     const PolicyGraph& g = *graphs[gi];
+    // Sizes and indices are checked here, not trusted: a hand-built graph that disagrees with
+    // itself would otherwise read out of bounds.
+    const auto bad = [](const std::string& what) { return Error("gnn policy: an inconsistent graph (" + what + ")"); };
+    if (g.observation_features.size() != size_t(g.observations) * kObservationFeatures ||
+        g.object_features.size() != size_t(g.objects) * kObjectFeatures ||
+        g.action_features.size() != size_t(g.actions) * kActionFeatures ||
+        g.action_observation.size() != size_t(g.actions) || g.state.size() != size_t(kStateFeatures))
+      throw bad("feature rows");
+    for (int link : g.action_observation)
+      if (link < -1 || link >= g.observations) throw bad("an action node's observation link");
+    for (const GraphEdge& e : g.observation_edges)
+      if (e.from < 0 || e.to < 0 || e.from >= g.observations || e.to >= g.observations) throw bad("an observation edge");
+    for (const GraphEdge& e : g.object_edges)
+      if (e.from < 0 || e.to < 0 || e.from >= g.objects || e.to >= g.observations) throw bad("an object edge");
     if (g.goal_embedding() != goal_width)
       throw Error("gnn policy: a graph's goal embedding g^obs has " + std::to_string(g.goal_embedding()) +
                   " values, the network takes " + std::to_string(goal_width));
@@ -131,7 +145,8 @@ struct EncoderLayerImpl : torch::nn::Module {
         w_edge(register_module("w_edge", torch::nn::Linear(2, heads))),
         w_cross(register_module("w_cross", torch::nn::Linear(torch::nn::LinearOptions(hidden, hidden).bias(false)))),
         w_query(register_module("w_query", torch::nn::Linear(torch::nn::LinearOptions(hidden, hidden).bias(false)))),
-        w_cross_edge(register_module("w_cross_edge", torch::nn::Linear(1, heads))),
+        // No bias: a constant per head shifts every logit of a softmax segment alike (no effect).
+        w_cross_edge(register_module("w_cross_edge", torch::nn::Linear(torch::nn::LinearOptions(1, heads).bias(false)))),
         mlp_obs(register_module("mlp_obs", mlp(2 * hidden, hidden, hidden))),
         norm_obs(register_module("norm_obs", torch::nn::LayerNorm(torch::nn::LayerNormOptions({hidden})))),
         w_c(register_module("w_c", torch::nn::Linear(hidden, hidden))),
@@ -202,7 +217,8 @@ struct PolicyModuleImpl : torch::nn::Module {
       pointer_mlp->push_back(torch::nn::Linear(H, H));
       pointer_mlp->push_back(torch::nn::Tanh());
     }
-    pointer_mlp->push_back(torch::nn::Linear(H, 1));
+    // No bias on the score: a constant shifts all of a graph's logits alike.
+    pointer_mlp->push_back(torch::nn::Linear(torch::nn::LinearOptions(H, 1).bias(false)));
     value_head = register_module("value_head", mlp(4 * H, H, 1));
   }
 
@@ -454,7 +470,12 @@ Losses PolicyOptimizer::ppo_step(const std::vector<const Sample*>& batch, const 
   const Batch b = collate(graphs_of(batch), impl_->net->shape().goal_embedding);
   auto [log_p, value] = net->forward(b);
   std::vector<std::int64_t> rows;
-  for (size_t i = 0; i < batch.size(); ++i) rows.push_back(b.act_offset[i] + std::max(0, batch[i]->action));
+  for (size_t i = 0; i < batch.size(); ++i) {
+    if (batch[i]->action < 0 || batch[i]->action >= batch[i]->graph.actions)
+      throw Error("gnn policy: a PPO sample whose action " + std::to_string(batch[i]->action) + " is not one of its " +
+                  std::to_string(batch[i]->graph.actions) + " action nodes");
+    rows.push_back(b.act_offset[i] + batch[i]->action);
+  }
   const Tensor new_logp = log_p.index_select(0, torch::tensor(rows, torch::kLong));
   Tensor adv = column(batch, &Sample::advantage);
   if (batch.size() > 1) adv = (adv - adv.mean()) / (adv.std() + 1e-8);

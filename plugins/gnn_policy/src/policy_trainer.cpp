@@ -195,6 +195,8 @@ struct State {
   long env_steps = 0;
   int episodes = 0;
   size_t sample_bytes = 0;
+  int best_iteration = -1;
+  std::string options;  // the run's settings: a resume must not mix two
 };
 
 State read_state(const fs::path& file) {
@@ -206,6 +208,8 @@ State read_state(const fs::path& file) {
     else if (key == "env_steps") in >> s.env_steps;
     else if (key == "episodes") in >> s.episodes;
     else if (key == "sample_bytes") in >> s.sample_bytes;
+    else if (key == "best_iteration") in >> s.best_iteration;
+    else if (key == "options") std::getline(in >> std::ws, s.options);
     else throw Error(file.string() + ": unknown entry '" + key + "'");
   }
   return s;
@@ -214,9 +218,32 @@ State read_state(const fs::path& file) {
 void write_state(const fs::path& file, const State& s) {
   std::ofstream out(file.string() + ".tmp");
   out << "iterations_done " << s.iterations_done << "\nenv_steps " << s.env_steps << "\nepisodes " << s.episodes
-      << "\nsample_bytes " << s.sample_bytes << "\n";
+      << "\nsample_bytes " << s.sample_bytes << "\nbest_iteration " << s.best_iteration << "\noptions " << s.options
+      << "\n";
   out.close();
   fs::rename(file.string() + ".tmp", file);
+}
+
+// The settings a resumed run must share with the run it continues (the iteration counts may
+// grow: a finished run can be extended by more PPO iterations).
+std::string fingerprint(const PolicyTrainingOptions& o, const NetShape& shape) {
+  std::ostringstream s;
+  s << std::setprecision(9) << "seed=" << o.seed << " net=[" << describe(shape) << "] scenes=" << o.max_scenes
+    << " validation=" << o.validation_fraction << "/" << o.validation_episodes << "/" << o.validation_step_limit
+    << " step_limit=" << o.step_limit << " dagger=" << o.dagger_iterations << "x" << o.episodes_per_iteration
+    << " beta_decay=" << o.beta_decay << " epochs=" << o.imitation_epochs << " lr=" << o.imitation_learning_rate
+    << " temperature=" << o.temperature << " ppo_episodes=" << o.ppo_episodes << " ppo_epochs=" << o.ppo_epochs
+    << " ppo_lr=" << o.ppo_learning_rate << " clip=" << o.ppo.clip << " gamma=" << o.gamma << " lambda=" << o.lambda
+    << " batch=" << o.batch_size << " reward=" << o.reward.omega_d << "/" << o.reward.omega_s << "/"
+    << o.reward.goal_reward;
+  return s.str();
+}
+
+fs::path weights_of(const fs::path& out, int iteration) {
+  return out / ("iteration_" + std::to_string(iteration + 1) + ".pt");
+}
+fs::path adam_of(const fs::path& out, int iteration) {
+  return out / ("iteration_" + std::to_string(iteration + 1) + "_adam.pt");
 }
 
 // Minibatches over `indices`, shuffled by `rng`.
@@ -234,6 +261,9 @@ void for_minibatches(std::vector<const Sample*> items, int batch, std::mt19937_6
 PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, const fs::path& dataset_dir,
                                   const PolicyTrainingOptions& o, std::ostream& log) {
   if (o.out.empty()) throw Error("train: no output folder");
+  // One intra-op thread: threaded reductions may add in another order from run to run, and a
+  // run must repeat bit for bit (the renderer keeps the cores busy during rollouts anyway).
+  set_torch_threads(1);
   fs::create_directories(o.out);
   PolicyTrainingReport report;
 
@@ -265,15 +295,18 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
   std::vector<Sample> aggregate;
   State state;
   const fs::path samples_file = o.out / "samples.bin", state_file = o.out / "state.txt";
+  const std::string settings = fingerprint(o, shape);
   if (o.resume && fs::exists(state_file)) {
     state = read_state(state_file);
-    net = PolicyNet::load(o.out / "last.pt");
-    if (describe(net.shape()) != describe(shape))
-      throw Error((o.out / "last.pt").string() + ": trained with another shape (" + describe(net.shape()) +
-                  ") than the config asks for (" + describe(shape) + "); use --fresh or another --out");
-    // The optimiser follows the loaded weights (it holds their tensors).
-    optimizer = std::make_unique<PolicyOptimizer>(net, o.imitation_learning_rate);
-    optimizer->load_state(o.out / "last_adam.pt");
+    if (state.options != settings)
+      throw Error(state_file.string() + ": the run there used other settings; rerun with --fresh (or another --out) "
+                  "to start again.\n  there: " + state.options + "\n  now:   " + settings);
+    if (state.iterations_done > 0) {
+      net = PolicyNet::load(weights_of(o.out, state.iterations_done - 1));
+      // The optimiser follows the loaded weights (it holds their tensors).
+      optimizer = std::make_unique<PolicyOptimizer>(net, o.imitation_learning_rate);
+      optimizer->load_state(adam_of(o.out, state.iterations_done - 1));
+    }
     aggregate = read_samples(samples_file, state.sample_bytes);
     std::ifstream in(o.out / "curves.csv");
     std::string line;
@@ -285,15 +318,18 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
     log << "train: resuming after iteration " << state.iterations_done << " (" << aggregate.size()
         << " imitation samples)\n";
   } else {
-    for (const char* f : {"samples.bin", "state.txt", "last.pt", "last_adam.pt", "curves.csv", "gnn_pointer.pt"})
-      fs::remove(o.out / f);
+    for (const auto& f : fs::directory_iterator(o.out))
+      if (f.path().extension() == ".pt" || f.path().filename() == "samples.bin" || f.path().filename() == "state.txt" ||
+          f.path().filename() == "curves.csv")
+        fs::remove(f.path());
   }
+  state.options = settings;
   // Drop what a killed iteration appended after the last finished one.
   if (fs::exists(samples_file)) fs::resize_file(samples_file, state.sample_bytes);
-  for (const auto& l : report.curve)
-    if (report.best_iteration < 0 || l.validation_sr > report.best_sr ||
-        (l.validation_sr == report.best_sr && l.validation_spl > report.best_spl))
-      report.best_iteration = l.iteration, report.best_sr = l.validation_sr, report.best_spl = l.validation_spl;
+  report.best_iteration = state.best_iteration;
+  if (report.best_iteration >= 0 && report.best_iteration < static_cast<int>(report.curve.size()))
+    report.best_sr = report.curve[report.best_iteration].validation_sr,
+    report.best_spl = report.curve[report.best_iteration].validation_spl;
 
   RolloutOptions ro;
   ro.temperature = o.temperature;
@@ -321,6 +357,7 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
       RolloutOptions r = ro;
       r.beta = l.beta;
       r.behaviour = imitation ? Behaviour::argmax : Behaviour::sample;
+      r.label = imitation;
       EpisodeRollout out = run_rollout(pipeline, ep, dataset_dir, net, r, mix(o.seed, 2, it * 1000003ull + k));
       returns += out.episode_return;
       successes += out.success ? 1 : 0;
@@ -331,6 +368,10 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
           << out.termination << (out.success ? ", success" : "") << ", return " << std::setprecision(3)
           << out.episode_return << "\n"
           << std::flush;
+      // Imitation trains the value head on Monte-Carlo returns: the GAE return would be built
+      // on the value estimates of whichever network flew (at first an untrained one).
+      if (imitation)
+        for (size_t j = 0; j < out.samples.size(); ++j) out.samples[j].ret = out.returns[j];
       for (auto& s : out.samples) fresh.push_back(std::move(s));
     }
     l.env_steps = state.env_steps;
@@ -348,7 +389,10 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
           write_sample(bytes, s);
           aggregate.push_back(std::move(s));
         }
-      std::ofstream(samples_file, std::ios::binary | std::ios::app).write(bytes.data(), static_cast<long>(bytes.size()));
+      std::ofstream append(samples_file, std::ios::binary | std::ios::app);
+      append.write(bytes.data(), static_cast<long>(bytes.size()));
+      append.flush();
+      if (!append) throw Error(samples_file.string() + ": cannot append the iteration's samples (disk full?)");
       state.sample_bytes += bytes.size();
       optimizer->set_learning_rate(o.imitation_learning_rate);
       std::vector<const Sample*> items;
@@ -376,6 +420,8 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
       RolloutOptions r = ro;
       r.beta = 0.0;
       r.behaviour = Behaviour::argmax;
+      r.label = false;  // the deployed policy alone: no expert label needed
+      r.step_limit = o.validation_step_limit > 0 ? o.validation_step_limit : pipeline.settings.task.step_limit;
       const EpisodeRollout out = run_rollout(pipeline, *val_eps[k], dataset_dir, net, r, mix(o.seed, 4, k));
       sr += out.success ? 1 : 0;
       spl += out.spl;
@@ -392,19 +438,29 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
         << " s\n"
         << std::flush;
 
-    net.save(o.out / "last.pt");
-    optimizer->save_state(o.out / "last_adam.pt");
+    // This iteration's files first, state.txt (naming the iteration) last: a kill before the
+    // state is written resumes at the previous iteration, whose files are still there.
+    net.save(weights_of(o.out, it));
+    optimizer->save_state(adam_of(o.out, it));
     if (report.best_iteration < 0 || l.validation_sr > report.best_sr ||
-        (l.validation_sr == report.best_sr && l.validation_spl > report.best_spl)) {
+        (l.validation_sr == report.best_sr && l.validation_spl > report.best_spl))
       report.best_iteration = it, report.best_sr = l.validation_sr, report.best_spl = l.validation_spl;
-      net.save(o.out / "gnn_pointer.pt");
-    }
     state.iterations_done = it + 1;
+    state.best_iteration = report.best_iteration;
     write_curves(o.out / "curves.csv", report.curve);
     write_state(state_file, state);
+    // Older iterations' files go, except the best one's weights.
+    for (int old = 0; old < it; ++old) {
+      if (old != report.best_iteration) fs::remove(weights_of(o.out, old));
+      fs::remove(adam_of(o.out, old));
+    }
     draw_learning_curve(report.curve, o.out / "learning_curve.png");
   }
+  // The best-validated weights under the name the docs give (copied anew on every run, so a
+  // resumed or extended run ends with its own best).
   report.checkpoint = o.out / "gnn_pointer.pt";
+  if (report.best_iteration >= 0)
+    fs::copy_file(weights_of(o.out, report.best_iteration), report.checkpoint, fs::copy_options::overwrite_existing);
 
   std::ofstream md(o.out / "summary.md");
   md << "# qnav train: learned action-node policy\n\n"
@@ -413,7 +469,8 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
      << "- validation scenes:";
   for (const auto& s : report.validation_scenes) md << " " << s;
   md << " (" << val_eps.size() << " episodes flown after each iteration)\n"
-     << "- decisions per episode at most " << o.step_limit << "; imitation samples " << aggregate.size()
+     << "- decisions per training episode at most " << o.step_limit << ", per validation episode "
+     << (o.validation_step_limit > 0 ? o.validation_step_limit : pipeline.settings.task.step_limit) << "; imitation samples " << aggregate.size()
      << "; environment steps " << state.env_steps << " over " << state.episodes << " training episodes\n"
      << "- best validation: iteration " << report.best_iteration + 1 << ", SR " << report.best_sr << ", SPL "
      << report.best_spl << " -> gnn_pointer.pt\n\n"

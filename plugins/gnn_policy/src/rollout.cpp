@@ -26,7 +26,7 @@ void RolloutPolicy::reset() {
 int RolloutPolicy::select(const SelectionInput& in) {
   if (!in.nodes || in.nodes->empty()) return -1;
   // A reselection within one decision (the planner found no path to the last choice)
-  // replaces that decision's sample: only the flown choice is a transition.
+  // replaces that decision's sample: the last choice of a decision is its transition.
   if (!steps_.empty() && steps_.back() == in.step) {
     expert_decisions_ -= by_expert_.back() ? 1 : 0;
     samples_.pop_back();
@@ -40,7 +40,9 @@ int RolloutPolicy::select(const SelectionInput& in) {
   Sample s;
   s.graph = build_policy_graph(in, go);
   const PolicyOutput out = net_.evaluate(s.graph);
-  s.expert = expert_distribution(expert_costs(*in.nodes, in.pose, truth_), options_.temperature);
+  for (float p : out.probabilities)
+    if (!std::isfinite(p)) throw Error("gnn policy: the network gave a probability that is not finite");
+  if (options_.label) s.expert = expert_distribution(expert_costs(*in.nodes, in.pose, truth_), options_.temperature);
   s.value = out.value;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const bool expert = !s.expert.empty() && unit(rng_) < options_.beta;
@@ -64,8 +66,9 @@ int RolloutPolicy::select(const SelectionInput& in) {
   return choice;
 }
 
-void fill_advantages(std::vector<Sample>& samples, const std::vector<float>& rewards, double gamma, double lambda) {
-  double next_value = 0.0, gae = 0.0;
+void fill_advantages(std::vector<Sample>& samples, const std::vector<float>& rewards, double gamma, double lambda,
+                     double bootstrap) {
+  double next_value = bootstrap, gae = 0.0;
   for (int k = static_cast<int>(samples.size()) - 1; k >= 0; --k) {
     const double delta = rewards[k] + gamma * next_value - samples[k].value;
     gae = delta + gamma * lambda * gae;
@@ -119,7 +122,14 @@ EpisodeRollout run_rollout(Pipeline& pipeline, const Episode& episode, const std
     r.rewards.push_back(static_cast<float>(reward));
     r.episode_return += reward;
   }
-  fill_advantages(r.samples, r.rewards, options.gamma, options.lambda);
+  // The step and flight-time budgets end an episode as Termination::step_limit: a cut-off, after
+  // which the return would have gone on; everything else (a stop, a collision, no nodes) ends it.
+  r.truncated = record.termination == Termination::step_limit;
+  const double bootstrap = r.truncated && !r.samples.empty() ? r.samples.back().value : 0.0;
+  fill_advantages(r.samples, r.rewards, options.gamma, options.lambda, bootstrap);
+  r.returns.assign(r.rewards.size(), 0.0f);
+  double g = 0.0;
+  for (int k = static_cast<int>(r.rewards.size()) - 1; k >= 0; --k) r.returns[k] = static_cast<float>(g = r.rewards[k] + options.gamma * g);
   return r;
 }
 

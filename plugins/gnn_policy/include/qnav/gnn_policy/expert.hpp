@@ -18,9 +18,9 @@ namespace qnav::gnn {
 // the region cannot be reached from p.
 double true_distance(const GroundTruth& truth, const Eigen::Vector3d& p);
 
-// c_i per node (+inf for a node from which the goal cannot be reached). A node within
-// `success_distance` of the path's end (inside the success region) pays `turn_cost` metres per
-// radian between its yaw and the yaw that sees the goal.
+// c_i per node (+inf for a node from which the goal cannot be reached). A node whose true path
+// to the success region is under 0.25 m (inside it) pays `turn_cost` metres per radian between
+// its yaw and the yaw that sees the goal.
 std::vector<double> expert_costs(const std::vector<ActionNode>& nodes, const Pose& pose, const GroundTruth& truth,
                                  double turn_cost = 0.5);
 

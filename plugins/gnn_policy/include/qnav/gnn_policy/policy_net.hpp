@@ -10,7 +10,8 @@
 //   Eq. 9  W_c projecting each action node's observation node onto it, added to the node's
 //          own embedding (kind, IG or Cov, D, |Δψ|, edge weight; see policy_graph.hpp);
 // then a pointer-network decoder whose query is [MLP(x_t), MLP(f_g)], attending over the
-// action nodes: π(v_i | o_t) = softmax_i(v^T tanh(W_h h_i + W_q q)); and a value head (MLP)
+// action nodes: π(v_i | o_t) = softmax_i(MLP(tanh(W_h h_i + W_q q))), the MLP of
+// decoder_layers linear layers (1: the classic v^T of Vinyals et al.); and a value head (MLP)
 // on the shared encoder. Graphs of any size go in batches (the graphs stacked, edges as index lists). LibTorch stays
 // in policy_net.cpp; this header is plain C++.
 #include <cstdint>

@@ -6,14 +6,18 @@
 //      expert (expert.hpp) in control with probability beta_i = beta_decay^i (beta_0 = 1) and
 //      the network's argmax otherwise; every decision is labelled with the expert's
 //      distribution and added to the aggregate set, and the network is trained on all of it
-//      (soft cross-entropy + the value of the Monte-Carlo-free GAE return);
+//      (soft cross-entropy, and the value head on the discounted Monte-Carlo return, which
+//      needs no value estimate of the network that flew);
 //   2. PPO fine-tuning: `ppo_iterations` rounds of on-policy episodes sampled from π, rewards
 //      of Eq. 2, GAE, clipped surrogate, value loss and entropy bonus.
 // After each iteration the argmax policy flies the validation episodes (train scenes held out
 // by scene id) and the checkpoint with the best validation SR (then SPL) is kept.
 // The output folder resumes a killed run at the last finished iteration:
-//   samples.bin           the aggregate imitation set (appended after each episode)
-//   last.pt, last_adam.pt, state.txt   the state after the last finished iteration
+//   samples.bin           the aggregate imitation set (appended once per imitation iteration)
+//   iteration_N.pt, iteration_N_adam.pt, state.txt   the state after the last finished
+//                         iteration N (state.txt is written last and names N, so a kill at any
+//                         moment resumes from a consistent iteration); the best one's weights
+//                         are kept too
 //   curves.csv            per iteration: phase, env steps, losses, train return, validation SR / SPL
 //   learning_curve.png    validation SR and train return against environment steps
 //   gnn_pointer.pt        the best-validated checkpoint; summary.md
@@ -39,7 +43,8 @@ struct PolicyTrainingOptions {
   int max_scenes = 40;              // train scenes used (the first ones by id)
   double validation_fraction = 0.2; // of those, held out for validation (drawn with seed)
   int validation_episodes = 8;      // validation episodes flown after each iteration
-  int step_limit = 80;              // decisions per training / validation episode
+  int step_limit = 80;              // decisions per training episode (a cap, for speed)
+  int validation_step_limit = 0;    // decisions per validation episode (0: task.step_limit, as deployed)
   // Imitation (DAgger).
   int dagger_iterations = 4;
   int episodes_per_iteration = 12;

@@ -3,7 +3,9 @@
 // selection slot. At each decision it reads the graph the learned policy would read, asks the
 // privileged expert (ground truth) for its label, lets the behaviour policy choose (the expert
 // with probability beta, as DAgger mixes; else the network, by argmax or by sampling) and keeps
-// the decision as a Sample. After the episode the rewards of Eq. 2 are filled in:
+// the decision as a Sample (a decision whose every reselection failed to plan stays one, with
+// the slack penalty as its reward). After the episode the rewards of Eq. 2 (the paper's reward
+// equation, labelled eq2 in its source) are filled in:
 //   r_t = r^g_t + ω_d (d_{t-1} - d_t) - ω_s,
 // with d_t the true shortest-path length from the pose to the goal's success region and r^g
 // the goal reward on a successful last decision.
@@ -32,12 +34,15 @@ struct RolloutOptions {
   int graph_step_limit = 150;
   RewardSettings reward;
   double gamma = 0.99, lambda = 0.95;  // discount and GAE
+  bool label = true;         // ask the expert for its label at every decision (false: beta must be 0)
 };
 
 struct EpisodeRollout {
   std::string episode_id, scene_id;
-  std::vector<Sample> samples;   // one per flown decision, rewards in `rewards`
+  std::vector<Sample> samples;   // one per decision, rewards in `rewards`
   std::vector<float> rewards;
+  std::vector<float> returns;    // discounted Monte-Carlo returns (no value estimate in them)
+  bool truncated = false;        // ended by a budget (step or flight time), not by a stop or a failure
   bool success = false;
   double spl = 0.0;
   double episode_return = 0.0;
@@ -69,12 +74,15 @@ class RolloutPolicy final : public SelectionPolicy {
 };
 
 // Runs `episode` with the pipeline (its selection slot is borrowed for the episode and given
-// back), judges it with ground truth and fills rewards, returns and GAE advantages.
+// back), judges it with ground truth and fills rewards, returns and GAE advantages. A
+// budget's cut-off is not an end: GAE bootstraps with the last decision's value estimate.
 EpisodeRollout run_rollout(Pipeline& pipeline, const Episode& episode, const std::filesystem::path& dataset_dir,
                            const PolicyNet& net, const RolloutOptions& options, std::uint64_t seed);
 
-// Fills Sample::ret and Sample::advantage of one episode from its rewards (GAE(γ, λ); the last
-// decision is terminal).
-void fill_advantages(std::vector<Sample>& samples, const std::vector<float>& rewards, double gamma, double lambda);
+// Fills Sample::ret and Sample::advantage of one episode from its rewards by GAE(γ, λ). After
+// the last decision the value is `bootstrap`: 0 when the episode ended (a stop, a collision),
+// an estimate of V when a budget cut it off.
+void fill_advantages(std::vector<Sample>& samples, const std::vector<float>& rewards, double gamma, double lambda,
+                     double bootstrap = 0.0);
 
 }  // namespace qnav::gnn
