@@ -1,8 +1,6 @@
 // qnav train CONFIG [options] [key.path=value ...]: trains the learned action-node policy
 // (selection_policy type 'gnn_pointer') on the train split: DAgger imitation of a privileged
 // expert, then PPO (libqnav_gnn does the work; this file parses and wires).
-#include <dlfcn.h>
-
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -90,33 +88,12 @@ int run_train(const Args& args) {
     return usage_error("train: --scenes must be at least 2, the iterations at least 1 in all, and the episode "
                        "counts and --step-limit at least 1",
                        help_train);
-  std::string file, error;
-  std::vector<std::string> overrides;
-  if (!split_config_args(rest, file, overrides, error)) return usage_error("train: " + error, help_train);
-  for (const auto& ov : overrides)
-    if (ov.rfind("dataset.split=", 0) == 0 && ov != "dataset.split=train")
-      return fail("train: '" + ov + "': the policy is trained on the train split only (test scenes are never "
-                  "trained on)");
-  overrides.push_back("dataset.split=train");
-  // The slot is borrowed by the trainer's rollout policy; the configured one may have no
-  // checkpoint yet.
-  overrides.push_back("pipeline.selection_policy={type: nearest}");
-  const Config config = Config::load(file, overrides);
-  const auto owned = Pipeline::build(config, PluginRegistry::global());
-  Pipeline& pipeline = *owned;
-  if (!pipeline.environment) return fail("pipeline.environment: 'qnav train' needs an environment");
+  TrainingSetup setup;
+  if (const int rc = prepare_training("train", rest, "pipeline.selection_policy={type: nearest}", help_train, setup))
+    return rc;
+  Pipeline& pipeline = *setup.pipeline;
   const Settings& s = pipeline.settings;
-  const fs::path dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), "train");
-  if (!fs::exists(dir / "episodes.json")) {
-    std::cout << "train: no train split at " << dir.string() << "; generating it\n";
-    Args dataset_args{file};
-    dataset_args.insert(dataset_args.end(), overrides.begin(), overrides.end());
-    if (const int rc = run_dataset(dataset_args); rc != 0) return rc;
-  }
-  Dataset dataset;
-  const std::string why = load_matching_dataset(dir, file, config, s, dataset);
-  if (!why.empty()) return fail(why);
-
+  const std::string file = setup.file;
   o.out = out.empty() ? fs::path("results") / "train" / fs::path(file).stem() : fs::path(out);
   o.seed = static_cast<std::uint64_t>(s.seed);
   o.shape.hidden = s.policy.hidden_size;
@@ -125,15 +102,14 @@ int run_train(const Args& args) {
   o.shape.decoder_layers = s.policy.decoder_layers;
   o.shape.cross_layer = s.policy.cross_layer;
   o.reward = s.reward;
-  // libqnav_gnn (and LibTorch with it) is opened here only, never at qnav's start; it stays
-  // loaded until exit (torch keeps static state that must not be unloaded).
-  void* lib = dlopen(gnn::kTrainerLibrary, RTLD_NOW | RTLD_LOCAL);
-  if (!lib) return fail(std::string("train: cannot open the learned policy's library: ") + dlerror());
+  std::string error;
   using EntryFn = const gnn::TrainerEntry* (*)();
-  auto entry = reinterpret_cast<EntryFn>(dlsym(lib, gnn::kTrainerEntrySymbol));
-  if (!entry || !entry()->train_policy)
-    return fail(std::string("train: ") + gnn::kTrainerLibrary + " has no " + gnn::kTrainerEntrySymbol);
-  const gnn::PolicyTrainingReport r = entry()->train_policy(pipeline, dataset, dir, o, std::cout);
+  const auto entry_fn = reinterpret_cast<EntryFn>(
+      open_trainer_symbol("train", gnn::kTrainerLibrary, gnn::kTrainerEntrySymbol, error));
+  if (!entry_fn) return fail(error);
+  const gnn::TrainerEntry* entry = entry_fn();
+  if (!entry || !entry->train_policy) return fail("train: " + std::string(gnn::kTrainerLibrary) + " has no trainer");
+  const gnn::PolicyTrainingReport r = entry->train_policy(pipeline, setup.dataset, setup.dataset_dir, o, std::cout);
   std::cout << "\n" << std::ifstream(o.out / "summary.md").rdbuf() << "\ncheckpoint: " << r.checkpoint.string()
             << "\nresults: " << o.out.string() << "/summary.md, curves.csv, learning_curve.png\n";
   return 0;

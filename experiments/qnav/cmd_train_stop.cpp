@@ -1,7 +1,5 @@
 // qnav train-stop CONFIG [options] [key.path=value ...]: trains the learned Siamese stop on
 // the train split (libqnav_siamese does the sampling and training; this file parses and wires).
-#include <dlfcn.h>
-
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -79,32 +77,12 @@ int run_train_stop(const Args& args) {
     return usage_error("train-stop: --epochs, --episodes-per-scene, --projection and --hidden must be at least 1, "
                        "--scenes at least 2, --threshold in [0, 1], --learning-rate above 0, --weight-decay at least 0",
                        help_train_stop);
-  std::string file, error;
-  std::vector<std::string> overrides;
-  if (!split_config_args(rest, file, overrides, error)) return usage_error("train-stop: " + error, help_train_stop);
-  for (const auto& ov : overrides)
-    if (ov.rfind("dataset.split=", 0) == 0 && ov != "dataset.split=train")
-      return fail("train-stop: '" + ov + "': the stop is trained on the train split only (test scenes are never "
-                  "trained on)");
-  // The train split, and no stop: the one being trained may not have a checkpoint yet.
-  overrides.push_back("dataset.split=train");
-  overrides.push_back("pipeline.stop_criterion=null");
-  const Config config = Config::load(file, overrides);
-  const auto owned = Pipeline::build(config, PluginRegistry::global());
-  Pipeline& pipeline = *owned;
-  if (!pipeline.environment) return fail("pipeline.environment: 'qnav train-stop' needs an environment");
+  TrainingSetup setup;
+  if (const int rc = prepare_training("train-stop", rest, "pipeline.stop_criterion=null", help_train_stop, setup))
+    return rc;
+  Pipeline& pipeline = *setup.pipeline;
   const Settings& s = pipeline.settings;
-  const fs::path dir = dataset_dir(s.dataset.root, pipeline.environment->dataset_name(), "train");
-  if (!fs::exists(dir / "episodes.json")) {
-    std::cout << "train-stop: no train split at " << dir.string() << "; generating it\n";
-    Args dataset_args{file};
-    dataset_args.insert(dataset_args.end(), overrides.begin(), overrides.end());
-    if (const int rc = run_dataset(dataset_args); rc != 0) return rc;
-  }
-  Dataset dataset;
-  const std::string why = load_matching_dataset(dir, file, config, s, dataset);
-  if (!why.empty()) return fail(why);
-
+  const std::string file = setup.file;
   o.out = out.empty() ? fs::path("results") / "train_stop" / fs::path(file).stem() : fs::path(out);
   o.seed = static_cast<std::uint64_t>(s.seed);
   o.sampler.success_distance = s.task.success_distance;
@@ -118,15 +96,14 @@ int run_train_stop(const Args& args) {
     o.resume = !resample;  // the pair cache is read back unless resampling
     o.resume_epochs = false;
   }
-  // libqnav_siamese (and LibTorch with it) is opened here only, never at qnav's start. It stays
-  // loaded until exit: torch keeps static state that must not be unloaded.
-  void* lib = dlopen(siamese::kTrainerLibrary, RTLD_NOW | RTLD_LOCAL);
-  if (!lib) return fail(std::string("train-stop: cannot open the learned stop's library: ") + dlerror());
+  std::string error;
   using EntryFn = const siamese::TrainerEntry* (*)();
-  auto entry = reinterpret_cast<EntryFn>(dlsym(lib, siamese::kTrainerEntrySymbol));
-  if (!entry || !entry()->train_stop)
-    return fail(std::string("train-stop: ") + siamese::kTrainerLibrary + " has no " + siamese::kTrainerEntrySymbol);
-  const siamese::StopTrainingReport r = entry()->train_stop(pipeline, dataset, dir, o, std::cout);
+  const auto entry_fn = reinterpret_cast<EntryFn>(
+      open_trainer_symbol("train-stop", siamese::kTrainerLibrary, siamese::kTrainerEntrySymbol, error));
+  if (!entry_fn) return fail(error);
+  const siamese::TrainerEntry* entry = entry_fn();
+  if (!entry || !entry->train_stop) return fail("train-stop: " + std::string(siamese::kTrainerLibrary) + " has no trainer");
+  const siamese::StopTrainingReport r = entry->train_stop(pipeline, setup.dataset, setup.dataset_dir, o, std::cout);
   std::cout << "\n" << std::ifstream(o.out / "summary.md").rdbuf() << "\ncheckpoint: " << r.checkpoint.string()
             << "\nresults: " << o.out.string() << "/summary.md, curves.csv, precision_recall.png\n";
   return 0;

@@ -2,8 +2,13 @@
 // Subcommands of the `qnav` tool. Each takes its arguments after the subcommand name and
 // returns the process exit code: 0 success, 1 failure (a clear message on stderr), 2 usage.
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "qnav/config/config.hpp"
+#include "qnav/episode_io.hpp"
+#include "qnav/pipeline.hpp"
 
 namespace qnav {
 class Config;
@@ -59,6 +64,23 @@ bool split_config_args(const Args& args, std::string& config, std::vector<std::s
 // defined in cmd_run.cpp.
 std::string load_matching_dataset(const std::filesystem::path& dir, const std::string& file, const Config& config,
                                   const Settings& settings, Dataset& dataset);
+// The train split a trainer runs on (`qnav train`, `qnav train-stop`): "CONFIG key=value ..."
+// in `rest` composed with dataset.split=train and `slot_override` (the stage being trained,
+// which may have no checkpoint yet), its pipeline, and the dataset, generated first when
+// missing. Returns 0, else the exit code (the error printed); defined in training_setup.cpp.
+struct TrainingSetup {
+  std::string file;
+  std::vector<std::string> overrides;
+  std::unique_ptr<Config> config;
+  std::unique_ptr<Pipeline> pipeline;
+  std::filesystem::path dataset_dir;
+  Dataset dataset;
+};
+int prepare_training(const std::string& command, const Args& rest, const std::string& slot_override, void (*help)(),
+                     TrainingSetup& out);
+// dlopen(library) and dlsym(symbol): the trainer's entry function; null with `error` set when
+// either is missing.
+void* open_trainer_symbol(const std::string& command, const char* library, const char* symbol, std::string& error);
 int fail(const std::string& message);  // prints "qnav: error: ..." and returns 1
 int usage_error(const std::string& message, void (*help)());  // prints the message and help, returns 2
 

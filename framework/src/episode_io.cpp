@@ -1,6 +1,8 @@
 #include "qnav/episode_io.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <random>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -167,6 +169,17 @@ Dataset read_dataset(const std::filesystem::path& dir) {
     throw Error(file.string() + ": " + e.what());
   }
   return d;
+}
+
+std::vector<std::string> held_out_scenes(std::vector<std::string> scenes, double fraction, std::uint64_t seed) {
+  std::sort(scenes.begin(), scenes.end());
+  scenes.erase(std::unique(scenes.begin(), scenes.end()), scenes.end());
+  std::mt19937_64 rng(seed);
+  std::shuffle(scenes.begin(), scenes.end(), rng);
+  const int n = scenes.size() < 2 ? 0 : std::max(1, static_cast<int>(fraction * scenes.size() + 0.5));
+  scenes.resize(static_cast<size_t>(n));
+  std::sort(scenes.begin(), scenes.end());
+  return scenes;
 }
 
 }  // namespace qnav

@@ -325,10 +325,12 @@ TEST(PolicyNet, CrossLayerPassingCarriesTheObjectLayer) {
   Sample s;
   s.graph = g;
   s.expert.assign(g.actions, 1.0f / g.actions);
-  for (const auto& [name, norm] : off2.gradient_norms({&s}))
+  for (const auto& [name, norm] : off2.gradient_norms({&s})) {
     if (name.find("w_cross") != std::string::npos || name.find("w_query") != std::string::npos ||
-        name.rfind("embed_obj", 0) == 0)
+        name.rfind("embed_obj", 0) == 0) {
       EXPECT_EQ(norm, 0.0) << name;
+    }
+  }
 }
 
 TEST(PolicyNet, CheckpointRoundTripAndRefusals) {

@@ -34,4 +34,9 @@ std::string dataset_fingerprint(const Dataset& dataset);
 // DIR for a dataset: <root>/<name>/<split>
 std::filesystem::path dataset_dir(const std::filesystem::path& root, const std::string& name, const std::string& split);
 
+// The scenes a trainer holds out for validation: `fraction` of the distinct ids in `scenes`
+// (rounded, at least one when there are two or more, none otherwise), drawn with `seed`,
+// sorted. The same scenes and seed always give the same answer.
+std::vector<std::string> held_out_scenes(std::vector<std::string> scenes, double fraction, std::uint64_t seed);
+
 }  // namespace qnav

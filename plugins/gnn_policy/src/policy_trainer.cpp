@@ -21,17 +21,9 @@ namespace qnav::gnn {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> pick_validation_scenes(const std::vector<std::string>& all, double fraction,
+std::vector<std::string> pick_validation_scenes(const std::vector<std::string>& scenes, double fraction,
                                                 std::uint64_t seed) {
-  std::vector<std::string> scenes = all;
-  std::sort(scenes.begin(), scenes.end());
-  scenes.erase(std::unique(scenes.begin(), scenes.end()), scenes.end());
-  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ull);
-  std::shuffle(scenes.begin(), scenes.end(), rng);
-  const int n = scenes.size() < 2 ? 0 : std::max(1, static_cast<int>(fraction * scenes.size() + 0.5));
-  scenes.resize(static_cast<size_t>(n));
-  std::sort(scenes.begin(), scenes.end());
-  return scenes;
+  return held_out_scenes(scenes, fraction, seed ^ 0x9e3779b97f4a7c15ull);
 }
 
 namespace {

@@ -59,15 +59,8 @@ std::vector<const Episode*> chosen_episodes(const Dataset& d, const StopTraining
 
 std::vector<std::string> pick_validation_scenes(const PairSet& set, double fraction, std::uint64_t seed) {
   std::vector<std::string> scenes;
-  for (const auto& v : set.views)
-    if (std::find(scenes.begin(), scenes.end(), v.scene) == scenes.end()) scenes.push_back(v.scene);
-  std::sort(scenes.begin(), scenes.end());
-  std::mt19937_64 rng(seed ^ 0x5ca1ab1eull);
-  std::shuffle(scenes.begin(), scenes.end(), rng);
-  const int n = scenes.size() < 2 ? 0 : std::max(1, static_cast<int>(fraction * scenes.size() + 0.5));
-  scenes.resize(static_cast<size_t>(n));
-  std::sort(scenes.begin(), scenes.end());
-  return scenes;
+  for (const auto& v : set.views) scenes.push_back(v.scene);
+  return held_out_scenes(scenes, fraction, seed ^ 0x5ca1ab1eull);
 }
 
 // Held-out precision against recall for thresholds 0..1, the chosen threshold marked.
