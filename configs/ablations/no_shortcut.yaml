@@ -1,7 +1,7 @@
-# Table II "w/o Shortcut Nodes": ours_greedy without the object-inspection nodes (Eq. 4) and
+# Table II "w/o Shortcut Nodes": the full method without the object-inspection nodes (Eq. 4) and
 # without the matcher that triggers them; the agent relies on exploration nodes alone and
 # stops when an exploration flight happens to end near the goal.
-defaults: [../methods/ours_greedy.yaml]
+defaults: [../methods/ours.yaml]
 pipeline:
   feature_matcher: null
   node_generators:

@@ -108,8 +108,16 @@ Batch collate(const std::vector<const PolicyGraph*>& graphs, int goal_width) {
 
 // Softmax of e [E,K] over the entries that share a segment (the receiving node, or the graph
 // of an action node): the attention normalisation of Eq. 6-7 and of the pointer.
+// LibTorch 1.13 warns once per process that scatter_reduce is "in beta"; the one reduction we
+// use (amax) is stable, and the warning would land in every evaluation log.
+struct QuietWarnings final : c10::WarningHandler {
+  void process(const c10::SourceLocation&, const std::string&, const bool) override {}
+};
+
 Tensor segment_log_softmax(const Tensor& e, const Tensor& segment, std::int64_t segments) {
   if (e.size(0) == 0) return e;
+  static QuietWarnings quiet;
+  const c10::Warning::WarningHandlerGuard guard(&quiet);
   const Tensor idx = segment.unsqueeze(1).expand_as(e);
   // The shift only keeps exp() finite; softmax does not depend on it, so it needs no gradient.
   const Tensor shift = torch::full({segments, e.size(1)}, -1e30, e.options())

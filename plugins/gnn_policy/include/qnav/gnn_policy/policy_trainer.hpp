@@ -42,18 +42,18 @@ struct PolicyTrainingOptions {
   NetShape shape;                   // goal_embedding is taken from the pipeline's encoder
   int max_scenes = 40;              // train scenes used (the first ones by id)
   double validation_fraction = 0.2; // of those, held out for validation (drawn with seed)
-  int validation_episodes = 8;      // validation episodes flown after each iteration
-  int step_limit = 80;              // decisions per training episode (a cap, for speed)
+  int validation_episodes = 5;      // validation episodes flown after each iteration
+  int step_limit = 60;              // decisions per training episode (a cap, for speed)
   int validation_step_limit = 0;    // decisions per validation episode (0: task.step_limit, as deployed)
   // Imitation (DAgger).
   int dagger_iterations = 4;
-  int episodes_per_iteration = 12;
+  int episodes_per_iteration = 10;
   double beta_decay = 0.5;          // beta_i = beta_decay^i
   int imitation_epochs = 6;         // passes over the aggregate set per iteration
   double imitation_learning_rate = 1e-3;
   double temperature = 1.0;         // the expert's softmax temperature, metres
   // PPO.
-  int ppo_iterations = 3;
+  int ppo_iterations = 1;
   int ppo_episodes = 8;
   int ppo_epochs = 4;
   double ppo_learning_rate = 2e-4;

@@ -1,0 +1,8 @@
+# The paper's full method ("Ours"): the memory graph, exploration and shortcut viewpoints,
+# astar_follower flight and the goal-object stop of ours_greedy, with the learned policy
+# (graph encoder Eq. 6-9 + pointer network) in the selection slot. Its checkpoint was trained
+# with `qnav train configs/methods/ours.yaml` (docs/learned_policy.md). The detector is the
+# simulated open-vocabulary one: an ORACLE (it reads the simulator's instance masks).
+defaults: [ours_greedy.yaml]
+pipeline:
+  selection_policy: {type: gnn_pointer, checkpoint: ours.pt}
