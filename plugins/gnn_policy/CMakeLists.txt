@@ -14,7 +14,7 @@ target_include_directories(qnav_gnn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(qnav_gnn SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(qnav_gnn PUBLIC qnav PRIVATE ${TORCH_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs
+target_link_libraries(qnav_gnn PUBLIC qnav PRIVATE qnav_torch_archive ${TORCH_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs
   qnav_warnings)
 # The committed checkpoints: the source tree's folder, else the installed copy.
 target_compile_definitions(qnav_gnn PRIVATE

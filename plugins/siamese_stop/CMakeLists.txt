@@ -14,7 +14,7 @@ target_include_directories(qnav_siamese PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(qnav_siamese SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(qnav_siamese PUBLIC qnav PRIVATE ${TORCH_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs
+target_link_libraries(qnav_siamese PUBLIC qnav PRIVATE qnav_torch_archive ${TORCH_LIBRARIES} opencv_core opencv_imgproc opencv_imgcodecs
   qnav_warnings)
 # The default checkpoint (colour-histogram + WordNet encoders of ours_greedy): the source
 # tree's committed file, else the installed copy.

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "qnav/error.hpp"
+#include "qnav/torch_archive/save_archive.hpp"
 
 namespace qnav::gnn {
 
@@ -332,14 +333,7 @@ void PolicyNet::save(const std::filesystem::path& file) const {
                                           std::int64_t(kObjectFeatures), std::int64_t(kActionFeatures),
                                           std::int64_t(kStateFeatures), std::int64_t(kGoalScalars)},
                                          torch::kInt64));
-  if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path());
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  try {
-    archive.save_to(tmp.string());
-  } catch (const c10::Error& e) {
-    throw Error(file.string() + ": cannot write the checkpoint: " + e.what_without_backtrace());
-  }
-  std::filesystem::rename(tmp, file);
+  save_archive(archive, file);
 }
 
 PolicyNet PolicyNet::load(const std::filesystem::path& file) {
@@ -505,9 +499,7 @@ Losses PolicyOptimizer::ppo_step(const std::vector<const Sample*>& batch, const 
 void PolicyOptimizer::save_state(const std::filesystem::path& file) const {
   torch::serialize::OutputArchive archive;
   impl_->adam->save(archive);
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  archive.save_to(tmp.string());
-  std::filesystem::rename(tmp, file);
+  save_archive(archive, file);
 }
 
 void PolicyOptimizer::load_state(const std::filesystem::path& file) {

@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "qnav/error.hpp"
+#include "qnav/torch_archive/save_archive.hpp"
 
 namespace qnav::siamese {
 
@@ -125,14 +126,7 @@ void SiameseNet::save(const std::filesystem::path& file) const {
                                           static_cast<std::int64_t>(s.inputs.matcher ? 1 : 0),
                                           static_cast<std::int64_t>(s.projection), static_cast<std::int64_t>(s.hidden)},
                                          torch::kInt64));
-  if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path());
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  try {
-    archive.save_to(tmp.string());
-  } catch (const c10::Error& e) {
-    throw Error(file.string() + ": cannot write the checkpoint: " + e.what_without_backtrace());
-  }
-  std::filesystem::rename(tmp, file);
+  save_archive(archive, file);
 }
 
 SiameseNet SiameseNet::load(const std::filesystem::path& file) {
@@ -263,9 +257,7 @@ double SiameseTrainer::loss(const PairSet& set, const std::vector<int>& indices)
 void SiameseTrainer::save_state(const std::filesystem::path& file) const {
   torch::serialize::OutputArchive archive;
   impl_->adam->save(archive);
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  archive.save_to(tmp.string());
-  std::filesystem::rename(tmp, file);
+  save_archive(archive, file);
 }
 
 void SiameseTrainer::load_state(const std::filesystem::path& file) {
