@@ -1,7 +1,7 @@
 // stop_criterion "goal_object": stop when an object detected in the current frame is, by the
 // memory graph, the goal instance and near enough. The object node the detection merged into
 // must look like the goal object (visual similarity r^obj vs r^obj_g at least
-// `min_visual_similarity`) and be of its kind (semantic similarity c^obj vs c^obj_g at least
+// `min_visual_similarity`; the best sighting's unless memory.recognition_view is kept) and be of its kind (semantic similarity c^obj vs c^obj_g at least
 // `min_semantic_similarity`, when both have label embeddings: a sofa of the goal chair's fabric
 // must not stop the drone), its estimated 3D box within `max_distance` of the camera, and its
 // mask large enough to count as "in view". A hand-set rule over the memory, beside the learned
@@ -61,14 +61,15 @@ class GoalObjectStop final : public qnav::StopCriterion {
     std::string why = "no detection";
     for (size_t i = 0; i < f.detections.size() && i < f.object_nodes.size(); ++i) {
       const qnav::ObjectNode& n = in.memory->objects()[f.object_nodes[i]];
-      const double s = in.memory->goal_similarity(n);
+      const double s = in.memory->recognition_similarity(n);
+      const double visual = in.memory->recognition_visual(n);
       const double dist = std::sqrt(n.box.squaredExteriorDistance(in.observation->pose.position));
       const int px = pixels(f.detections[i]);
       std::ostringstream os;
       os.precision(3);
-      os << n.label << " #" << n.id << " visual " << n.visual_similarity << " semantic " << n.semantic_similarity
+      os << n.label << " #" << n.id << " visual " << visual << " semantic " << n.semantic_similarity
          << " at " << dist << " m, " << px << " px";
-      const bool like = n.visual_similarity >= min_visual_ && (!in.memory->has_semantic(n) || n.semantic_similarity >= min_semantic_);
+      const bool like = visual >= min_visual_ && (!in.memory->has_semantic(n) || n.semantic_similarity >= min_semantic_);
       if (like && dist <= max_distance_ && px >= min_pixels_) {
         d.stop = true;
         d.confidence = s;

@@ -105,6 +105,68 @@ TEST(MemoryGraph, GoalSimilarityCombinesLookAndMeaning) {
   EXPECT_NEAR(m.goal_similarity(m.objects()[0]), 0.5, 1e-9);
 }
 
+
+// The goal is recognised by the sighting most like I_g: a confident view from the other side
+// replaces the node's features (Eq. 1's rule) but not its best match; with
+// recognition_view: kept the kept feature decides.
+TEST(MemoryGraph, RecognitionReadsTheBestSightingUnlessAskedForTheKeptOne) {
+  for (const bool best_view : {true, false}) {
+    MemoryOptions o;
+    o.recognise_best_view = best_view;
+    MemoryGraph m(o);
+    GoalDescription g;
+    g.has_object = true;
+    g.object_visual = {1, 0};
+    g.semantic = {0, 1};
+    m.set_goal(g);
+    const int obs = m.add_observation({}, at(0, 0), 0);
+    ObjectEvidence like = evidence({1, 0, 0}, {1.5, 0.5, 0.5}, {1, 0.1f}, 0.4f);
+    like.semantic = {0, 1};
+    m.add_objects({like}, obs, 0);
+    ObjectEvidence other_side = evidence({1, 0, 0}, {1.5, 0.5, 0.5}, {1, 1}, 0.9f);
+    other_side.semantic = {0, 1};
+    ASSERT_EQ(m.add_objects({other_side}, obs, 1)[0], 0);
+    const ObjectNode& n = m.objects()[0];
+    const double kept = 1 / std::sqrt(2.0), best = 1 / std::sqrt(1.01);
+    EXPECT_NEAR(n.visual_similarity, kept, 1e-6);
+    EXPECT_NEAR(n.best_visual_similarity, best, 1e-6);
+    EXPECT_NEAR(m.goal_similarity(n), 0.5 * (kept + 1), 1e-6) << "the node feature stays the kept one";
+    EXPECT_NEAR(m.recognition_visual(n), best_view ? best : kept, 1e-6);
+    EXPECT_NEAR(m.recognition_similarity(n), 0.5 * ((best_view ? best : kept) + 1), 1e-6);
+  }
+}
+
+// A single confident confusion (a chair reported once as a sofa) loses the vote to the label
+// most sightings gave; with label_fusion: confident the most confident detection's label wins.
+TEST(MemoryGraph, TheLabelIsVotedOverSightingsUnlessAskedForTheConfidentOne) {
+  for (const bool vote : {true, false}) {
+    MemoryOptions o;
+    o.vote_labels = vote;
+    MemoryGraph m(o);
+    GoalDescription g;
+    g.has_object = true;
+    g.object_visual = {1, 0};
+    g.semantic = {0, 1};  // the goal is a chair
+    m.set_goal(g);
+    const int obs = m.add_observation({}, at(0, 0), 0);
+    auto sighting = [&](const std::string& label, float score, std::vector<float> semantic, int step) {
+      ObjectEvidence e = evidence({1, 0, 0}, {1.5, 0.5, 0.5}, {1, 0}, score, label);
+      e.semantic = std::move(semantic);
+      return m.add_objects({e}, obs, step)[0];
+    };
+    EXPECT_EQ(sighting("chair", 0.5f, {0, 1}, 0), 0);
+    EXPECT_EQ(sighting("sofa", 0.8f, {1, 0}, 1), 0);
+    EXPECT_EQ(sighting("chair", 0.4f, {0, 1}, 2), 0);
+    const ObjectNode& n = m.objects()[0];
+    ASSERT_EQ(n.label_votes.size(), 2u);
+    EXPECT_NEAR(n.label_votes[0].score, 0.9, 1e-6);
+    EXPECT_NEAR(n.label_votes[1].score, 0.8, 1e-6);
+    EXPECT_EQ(n.label, vote ? "chair" : "sofa");
+    EXPECT_NEAR(n.semantic_similarity, vote ? 1.0 : 0.0, 1e-9);
+    EXPECT_FLOAT_EQ(static_cast<float>(n.confidence), 0.8f) << "the visual feature keeps the confident detection";
+  }
+}
+
 // A label the label encoder could not embed (all zeros) is no evidence: the visual
 // similarity alone decides, as without a label encoder.
 TEST(MemoryGraph, AZeroLabelEmbeddingIsNoEvidence) {

@@ -118,7 +118,16 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
             .range(-1.0, 1.0),
         param<double>("max_edge_distance", MemoryOptions{}.max_edge_distance,
                       "object-observation edges longer than this are not kept, m")
-            .range(0.0, 1000)}},
+            .range(0.0, 1000),
+        param<std::string>("recognition_view", MemoryOptions{}.recognise_best_view ? "best" : "kept",
+                           "which visual similarity to the goal object recognises the goal instance (shortcut "
+                           "trigger, suspect retrieval, goal_object stop): the best over the node's sightings, or the "
+                           "kept highest-confidence detection's")
+            .one_of({"best", "kept"}),
+        param<std::string>("label_fusion", MemoryOptions{}.vote_labels ? "vote" : "confident",
+                           "an object node's label: the one with the largest summed detection score over its "
+                           "sightings (vote), or the highest-confidence detection's (confident, the paper's rule)")
+            .one_of({"vote", "confident"})}},
       {"shortcut",
        {param<std::string>("trigger", "match",
                            "what makes an object a suspect: the goal matcher's count (match), the memory recognising a "
@@ -253,6 +262,8 @@ Settings Settings::from_config(const Config& config) {
   s.memory.merge_distance = mem.get_double("merge_distance");
   s.memory.merge_similarity = mem.get_double("merge_similarity");
   s.memory.max_edge_distance = mem.get_double("max_edge_distance");
+  s.memory.recognise_best_view = mem.get<std::string>("recognition_view") == "best";
+  s.memory.vote_labels = mem.get<std::string>("label_fusion") == "vote";
   const Params sc = section("shortcut");
   const std::string trigger = sc.get<std::string>("trigger");
   s.shortcut.match_trigger = trigger != "recognition";

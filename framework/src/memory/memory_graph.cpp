@@ -41,6 +41,7 @@ void MemoryGraph::set_goal(GoalDescription goal) {
   for (auto& o : observations_) o.goal_similarity = cosine_similarity(o.visual, goal_.visual);
   for (auto& n : objects_) {
     n.visual_similarity = cosine_similarity(n.visual, goal_.object_visual);
+    n.best_visual_similarity = n.visual_similarity;
     n.semantic_similarity = cosine_similarity(n.semantic, goal_.semantic);
   }
 }
@@ -55,13 +56,27 @@ bool informative(const std::vector<float>& v) {
 
 bool MemoryGraph::has_semantic(const ObjectNode& n) const { return informative(n.semantic) && informative(goal_.semantic); }
 
-double MemoryGraph::goal_similarity(const ObjectNode& n) const {
-  const bool visual = informative(n.visual) && informative(goal_.object_visual);
-  const bool semantic = has_semantic(n);
-  if (visual && semantic) return 0.5 * (n.visual_similarity + n.semantic_similarity);
-  if (visual) return n.visual_similarity;
-  if (semantic) return n.semantic_similarity;
+namespace {
+double combined(bool visual, bool semantic, double v, double s) {
+  if (visual && semantic) return 0.5 * (v + s);
+  if (visual) return v;
+  if (semantic) return s;
   return 0.0;
+}
+}  // namespace
+
+double MemoryGraph::goal_similarity(const ObjectNode& n) const {
+  return combined(informative(n.visual) && informative(goal_.object_visual), has_semantic(n), n.visual_similarity,
+                  n.semantic_similarity);
+}
+
+double MemoryGraph::recognition_visual(const ObjectNode& n) const {
+  return options_.recognise_best_view ? std::max(n.visual_similarity, n.best_visual_similarity) : n.visual_similarity;
+}
+
+double MemoryGraph::recognition_similarity(const ObjectNode& n) const {
+  return combined(informative(n.visual) && informative(goal_.object_visual), has_semantic(n), recognition_visual(n),
+                  n.semantic_similarity);
 }
 
 int MemoryGraph::add_observation(const std::vector<float>& visual, const Pose& pose, int step) {
@@ -126,15 +141,34 @@ std::vector<int> MemoryGraph::add_objects(const std::vector<ObjectEvidence>& evi
     ObjectNode& n = objects_[match];
     ++n.sightings;
     n.last_step = step;
+    if (!e.visual.empty())
+      n.best_visual_similarity = std::max(n.sightings == 1 ? -1.0 : n.best_visual_similarity,
+                                          cosine_similarity(e.visual, goal_.object_visual));
     // "If a corresponding node already exists, its features are updated using the detection
     // with the higher confidence score."
-    if (n.sightings == 1 || e.detection.score > n.confidence) {
+    const bool kept = n.sightings == 1 || e.detection.score > n.confidence;
+    if (kept) {
       n.confidence = e.detection.score;
-      n.label = e.detection.label;
-      n.label_id = e.detection.label_id;
       n.visual = e.visual;
-      n.semantic = e.semantic;
       n.visual_similarity = cosine_similarity(n.visual, goal_.object_visual);
+    }
+    auto vote = std::find_if(n.label_votes.begin(), n.label_votes.end(),
+                             [&](const LabelVote& v) { return v.label == e.detection.label; });
+    if (vote == n.label_votes.end()) {
+      n.label_votes.push_back({e.detection.label, e.detection.label_id, e.semantic, 0.0});
+      vote = n.label_votes.end() - 1;
+    }
+    vote->score += e.detection.score;
+    // Ties go to the label seen first, so the order of equal votes cannot flip the winner.
+    const LabelVote& winner =
+        options_.vote_labels
+            ? *std::max_element(n.label_votes.begin(), n.label_votes.end(),
+                                [](const LabelVote& a, const LabelVote& b) { return a.score < b.score; })
+            : *vote;
+    if (options_.vote_labels || kept) {
+      n.label = winner.label;
+      n.label_id = winner.label_id;
+      n.semantic = winner.semantic;
       n.semantic_similarity = cosine_similarity(n.semantic, goal_.semantic);
     }
     if (observation >= 0) link(match, observation);
@@ -190,6 +224,7 @@ void MemoryGraph::write_json(std::ostream& out, bool features) const {
            {"last_step", n.last_step},
            {"visual_similarity", n.visual_similarity},
            {"semantic_similarity", n.semantic_similarity},
+           {"best_visual_similarity", n.best_visual_similarity},
            {"goal_similarity", goal_similarity(n)}};
     if (features) {
       o["visual"] = n.visual;

@@ -127,7 +127,7 @@ void Perception::update_shortcuts(const Observation& obs, FramePerception& frame
       int best = -1;
       double best_sim = shortcut_.min_similarity;
       for (int id : candidates) {
-        const double s = memory_.goal_similarity(memory_.objects()[id]);
+        const double s = memory_.recognition_similarity(memory_.objects()[id]);
         if (usable(id) && s >= best_sim) best_sim = s, best = id;
       }
       if (best >= 0) found.emplace_back(best, best_sim);
@@ -135,7 +135,7 @@ void Perception::update_shortcuts(const Observation& obs, FramePerception& frame
   }
   if (shortcut_.recognition_trigger)
     for (int id : frame.object_nodes) {
-      const double s = memory_.goal_similarity(memory_.objects()[id]);
+      const double s = memory_.recognition_similarity(memory_.objects()[id]);
       if (usable(id) && s >= shortcut_.recognition_similarity) found.emplace_back(id, s);
     }
   for (const auto& [id, sim] : found) {

@@ -23,18 +23,32 @@ double cosine_similarity(const std::vector<float>& a, const std::vector<float>& 
 // f^obj_t = (r^obj_t, r^obj_g, c^obj_t, c^obj_g, b^obj_t) of Eq. 1. The goal parts (r^obj_g,
 // c^obj_g) are shared by all nodes and live in GoalDescription; each node keeps its
 // similarities to them.
+// One label the detector gave an object node, with the summed scores of the detections that
+// gave it (MemoryOptions::vote_labels).
+struct LabelVote {
+  std::string label;
+  int label_id = -1;
+  std::vector<float> semantic;  // the label's embedding c^obj
+  double score = 0.0;
+};
+
 struct ObjectNode {
   int id = -1;
-  std::string label;                 // the detector's category label
+  std::string label;                 // the detector's category label (the vote's winner, or the kept detection's)
   int label_id = -1;
+  std::vector<LabelVote> label_votes;  // every label this node was detected as
   std::vector<float> visual;         // r^obj_t, from the highest-confidence detection so far
-  std::vector<float> semantic;       // c^obj_t
+  std::vector<float> semantic;       // c^obj_t, of `label`
   Eigen::AlignedBox3d box;           // world frame, from back-projected mask pixels
   Eigen::Vector3d size() const { return box.sizes(); }  // b^obj_t
   double confidence = 0.0;           // score of the detection whose features are kept
   int sightings = 0;                 // detections merged into this node
   int first_step = -1, last_step = -1;
   double visual_similarity = 0.0;    // cos(r^obj_t, r^obj_g)
+  // The largest cos(r^obj, r^obj_g) over the node's sightings. I_g shows the goal from one
+  // viewpoint, and the sighting from a like viewpoint matches it best, while the kept feature
+  // (the highest-confidence detection) may be from another side (MemoryOptions::recognition_view).
+  double best_visual_similarity = 0.0;
   double semantic_similarity = 0.0;  // cos(c^obj_t, c^obj_g)
 };
 
@@ -104,6 +118,12 @@ class MemoryGraph {
   // similarity, plus the semantic one where both embeddings exist and are not all zero (their
   // mean).
   double goal_similarity(const ObjectNode& node) const;
+  // The visual similarity that recognises the goal instance: the kept feature's or the best
+  // sighting's (MemoryOptions::recognition_view), and the goal similarity made with it. The
+  // shortcut recognition trigger, the suspect retrieval and the goal_object stop read these;
+  // goal_similarity() stays the paper's node feature (the learned policy's input).
+  double recognition_visual(const ObjectNode& node) const;
+  double recognition_similarity(const ObjectNode& node) const;
   // Both the node and the goal object have a label embedding that is not all zero (an encoder
   // returns zeros for a label it cannot embed).
   bool has_semantic(const ObjectNode& node) const;

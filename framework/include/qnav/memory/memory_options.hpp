@@ -34,6 +34,15 @@ struct MemoryOptions {
   // Only observation–object edges shorter than this are kept, metres (every detection is
   // within max_object_depth of its frame anyway).
   double max_edge_distance = 8.0;
+  // Which visual similarity to the goal object recognises the goal instance (shortcut trigger,
+  // suspect retrieval, goal_object stop): true = the best over the node's sightings, false =
+  // the kept (highest-confidence) detection's, as the node's features are.
+  bool recognise_best_view = true;
+  // An object node's label (and its embedding c^obj) is the one with the largest summed
+  // detection score over its sightings (true), or the kept highest-confidence detection's
+  // (false, the paper's rule for every feature). A detector confuses related categories on
+  // single frames; the vote over several sightings mostly undoes it.
+  bool vote_labels = true;
 };
 
 // When the matcher fires, the suspected goal object is retrieved from the memory (Eq. 4's input).
