@@ -2,6 +2,8 @@
 // datasets never mix.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <fstream>
 
 #include "qnav/error.hpp"
@@ -259,3 +261,23 @@ TEST(ResultsFolder, SummariesNameTheOracleStages) {
 }
 
 }  // namespace
+
+// Two writers into one folder would append every episode twice (seen when two `qnav eval`
+// runs were started into one --out folder): the second is refused, naming the folder and the
+// holder, and the lock is free again once the first writer is gone.
+TEST(ResultsWriterLock, ASecondWriterIsRefusedUntilTheFirstIsGone) {
+  test::TempDir d;
+  const auto dir = d.path() / "r";
+  {
+    const ResultsWriterLock first(dir);
+    try {
+      const ResultsWriterLock second(dir);
+      ADD_FAILURE() << "a second writer got the lock";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(dir.string()), std::string::npos) << what;
+      EXPECT_NE(what.find("pid " + std::to_string(::getpid())), std::string::npos) << what;
+    }
+  }
+  EXPECT_NO_THROW(ResultsWriterLock again(dir));
+}

@@ -244,6 +244,7 @@ EvaluationReport evaluate(Pipeline& p, const std::string& config_yaml, const Dat
                           const EvaluationOptions& opt) {
   if (!p.environment) throw ConfigError("pipeline.environment: evaluation needs an environment");
   const DatasetStamp stamp = dataset_stamp(dataset, opt.dataset_dir);
+  const ResultsWriterLock writer(opt.out_dir);
   ResultsFolder results(opt.out_dir, config_yaml, &stamp);
   const std::vector<const Episode*> selected = select_episodes_for_run(dataset, opt);
 

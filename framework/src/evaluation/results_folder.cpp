@@ -1,7 +1,11 @@
 #include "qnav/evaluation/results_folder.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <nlohmann/json.hpp>
 #include <iomanip>
@@ -121,6 +125,33 @@ DatasetStamp dataset_stamp(const Dataset& dataset, const fs::path& dir) {
   d.episodes = static_cast<int>(dataset.episodes.size());
   d.episode_settings = dataset.episode_settings;
   return d;
+}
+
+ResultsWriterLock::ResultsWriterLock(const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path file = dir / ".writer.lock";
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error(file.string() + ": cannot open the writer lock: " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string holder;
+    char buf[32] = {};
+    if (::pread(fd_, buf, sizeof buf - 1, 0) > 0) holder = buf;
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK)
+      throw Error(dir.string() + ": another qnav process" + (holder.empty() ? "" : " (pid " + holder + ")") +
+                  " is writing into this results folder; wait for it to finish or use another --out folder");
+    throw Error(file.string() + ": cannot lock: " + std::strerror(err));
+  }
+  const std::string pid = std::to_string(::getpid());
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    // The pid is only for the message above; the lock itself holds.
+  }
+}
+
+ResultsWriterLock::~ResultsWriterLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the flock
 }
 
 ResultsFolder::ResultsFolder(const fs::path& dir, const std::string& config_yaml, const DatasetStamp* dataset)

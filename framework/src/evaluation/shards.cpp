@@ -185,6 +185,7 @@ MergeReport merge_shards(const fs::path& out, const std::vector<fs::path>& shard
                 "` command, then merge again");
   }
 
+  const ResultsWriterLock writer(out);
   ResultsFolder target(out, first.config, &first.dataset);
   MergeReport report;
   report.shards = static_cast<int>(shards.size());

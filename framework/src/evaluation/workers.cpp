@@ -176,6 +176,7 @@ EvaluationReport evaluate_in_workers(const std::string& config_yaml, const Datas
   if (wo.workers < 1) throw Error("eval workers: " + std::to_string(wo.workers) + " workers");
   const std::string executable = wo.executable.empty() ? wo.command.front() : wo.executable;
   const DatasetStamp stamp = dataset_stamp(dataset, opt.dataset_dir);
+  const ResultsWriterLock writer(opt.out_dir);
   ResultsFolder results(opt.out_dir, config_yaml, &stamp);
   const std::vector<const Episode*> selected = select_episodes_for_run(dataset, opt);
   // Workers write pictures side by side; the folders exist before any of them starts.

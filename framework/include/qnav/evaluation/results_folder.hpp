@@ -43,6 +43,22 @@ Summary read_summary(const std::filesystem::path& dir);
 // together (a resume, the shards of one run).
 std::string result_identity(const std::string& config_yaml);
 
+// Held by the one process that writes a results folder (`qnav eval`, `qnav merge`), before
+// the folder is read: a second writer would append every episode twice and could truncate
+// the first one's half-written line as "torn". An flock on <dir>/.writer.lock, so a killed
+// writer leaves no stale lock. Throws Error naming the folder and the holder's pid when the
+// lock is held.
+class ResultsWriterLock {
+ public:
+  explicit ResultsWriterLock(const std::filesystem::path& dir);
+  ~ResultsWriterLock();
+  ResultsWriterLock(const ResultsWriterLock&) = delete;
+  ResultsWriterLock& operator=(const ResultsWriterLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 class ResultsFolder {
  public:
   // Creates `dir` if needed. If it already holds a config.yaml that differs from
