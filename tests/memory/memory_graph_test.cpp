@@ -27,6 +27,15 @@ ObjectEvidence evidence(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, st
   return e;
 }
 
+// A goal object whose look is {1, 0} and whose label embedding is {0, 1}.
+GoalDescription goal_object_description() {
+  GoalDescription g;
+  g.has_object = true;
+  g.object_visual = {1, 0};
+  g.semantic = {0, 1};
+  return g;
+}
+
 TEST(MemoryGraph, CosineSimilarity) {
   EXPECT_NEAR(cosine_similarity({1, 0}, {1, 0}), 1.0, 1e-12);
   EXPECT_NEAR(cosine_similarity({1, 0}, {0, 2}), 0.0, 1e-12);
@@ -114,11 +123,7 @@ TEST(MemoryGraph, RecognitionReadsTheBestSightingUnlessAskedForTheKeptOne) {
     MemoryOptions o;
     o.recognise_best_view = best_view;
     MemoryGraph m(o);
-    GoalDescription g;
-    g.has_object = true;
-    g.object_visual = {1, 0};
-    g.semantic = {0, 1};
-    m.set_goal(g);
+    m.set_goal(goal_object_description());
     const int obs = m.add_observation({}, at(0, 0), 0);
     ObjectEvidence like = evidence({1, 0, 0}, {1.5, 0.5, 0.5}, {1, 0.1f}, 0.4f);
     like.semantic = {0, 1};
@@ -143,11 +148,7 @@ TEST(MemoryGraph, TheLabelIsVotedOverSightingsUnlessAskedForTheConfidentOne) {
     MemoryOptions o;
     o.vote_labels = vote;
     MemoryGraph m(o);
-    GoalDescription g;
-    g.has_object = true;
-    g.object_visual = {1, 0};
-    g.semantic = {0, 1};  // the goal is a chair
-    m.set_goal(g);
+    m.set_goal(goal_object_description());  // {0, 1}: the goal is a chair
     const int obs = m.add_observation({}, at(0, 0), 0);
     auto sighting = [&](const std::string& label, float score, std::vector<float> semantic, int step) {
       ObjectEvidence e = evidence({1, 0, 0}, {1.5, 0.5, 0.5}, {1, 0}, score, label);
