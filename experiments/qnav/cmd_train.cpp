@@ -103,12 +103,10 @@ int run_train(const Args& args) {
   o.shape.cross_layer = s.policy.cross_layer;
   o.reward = s.reward;
   std::string error;
-  using EntryFn = const gnn::TrainerEntry* (*)();
-  const auto entry_fn = reinterpret_cast<EntryFn>(
-      open_trainer_symbol("train", gnn::kTrainerLibrary, gnn::kTrainerEntrySymbol, error));
-  if (!entry_fn) return fail(error);
-  const gnn::TrainerEntry* entry = entry_fn();
-  if (!entry || !entry->train_policy) return fail("train: " + std::string(gnn::kTrainerLibrary) + " has no trainer");
+  const auto* entry = open_trainer_entry<gnn::TrainerEntry>(
+      "train", gnn::kTrainerLibrary, gnn::kTrainerEntrySymbol,
+      [](const gnn::TrainerEntry& e) { return e.train_policy != nullptr; }, error);
+  if (!entry) return fail(error);
   const gnn::PolicyTrainingReport r = entry->train_policy(pipeline, setup.dataset, setup.dataset_dir, o, std::cout);
   std::cout << "\n" << std::ifstream(o.out / "summary.md").rdbuf() << "\ncheckpoint: " << r.checkpoint.string()
             << "\nresults: " << o.out.string() << "/summary.md, curves.csv, learning_curve.png\n";

@@ -97,12 +97,10 @@ int run_train_stop(const Args& args) {
     o.resume_epochs = false;
   }
   std::string error;
-  using EntryFn = const siamese::TrainerEntry* (*)();
-  const auto entry_fn = reinterpret_cast<EntryFn>(
-      open_trainer_symbol("train-stop", siamese::kTrainerLibrary, siamese::kTrainerEntrySymbol, error));
-  if (!entry_fn) return fail(error);
-  const siamese::TrainerEntry* entry = entry_fn();
-  if (!entry || !entry->train_stop) return fail("train-stop: " + std::string(siamese::kTrainerLibrary) + " has no trainer");
+  const auto* entry = open_trainer_entry<siamese::TrainerEntry>(
+      "train-stop", siamese::kTrainerLibrary, siamese::kTrainerEntrySymbol,
+      [](const siamese::TrainerEntry& e) { return e.train_stop != nullptr; }, error);
+  if (!entry) return fail(error);
   const siamese::StopTrainingReport r = entry->train_stop(pipeline, setup.dataset, setup.dataset_dir, o, std::cout);
   std::cout << "\n" << std::ifstream(o.out / "summary.md").rdbuf() << "\ncheckpoint: " << r.checkpoint.string()
             << "\nresults: " << o.out.string() << "/summary.md, curves.csv, precision_recall.png\n";

@@ -81,6 +81,21 @@ int prepare_training(const std::string& command, const Args& rest, const std::st
 // dlopen(library) and dlsym(symbol): the trainer's entry function; null with `error` set when
 // either is missing.
 void* open_trainer_symbol(const std::string& command, const char* library, const char* symbol, std::string& error);
+// The trainer library's entry table (the entry function called): null with `error` set when the
+// library, the symbol or the table is missing. `has_trainer` says whether the table is usable.
+template <class Entry, class Check>
+const Entry* open_trainer_entry(const std::string& command, const char* library, const char* symbol, Check has_trainer,
+                                std::string& error) {
+  using EntryFn = const Entry* (*)();
+  const auto entry_fn = reinterpret_cast<EntryFn>(open_trainer_symbol(command, library, symbol, error));
+  if (!entry_fn) return nullptr;
+  const Entry* entry = entry_fn();
+  if (!entry || !has_trainer(*entry)) {
+    error = command + ": " + library + " has no trainer";
+    return nullptr;
+  }
+  return entry;
+}
 int fail(const std::string& message);  // prints "qnav: error: ..." and returns 1
 int usage_error(const std::string& message, void (*help)());  // prints the message and help, returns 2
 

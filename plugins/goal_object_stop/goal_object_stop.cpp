@@ -1,9 +1,9 @@
 // stop_criterion "goal_object": stop when an object detected in the current frame is, by the
 // memory graph, the goal instance and near enough. The object node the detection merged into
 // must look like the goal object (visual similarity r^obj vs r^obj_g at least
-// `min_visual_similarity`; the best sighting's unless memory.recognition_view is kept) and be of its kind (semantic similarity c^obj vs c^obj_g at least
-// `min_semantic_similarity`, when both have label embeddings: a sofa of the goal chair's fabric
-// must not stop the drone), its estimated 3D box within `max_distance` of the camera, and its
+// `min_visual_similarity`; the best sighting's unless memory.recognition_view is kept) and be
+// of its kind (semantic similarity c^obj vs c^obj_g at least `min_semantic_similarity`, when
+// both have label embeddings: a sofa of the goal chair's fabric must not stop the drone), its estimated 3D box within `max_distance` of the camera, and its
 // mask large enough to count as "in view". A hand-set rule over the memory, beside the learned
 // Siamese stop.
 #include <algorithm>

@@ -144,10 +144,10 @@ ResultsWriterLock::ResultsWriterLock(const fs::path& dir) {
                   " is writing into this results folder; wait for it to finish or use another --out folder");
     throw Error(file.string() + ": cannot lock: " + std::strerror(err));
   }
+  // The pid only feeds the message above; if it cannot be written the lock still holds.
   const std::string pid = std::to_string(::getpid());
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
-    // The pid is only for the message above; the lock itself holds.
-  }
+  [[maybe_unused]] const bool written =
+      ::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, pid.data(), pid.size(), 0) == static_cast<ssize_t>(pid.size());
 }
 
 ResultsWriterLock::~ResultsWriterLock() {

@@ -71,7 +71,8 @@ double MemoryGraph::goal_similarity(const ObjectNode& n) const {
 }
 
 double MemoryGraph::recognition_visual(const ObjectNode& n) const {
-  return options_.recognise_best_view ? std::max(n.visual_similarity, n.best_visual_similarity) : n.visual_similarity;
+  // The kept feature is one of the sightings, so the best is never below it.
+  return options_.recognise_best_view ? n.best_visual_similarity : n.visual_similarity;
 }
 
 double MemoryGraph::recognition_similarity(const ObjectNode& n) const {

@@ -20,9 +20,6 @@ namespace qnav {
 // qnav::Error when both are non-empty and their lengths differ (two encoders mixed up).
 double cosine_similarity(const std::vector<float>& a, const std::vector<float>& b);
 
-// f^obj_t = (r^obj_t, r^obj_g, c^obj_t, c^obj_g, b^obj_t) of Eq. 1. The goal parts (r^obj_g,
-// c^obj_g) are shared by all nodes and live in GoalDescription; each node keeps its
-// similarities to them.
 // One label the detector gave an object node, with the summed scores of the detections that
 // gave it (MemoryOptions::vote_labels).
 struct LabelVote {
@@ -32,6 +29,9 @@ struct LabelVote {
   double score = 0.0;
 };
 
+// f^obj_t = (r^obj_t, r^obj_g, c^obj_t, c^obj_g, b^obj_t) of Eq. 1. The goal parts (r^obj_g,
+// c^obj_g) are shared by all nodes and live in GoalDescription; each node keeps its
+// similarities to them.
 struct ObjectNode {
   int id = -1;
   std::string label;                 // the detector's category label (the vote's winner, or the kept detection's)
