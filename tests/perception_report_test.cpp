@@ -1,5 +1,6 @@
 // The perception report's arithmetic on hand-made instance images and detections: present and
-// ignored instances, IoU, one detection per instance, label vocabularies, micro averages.
+// ignored instances, IoU, one detection per instance, label vocabularies, micro averages, and
+// the judgement of the goal object chosen in I_g.
 #include "qnav/evaluation/perception_report.hpp"
 
 #include <gtest/gtest.h>
@@ -190,6 +191,45 @@ TEST(PerceptionReport, TablesMarkOracleDetectorsAndVocabularyGaps) {
   const std::string csv = perception_csv({r});
   EXPECT_NE(csv.find("ours_greedy,simulated,1,wardrobe,0,1,0,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("ours_greedy,simulated,1,overall,1,2,1,0.5000,1,1,1.0000"), std::string::npos) << csv;
+}
+
+TEST(PerceptionReport, TheGoalDescriptionIsJudgedAgainstTheGoalsPixelsInTheGoalImage) {
+  // I_g: the goal bookcase (id 7) at the centre, a plant (id 3) in front of it lower left.
+  InstanceImage ids(256, 256, -1);
+  fill(ids, 7, 100, 120, 156, 200);
+  fill(ids, 3, 80, 190, 130, 250);
+  const Detection bookcase = detection(101, 119, 157, 201, "bookcase", 0.8f);
+  const Detection plant = detection(80, 190, 130, 250, "plant", 0.7f);
+  auto judge = [&](const Detection* chosen, const std::vector<Detection>& kept, const std::string& category) {
+    GoalDescription g;
+    if (chosen) g.has_object = true, g.object = *chosen;
+    return judge_goal_description("test_hard_001", 7, category, ids, g, kept, LabelVocabulary::open, 0.5);
+  };
+  GoalDescriptionRecord r = judge(&bookcase, {bookcase, plant}, "bookcase");
+  EXPECT_EQ(r.outcome, GoalOutcome::correct);
+  EXPECT_GT(r.iou, 0.9);
+  EXPECT_FLOAT_EQ(r.goal_box[0], 100.0f);
+  EXPECT_FLOAT_EQ(r.goal_box[3], 200.0f);
+  EXPECT_EQ(r.detections, 2);
+  Detection cabinet = bookcase;
+  cabinet.label = "cabinet";
+  EXPECT_EQ(judge(&cabinet, {cabinet, plant}, "bookcase").outcome, GoalOutcome::wrong_label);
+  EXPECT_EQ(judge(&plant, {bookcase, plant}, "bookcase").outcome, GoalOutcome::other_detected);
+  EXPECT_EQ(judge(&plant, {plant}, "bookcase").outcome, GoalOutcome::other_missed);
+  r = judge(nullptr, {plant}, "bookcase");
+  EXPECT_EQ(r.outcome, GoalOutcome::none);
+  EXPECT_TRUE(r.label.empty());
+
+  PerceptionReport report;
+  report.name = "ours_greedy";
+  report.detector = "simulated";
+  report.goals = {judge(&bookcase, {bookcase}, "bookcase"), judge(&plant, {bookcase, plant}, "bookcase")};
+  EXPECT_EQ(report.goal_count(GoalOutcome::correct), 1);
+  const std::string md = perception_markdown({report});
+  EXPECT_NE(md.find("| 2 | **1 (0.50)** | 0 (0.00) | 1 (0.50) | 0 (0.00) | 0 (0.00) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| test_hard_001 | bookcase | other_object_goal_detected | plant |"), std::string::npos) << md;
+  const std::string csv = goal_descriptions_csv({report});
+  EXPECT_NE(csv.find("ours_greedy,test_hard_001,bookcase,correct,bookcase,"), std::string::npos) << csv;
 }
 
 }  // namespace

@@ -27,7 +27,10 @@ void help_perception() {
                "open-vocabulary labels are category names, COCO-80 labels go through a documented table\n"
                "(docs/perception_report.md), and categories COCO-80 cannot name are 'not in vocabulary'.\n"
                "--vocabulary auto reads a detector that reports class ids as COCO-80.\n"
-               "Writes DIR/summary.md and DIR/perception.csv and prints the markdown; default folder\n"
+               "Each episode's goal image also goes through the detector and the goal-object rule, seeded as\n"
+               "in the episode, and the chosen goal object is judged against the goal's pixels in I_g.\n"
+               "Writes DIR/summary.md, DIR/perception.csv and DIR/goal_descriptions.csv and prints the\n"
+               "markdown; default folder\n"
                "results/perception/<config names>. Overrides apply to every config.\n";
 }
 
@@ -78,6 +81,7 @@ int run_perception(const Args& args) {
     const std::string why = load_matching_dataset(dir, file, config, s, dataset);
     if (!why.empty()) return fail(why);
     opt.views.seed = static_cast<std::uint64_t>(s.seed);
+    opt.dataset_dir = dir;
     reports.push_back(run_perception_report(pipeline, dataset, fs::path(file).stem().string(), opt));
   }
   if (out.empty()) {
@@ -88,12 +92,15 @@ int run_perception(const Args& args) {
   fs::create_directories(out);
   const std::string md = perception_markdown(reports);
   for (const auto& [name, text] : {std::pair<std::string, std::string>{"summary.md", md},
-                                   std::pair<std::string, std::string>{"perception.csv", perception_csv(reports)}}) {
+                                   std::pair<std::string, std::string>{"perception.csv", perception_csv(reports)},
+                                   std::pair<std::string, std::string>{"goal_descriptions.csv",
+                                                                       goal_descriptions_csv(reports)}}) {
     std::ofstream f(fs::path(out) / name);
     f << text;
     if (!f) return fail((fs::path(out) / name).string() + ": cannot write");
   }
-  std::cout << md << "\nresults: " << out << "/summary.md, " << out << "/perception.csv\n";
+  std::cout << md << "\nresults: " << out << "/summary.md, " << out << "/perception.csv, " << out
+            << "/goal_descriptions.csv\n";
   return 0;
 }
 

@@ -236,22 +236,50 @@ TEST(ObjectBox, BackProjectsTheDominantSurfaceAndIgnoresOutliersAndInvalidDepth)
   EXPECT_FALSE(estimate_object_box(d, depth, pose, cam, o).valid);
 }
 
-TEST(GoalObject, TheLargestWhollyVisibleBoxOnTheCentreColumn) {
-  auto det = [](float x0, float y0, float x1, float y1) {
-    Detection d;
-    d.x0 = x0, d.y0 = y0, d.x1 = x1, d.y1 = y1, d.score = 0.5f;
-    return d;
-  };
+Detection goal_box(float x0, float y0, float x1, float y1) {
+  Detection d;
+  d.x0 = x0, d.y0 = y0, d.x1 = x1, d.y1 = y1, d.score = 0.5f;
+  return d;
+}
+
+TEST(GoalObject, TheLargestWhollyVisibleBoxCentredOnTheCentreColumn) {
+  const MemoryOptions centred;  // the default rule
+  ASSERT_TRUE(centred.goal_object_centred);
   // A nightstand below the image centre with a lamp on it at the centre, a wall shelf cut by
-  // the border and a chair off the centre column.
-  std::vector<Detection> ds = {det(110, 90, 146, 140), det(70, 130, 186, 230), det(100, 0, 200, 60),
-                               det(0, 100, 90, 250)};
-  EXPECT_EQ(goal_object_index(ds, 256, 256), 1);
-  ds = {det(100, 0, 200, 60), det(0, 100, 90, 250)};
-  EXPECT_EQ(goal_object_index(ds, 256, 256), 0);  // only a cut box spans the centre column
-  ds = {det(0, 0, 20, 20), det(200, 200, 250, 250)};
-  EXPECT_EQ(goal_object_index(ds, 256, 256), 1);  // none spans it: the largest
-  EXPECT_EQ(goal_object_index({}, 256, 256), -1);
+  // the border and a chair off the centre column: the nightstand, the larger of the two
+  // centred boxes inside the image.
+  std::vector<Detection> ds = {goal_box(110, 90, 146, 140), goal_box(70, 130, 186, 230), goal_box(100, 0, 200, 60),
+                               goal_box(0, 100, 90, 250)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256, centred), 1);
+  // A plant in front of the goal bookcase, larger but off to one side (its centre 0.74 of its
+  // half-width from the column, as in test_hard_001's goal image): the bookcase.
+  ds = {goal_box(105, 139, 153, 193), goal_box(82, 188, 135, 254)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256, centred), 0);
+  ds = {goal_box(100, 0, 160, 60), goal_box(0, 100, 90, 250)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256, centred), 0);  // only a cut box is centred: taken
+  // The goal was missed: an oven far to the left and a dresser that only just spans the
+  // column are not the goal, so there is no goal object.
+  ds = {goal_box(51, 144, 76, 166), goal_box(118, 77, 250, 219)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256, centred), -1);
+  MemoryOptions loose = centred;
+  loose.goal_centre_tolerance = 0.9;
+  EXPECT_EQ(goal_object_index(ds, 256, 256, loose), 1);  // the dresser's centre is 0.85 half-widths off
+  EXPECT_EQ(goal_object_index({}, 256, 256, centred), -1);
+}
+
+TEST(GoalObject, TheSpanningRuleFallsBackToTheLargestAnywhere) {
+  MemoryOptions spanning;
+  spanning.goal_object_centred = false;
+  std::vector<Detection> ds = {goal_box(110, 90, 146, 140), goal_box(70, 130, 186, 230), goal_box(100, 0, 200, 60),
+                               goal_box(0, 100, 90, 250)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256, spanning), 1);
+  ds = {goal_box(105, 139, 153, 193), goal_box(82, 188, 135, 254)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256, spanning), 1);  // the plant: it spans the column and is larger
+  ds = {goal_box(100, 0, 200, 60), goal_box(0, 100, 90, 250)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256, spanning), 0);  // only a cut box spans the centre column
+  ds = {goal_box(0, 0, 20, 20), goal_box(200, 200, 250, 250)};
+  EXPECT_EQ(goal_object_index(ds, 256, 256, spanning), 1);  // none spans it: the largest
+  EXPECT_EQ(goal_object_index({}, 256, 256, spanning), -1);
 }
 
 }  // namespace

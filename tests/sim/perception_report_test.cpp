@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -83,6 +84,26 @@ TEST(PerceptionReportCommand, SimulatedDetectorOnOneEpisode) {
   EXPECT_GT(std::stoi(cells[5]), 0) << csv;                  // present
   EXPECT_GE(std::stod(cells[7]), 0.4) << csv;                // recall
   EXPECT_GE(std::stod(cells[10].substr(0, 6)), 0.6) << csv;  // precision
+  // The goal image's goal object, judged as the episode makes it: one row for the episode, an
+  // outcome the report names, and the goal's visible box inside the image.
+  EXPECT_NE(md.find("### The goal object of I_g"), std::string::npos) << md;
+  const std::string goals = test::read_file(out / "goal_descriptions.csv");
+  std::istringstream lines(goals);
+  std::string header, line, extra;
+  ASSERT_TRUE(std::getline(lines, header)) << goals;
+  ASSERT_TRUE(std::getline(lines, line)) << goals;
+  EXPECT_FALSE(std::getline(lines, extra)) << goals;  // one episode, one row
+  const std::string& id = d.dataset.episodes.front().episode_id;
+  EXPECT_EQ(line.rfind("perception," + id + "," + d.dataset.episodes.front().object_category + ",", 0), 0u) << line;
+  std::vector<std::string> g;
+  std::istringstream gl(line);
+  for (std::string c; std::getline(gl, c, ',');) g.push_back(c);
+  ASSERT_EQ(g.size(), 15u) << line;
+  const std::set<std::string> outcomes = {"correct", "wrong_label", "other_object_goal_detected",
+                                          "other_object_goal_missed", "none"};
+  EXPECT_TRUE(outcomes.count(g[3])) << line;
+  EXPECT_LT(std::stod(g[7]), std::stod(g[9])) << line;  // goal x0 < x1: the goal is visible in I_g
+  EXPECT_LE(std::stod(g[9]), 256.0) << line;
 }
 
 TEST(PerceptionReportCommand, ViewsAreDeterministicFreeAndSeeTheGoal) {

@@ -127,7 +127,16 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<std::string>("label_fusion", MemoryOptions{}.vote_labels ? "vote" : "confident",
                            "an object node's label: the one with the largest summed detection score over its "
                            "sightings (vote), or the highest-confidence detection's (confident, the paper's rule)")
-            .one_of({"vote", "confident"})}},
+            .one_of({"vote", "confident"}),
+        param<std::string>("goal_object", MemoryOptions{}.goal_object_centred ? "centred" : "spanning",
+                           "the goal object of I_g: the largest box centred on the image's centre column within "
+                           "goal_centre_tolerance, none when no box is (centred), or the largest box spanning the "
+                           "column, else the largest anywhere (spanning, the earlier rule)")
+            .one_of({"centred", "spanning"}),
+        param<double>("goal_centre_tolerance", MemoryOptions{}.goal_centre_tolerance,
+                      "(centred) largest distance of the goal box's centre from the centre column, in half-widths "
+                      "of the box")
+            .range(0.0, 1.0)}},
       {"shortcut",
        {param<std::string>("trigger", "match",
                            "what makes an object a suspect: the goal matcher's count (match), the memory recognising a "
@@ -264,6 +273,8 @@ Settings Settings::from_config(const Config& config) {
   s.memory.max_edge_distance = mem.get_double("max_edge_distance");
   s.memory.recognise_best_view = mem.get<std::string>("recognition_view") == "best";
   s.memory.vote_labels = mem.get<std::string>("label_fusion") == "vote";
+  s.memory.goal_object_centred = mem.get<std::string>("goal_object") == "centred";
+  s.memory.goal_centre_tolerance = mem.get_double("goal_centre_tolerance");
   const Params sc = section("shortcut");
   const std::string trigger = sc.get<std::string>("trigger");
   s.shortcut.match_trigger = trigger != "recognition";

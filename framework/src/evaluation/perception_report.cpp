@@ -1,5 +1,6 @@
 #include "qnav/evaluation/perception_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -8,19 +9,14 @@
 #include "qnav/error.hpp"
 #include "qnav/evaluation/evaluator.hpp"
 #include "qnav/ground_truth.hpp"
+#include "qnav/memory/perception.hpp"
+#include "qnav/navigation/navigator.hpp"
 #include "qnav/pipeline.hpp"
 #include "qnav/progress.hpp"
 
 namespace qnav {
 
 namespace {
-
-// FNV-1a of the episode id mixed with the seed: the same views whatever ran before.
-std::uint64_t view_seed(std::uint64_t seed, const std::string& id) {
-  std::uint64_t h = 1469598103934665603ull ^ (seed * 0x9E3779B97F4A7C15ull);
-  for (unsigned char c : id) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
 
 // One frame as the report keeps it until the vocabulary is known: boxes and labels only.
 struct KeptFrame {
@@ -37,7 +33,7 @@ std::vector<Pose> perception_views(const Episode& episode, const GroundTruth& tr
   const ObjectInstance* goal = truth.instance(episode.goal_object_id);
   if (!goal) throw Error("episode " + episode.episode_id + ": no instance " + std::to_string(episode.goal_object_id));
   const Eigen::Vector3d centre = goal->box.center();
-  std::mt19937_64 rng(view_seed(o.seed, episode.episode_id));
+  std::mt19937_64 rng(episode_seed(o.seed, episode.episode_id));
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   const int near_goal = (o.frames + 1) / 2, on_line = o.frames / 2;
   // Near the goal: a position at flying height between goal_min_distance and goal_max_distance
@@ -78,6 +74,55 @@ std::vector<Pose> perception_views(const Episode& episode, const GroundTruth& tr
   return out;
 }
 
+const char* to_string(GoalOutcome o) {
+  switch (o) {
+    case GoalOutcome::correct: return "correct";
+    case GoalOutcome::wrong_label: return "wrong_label";
+    case GoalOutcome::other_detected: return "other_object_goal_detected";
+    case GoalOutcome::other_missed: return "other_object_goal_missed";
+    case GoalOutcome::none: return "none";
+  }
+  return "?";
+}
+
+int PerceptionReport::goal_count(GoalOutcome o) const {
+  return static_cast<int>(std::count_if(goals.begin(), goals.end(), [&](const auto& g) { return g.outcome == o; }));
+}
+
+GoalDescriptionRecord judge_goal_description(const std::string& episode_id, int goal_id, const std::string& category,
+                                             const InstanceImage& ids, const GoalDescription& goal,
+                                             const std::vector<Detection>& kept, LabelVocabulary vocabulary,
+                                             double min_iou) {
+  GoalDescriptionRecord r;
+  r.episode_id = episode_id;
+  r.category = category;
+  r.detections = static_cast<int>(kept.size());
+  float* g = r.goal_box;
+  bool any = false;
+  for (int v = 0; v < ids.height; ++v)
+    for (int u = 0; u < ids.width; ++u)
+      if (*ids.at(u, v) == goal_id) {
+        const float fu = static_cast<float>(u), fv = static_cast<float>(v);
+        if (!any) g[0] = fu, g[1] = fv, g[2] = fu + 1, g[3] = fv + 1, any = true;
+        g[0] = std::min(g[0], fu), g[1] = std::min(g[1], fv), g[2] = std::max(g[2], fu + 1), g[3] = std::max(g[3], fv + 1);
+      }
+  auto iou = [&](const Detection& d) { return any ? box_iou(d.x0, d.y0, d.x1, d.y1, g[0], g[1], g[2], g[3]) : 0.0; };
+  if (!goal.has_object) return r;  // GoalOutcome::none
+  const Detection& c = goal.object;
+  r.label = c.label;
+  r.iou = iou(c);
+  r.chosen_box[0] = c.x0, r.chosen_box[1] = c.y0, r.chosen_box[2] = c.x1, r.chosen_box[3] = c.y1;
+  if (r.iou >= min_iou) {
+    const auto cats = label_categories(c.label, vocabulary);
+    r.outcome = std::find(cats.begin(), cats.end(), category) != cats.end() ? GoalOutcome::correct
+                                                                            : GoalOutcome::wrong_label;
+  } else {
+    const bool detected = std::any_of(kept.begin(), kept.end(), [&](const Detection& d) { return iou(d) >= min_iou; });
+    r.outcome = detected ? GoalOutcome::other_detected : GoalOutcome::other_missed;
+  }
+  return r;
+}
+
 PerceptionReport run_perception_report(Pipeline& p, const Dataset& dataset, const std::string& name,
                                        const PerceptionReportOptions& opt) {
   if (!p.environment) throw ConfigError("pipeline.environment: the perception report needs an environment");
@@ -100,6 +145,15 @@ PerceptionReport run_perception_report(Pipeline& p, const Dataset& dataset, cons
   Progress progress("perception " + name, report.episodes, stderr);
 
   std::vector<KeptFrame> frames;
+  struct PendingGoal {
+    std::string episode_id;
+    int goal_id;
+    std::string category;
+    InstanceImage ids;
+    GoalDescription goal;
+    std::vector<Detection> kept;
+  };
+  std::vector<PendingGoal> pending_goals;  // judged once the vocabulary is known
   bool class_ids = false;
   MatchOptions match = opt.match;
   for (const Episode* ep : episodes) {
@@ -107,7 +161,19 @@ PerceptionReport run_perception_report(Pipeline& p, const Dataset& dataset, cons
     const GroundTruth* truth = p.environment->ground_truth();
     if (!truth) throw Error("environment '" + p.environment->dataset_name() + "' has no ground truth to compare with");
     match.min_pixels = truth->min_visible_pixels();
-    p.detector->reset(view_seed(static_cast<std::uint64_t>(p.settings.seed), ep->episode_id));
+    const std::uint64_t seed = episode_seed(static_cast<std::uint64_t>(p.settings.seed), ep->episode_id);
+    {
+      // The goal description exactly as the episode makes it: same detector seed, same rule.
+      const ImageRGB goal_image = p.environment->goal_image(*ep, opt.dataset_dir);
+      std::vector<Detection> kept;
+      const GoalDescription goal = describe_goal(p, goal_image, seed, &kept);
+      const ObjectInstance* inst = truth->instance(ep->goal_object_id);
+      if (!inst) throw Error("episode " + ep->episode_id + ": no instance " + std::to_string(ep->goal_object_id));
+      for (const Detection& d : kept) class_ids = class_ids || d.label_id >= 0;
+      pending_goals.push_back({ep->episode_id, ep->goal_object_id, inst->category, truth->goal_instance_image(),
+                               goal, std::move(kept)});
+    }
+    p.detector->reset(seed);  // the views draw as before the goal descriptions were added
     int skipped = 0;
     std::vector<Observation> views{start};
     for (const Pose& pose : perception_views(*ep, *truth, opt.views, &skipped))
@@ -136,6 +202,10 @@ PerceptionReport run_perception_report(Pipeline& p, const Dataset& dataset, cons
   report.vocabulary = opt.vocabulary == "auto" ? (class_ids ? LabelVocabulary::coco80 : LabelVocabulary::open)
                                                : label_vocabulary_from_string(opt.vocabulary);
   for (const KeptFrame& f : frames) tally_frame(f.detections, f.instances, report.vocabulary, match, report.tally);
+  report.goal_iou = match.min_iou;
+  for (const PendingGoal& g : pending_goals)
+    report.goals.push_back(judge_goal_description(g.episode_id, g.goal_id, g.category, g.ids, g.goal, g.kept,
+                                                  report.vocabulary, match.min_iou));
   report.frames = report.tally.frames;
   return report;
 }
@@ -177,7 +247,44 @@ std::string perception_markdown(const std::vector<PerceptionReport>& reports) {
     const PerceptionCounts& o = r.tally.overall;
     os << "| **overall** | " << o.present << " | " << o.found << " | **" << number(o.recall()) << "** | "
        << o.detections << " | " << o.correct << " | **" << number(o.precision()) << "** |\n";
+    if (r.goals.empty()) continue;
+    const double n = static_cast<double>(r.goals.size());
+    auto share = [&](GoalOutcome g) {
+      return std::to_string(r.goal_count(g)) + " (" + number(r.goal_count(g) / n) + ")";
+    };
+    os << "\n### The goal object of I_g\n\n"
+          "The goal image through the same detector and the goal-object rule, seeded as in the episode, against\n"
+          "the goal's visible pixels in I_g (box IoU >= "
+       << number(r.goal_iou) << ").\n\n"
+       << "| episodes | correct | goal's box, wrong label | another object, goal detected | another object, goal "
+          "missed | none |\n|---|---|---|---|---|---|\n"
+       << "| " << r.goals.size() << " | **" << share(GoalOutcome::correct) << "** | " << share(GoalOutcome::wrong_label)
+       << " | " << share(GoalOutcome::other_detected) << " | " << share(GoalOutcome::other_missed) << " | "
+       << share(GoalOutcome::none) << " |\n";
+    bool header = false;
+    for (const GoalDescriptionRecord& g : r.goals) {
+      if (g.outcome == GoalOutcome::correct) continue;
+      if (!header) os << "\n| episode | goal | outcome | chosen label | IoU | detections |\n|---|---|---|---|---|---|\n";
+      header = true;
+      os << "| " << g.episode_id << " | " << g.category << " | " << to_string(g.outcome) << " | "
+         << (g.label.empty() ? "-" : g.label) << " | " << number(g.iou) << " | " << g.detections << " |\n";
+    }
   }
+  return os.str();
+}
+
+std::string goal_descriptions_csv(const std::vector<PerceptionReport>& reports) {
+  std::ostringstream os;
+  os << "config,episode,category,outcome,label,iou,detections,goal_x0,goal_y0,goal_x1,goal_y1,chosen_x0,chosen_y0,"
+        "chosen_x1,chosen_y1\n";
+  for (const auto& r : reports)
+    for (const GoalDescriptionRecord& g : r.goals) {
+      os << r.name << "," << g.episode_id << "," << g.category << "," << to_string(g.outcome) << "," << g.label << ","
+         << number(g.iou, 4) << "," << g.detections;
+      for (float v : g.goal_box) os << "," << number(v, 1);
+      for (float v : g.chosen_box) os << "," << number(v, 1);
+      os << "\n";
+    }
   return os.str();
 }
 

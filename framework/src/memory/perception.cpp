@@ -9,27 +9,35 @@
 
 namespace qnav {
 
-int goal_object_index(const std::vector<Detection>& dets, int width, int height) {
+int goal_object_index(const std::vector<Detection>& dets, int width, int height, const MemoryOptions& options) {
   // Goal images are taken by a level camera facing the goal's centre with the goal wholly in
   // frame (the benchmark's goal-image filter, as habitat's InstanceImageNav does): the goal's
-  // box spans the centre column, and it does not touch the image border. A camera above a
-  // nightstand sees the coffee machine on it at the image centre too, so among the boxes that
-  // qualify the largest wins, not the one nearest the centre.
+  // box is centred on the centre column, and it does not touch the image border. A camera
+  // above a nightstand sees the coffee machine on it at the image centre too, so among the
+  // boxes that qualify the largest wins, not the one nearest the centre.
   const float cx = 0.5f * width;
   const float margin = 1.0f;
   auto spans = [&](const Detection& d) { return d.x0 <= cx && cx < d.x1; };
+  auto centred = [&](const Detection& d) {
+    const float half = 0.5f * (d.x1 - d.x0);
+    return half > 0 && std::abs(0.5f * (d.x0 + d.x1) - cx) <= options.goal_centre_tolerance * half;
+  };
   auto inside = [&](const Detection& d) {
     return d.x0 >= margin && d.y0 >= margin && d.x1 <= width - margin && d.y1 <= height - margin;
   };
   auto largest = [&](auto&& accept) {
     int best = -1;
     for (int i = 0; i < static_cast<int>(dets.size()); ++i)
-      if (accept(dets[i]) && (best < 0 || dets[i].area() > dets[best].area())) best = i;
+      if (accept(i) && (best < 0 || dets[i].area() > dets[best].area())) best = i;
     return best;
   };
-  int best = largest([&](const Detection& d) { return spans(d) && inside(d); });
-  if (best < 0) best = largest(spans);
-  if (best < 0) best = largest([](const Detection&) { return true; });
+  if (options.goal_object_centred) {
+    const int best = largest([&](int i) { return centred(dets[i]) && inside(dets[i]); });
+    return best >= 0 ? best : largest([&](int i) { return centred(dets[i]); });
+  }
+  int best = largest([&](int i) { return spans(dets[i]) && inside(dets[i]); });
+  if (best < 0) best = largest([&](int i) { return spans(dets[i]); });
+  if (best < 0) best = largest([](int) { return true; });
   return best;
 }
 
@@ -38,37 +46,42 @@ Perception::Perception(Pipeline& pipeline, MemoryGraph& memory)
 
 bool Perception::active() const { return p_.detector != nullptr || p_.observation_encoder != nullptr; }
 
+GoalDescription describe_goal(Pipeline& p, const ImageRGB& goal_image, std::uint64_t episode_seed,
+                              std::vector<Detection>* kept) {
+  GoalDescription goal;
+  if (p.observation_encoder) goal.visual = p.observation_encoder->encode(goal_image);
+  if (!p.detector) return goal;
+  p.detector->reset(episode_seed);
+  DetectorInput in;
+  in.rgb = &goal_image;
+  in.goal_image = true;
+  std::vector<Detection> dets = p.detector->detect(in);
+  const double min_score = p.settings.memory.min_detection_score;
+  dets.erase(std::remove_if(dets.begin(), dets.end(), [&](const Detection& d) { return d.score < min_score; }),
+             dets.end());
+  const int g = goal_object_index(dets, goal_image.width, goal_image.height, p.settings.memory);
+  if (g >= 0) {
+    goal.has_object = true;
+    goal.object = dets[g];
+    if (p.object_encoder) {
+      auto v = p.object_encoder->encode(goal_image, {dets[g]});
+      if (v.size() != 1)
+        throw Error("pipeline.object_encoder: returned " + std::to_string(v.size()) + " features for 1 detection");
+      goal.object_visual = std::move(v[0]);
+    }
+    if (p.label_encoder) goal.semantic = p.label_encoder->encode(dets[g].label);
+  }
+  if (kept) *kept = std::move(dets);
+  return goal;
+}
+
 void Perception::reset(const ImageRGB& goal_image, std::uint64_t episode_seed) {
   memory_.reset();
   suspects_.clear();
   inspections_.clear();
   goal_image_ = goal_image;
   if (!active()) return;
-  GoalDescription goal;
-  if (p_.observation_encoder) goal.visual = p_.observation_encoder->encode(goal_image);
-  if (p_.detector) {
-    p_.detector->reset(episode_seed);
-    DetectorInput in;
-    in.rgb = &goal_image;
-    in.goal_image = true;
-    std::vector<Detection> dets = p_.detector->detect(in);
-    dets.erase(std::remove_if(dets.begin(), dets.end(),
-                              [&](const Detection& d) { return d.score < memory_.options().min_detection_score; }),
-               dets.end());
-    const int g = goal_object_index(dets, goal_image.width, goal_image.height);
-    if (g >= 0) {
-      goal.has_object = true;
-      goal.object = dets[g];
-      if (p_.object_encoder) {
-        auto v = p_.object_encoder->encode(goal_image, {dets[g]});
-        if (v.size() != 1)
-          throw Error("pipeline.object_encoder: returned " + std::to_string(v.size()) + " features for 1 detection");
-        goal.object_visual = std::move(v[0]);
-      }
-      if (p_.label_encoder) goal.semantic = p_.label_encoder->encode(dets[g].label);
-    }
-  }
-  memory_.set_goal(std::move(goal));
+  memory_.set_goal(describe_goal(p_, goal_image, episode_seed));
 }
 
 FramePerception Perception::observe(const Observation& obs, int step) {

@@ -12,15 +12,13 @@ namespace {
 void require(bool ok, const char* slot) {
   if (!ok) throw ConfigError(std::string("pipeline.") + slot + ": the navigation loop needs this stage");
 }
+}  // namespace
 
-// FNV-1a of the episode id mixed with the run's seed: a per-episode seed that does not
-// depend on the order episodes run in.
 std::uint64_t episode_seed(std::uint64_t seed, const std::string& id) {
   std::uint64_t h = 1469598103934665603ull ^ (seed * 0x9E3779B97F4A7C15ull);
   for (unsigned char c : id) h = (h ^ c) * 1099511628211ull;
   return h;
 }
-}  // namespace
 
 NavigationObserver::~NavigationObserver() = default;
 

@@ -43,6 +43,16 @@ struct MemoryOptions {
   // (false, the paper's rule for every feature). A detector confuses related categories on
   // single frames; the vote over several sightings mostly undoes it.
   bool vote_labels = true;
+  // The goal object of I_g (goal_object_index). Goal images are taken by a level camera facing
+  // the goal's centre, so the goal's box is centred on the image's centre column: measured on
+  // the 120 train goal images, the goal's visible box centre lies at most 0.30 of its
+  // half-width from that column (95%: 0.19). With `goal_object_centred`, a box whose centre is
+  // farther than `goal_centre_tolerance` half-widths from it is never the goal object, and when
+  // no box is centred there is none: searching for an object that cannot be the goal only
+  // leads to confident wrong stops. false: the earlier rule (any box spanning the column, else
+  // the largest anywhere).
+  bool goal_object_centred = true;
+  double goal_centre_tolerance = 0.4;
 };
 
 // When the matcher fires, the suspected goal object is retrieved from the memory (Eq. 4's input).

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "qnav/memory/memory_graph.hpp"
+#include "qnav/memory/memory_options.hpp"
 #include "qnav/stages/node_generator.hpp"
 #include "qnav/types/camera.hpp"
 #include "qnav/types/observation.hpp"
@@ -58,9 +59,20 @@ class Perception {
   std::vector<int> inspections_;  // per object node id
 };
 
-// The goal object among the detections of I_g: the largest box that spans the image's centre
-// column and lies wholly inside the image; else the largest spanning the centre column; else
-// the largest; -1 when there is none.
-int goal_object_index(const std::vector<Detection>& detections, int width, int height);
+// The goal object among the detections of I_g (memory.goal_object):
+//  - centred: the largest box whose centre lies within memory.goal_centre_tolerance of its
+//    half-width from the image's centre column and that lies wholly inside the image; else the
+//    largest centred one; -1 when no box is centred;
+//  - spanning (the earlier rule): the largest box that spans the centre column and lies wholly
+//    inside the image; else the largest spanning it; else the largest; -1 when there is none.
+int goal_object_index(const std::vector<Detection>& detections, int width, int height, const MemoryOptions& options);
+
+// The goal description of I_g ("the goal image is processed by the same detector and
+// encoders"): reseeds the detector with `episode_seed`, detects, keeps the detections with at
+// least memory.min_detection_score, picks the goal object (goal_object_index) and encodes g^obs,
+// r^obj_g and c^obj_g with whichever encoders the pipeline has. `kept`, when given, receives
+// the detections the choice was made among (the perception report reads them).
+GoalDescription describe_goal(Pipeline& pipeline, const ImageRGB& goal_image, std::uint64_t episode_seed,
+                              std::vector<Detection>* kept = nullptr);
 
 }  // namespace qnav

@@ -2,6 +2,7 @@
 // The navigation loop (DESIGN.md, "Data through one episode"). It sees only observations,
 // poses and the goal image: never ground truth. Oracle plugins get ground truth through their
 // own PluginContext, not through this loop.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,11 @@ class NavigationObserver {
   // The memory graph after each decision's perception (only when the pipeline builds one).
   virtual void on_memory(int /*step*/, const MemoryGraph& /*memory*/) {}
 };
+
+// FNV-1a of the episode id mixed with the run's seed: the per-episode seed of stochastic
+// stages (Detector::reset), independent of the order episodes run in. Tools that must see what
+// an episode saw (the perception report's goal descriptions) use it too.
+std::uint64_t episode_seed(std::uint64_t seed, const std::string& episode_id);
 
 // Runs one episode with the pipeline's stages. Exceptions from plugins propagate (the
 // evaluator records them and goes on).
