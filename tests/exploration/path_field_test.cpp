@@ -82,5 +82,42 @@ TEST(SafePathField, SeesMapChangesAfterTheFirstUpdate) {
   EXPECT_FALSE(std::isfinite(f.astar_length(map, start, goal)));
 }
 
+TEST(SafePathField, TheFieldIsTheShortestPathOnTheLatticeUpToItsBorder) {
+  // A cluttered room touching the lattice's border (a 6 x 4 m lattice around the start), with
+  // an unseen stretch next to the start that costs twice its length: every settled distance
+  // must equal the separate bounded A*'s, and a field grown for a few targets must give those
+  // targets the whole field's distances.
+  TestGrid map;
+  room_with_wall(map);
+  map.set(V(1.5, 0.5, 0), V(1.7, 2.5, 1.6), VoxelState::occupied);  // a shelf
+  map.set(V(4.0, 2.0, 0), V(4.6, 2.6, 0.9), VoxelState::occupied);  // a table below flying height
+  map.set(V(0.6, 0.6, 0.5), V(1.4, 1.4, 2.5), VoxelState::unknown);  // unseen, around the start
+  SafePathOptions o = options();
+  o.extent = Eigen::Vector2d(6, 4);
+  o.unknown_blocked = false;
+  o.unknown_cost = 2.0;
+  o.free_start_radius = 0.3;
+  const V start(1.05, 1.05, 1.05);
+  SafePathField whole(o), targeted(o);
+  whole.update(map, start, {});
+  std::vector<V> targets;
+  for (double x = 0.35; x < 5.9; x += 0.7)
+    for (double y = 0.35; y < 3.9; y += 0.7)
+      for (double z : {0.55, 1.05, 1.95}) targets.push_back(V(x, y, z));
+  targeted.update(map, start, targets);
+  int finite = 0;
+  for (const V& t : targets) {
+    const double d = whole.distance(t);
+    EXPECT_EQ(targeted.distance(t), d) << t.transpose();
+    if (!std::isfinite(d)) continue;
+    ++finite;
+    EXPECT_NEAR(whole.astar_length(map, start, t, 1000000), d, 1e-4) << t.transpose();
+  }
+  // The lattice spans x -1.95..4.05 and y -0.95..3.05: it cuts the room and the wall's gap off,
+  // so only the 72 targets on it in front of the wall can be reached, less the shelf's.
+  EXPECT_GE(finite, 40);
+  EXPECT_FALSE(std::isfinite(whole.distance(V(5.05, 1.05, 1.05))));  // off the lattice
+}
+
 }  // namespace
 }  // namespace qnav::exploration

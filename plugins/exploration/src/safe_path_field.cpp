@@ -1,6 +1,7 @@
 #include "qnav/exploration/safe_path_field.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <queue>
 #include <unordered_map>
@@ -27,13 +28,9 @@ const std::vector<Step>& steps26() {
   return s;
 }
 
-struct Item {
-  float key;
-  std::uint32_t index;
-  bool operator>(const Item& o) const { return key > o.key || (key == o.key && index > o.index); }
-};
-
 }  // namespace
+
+using Item = SafePathField::HeapItem;
 
 SafePathField::SafePathField(const SafePathOptions& options) : options_(options) {}
 
@@ -42,6 +39,7 @@ void SafePathField::reset() {
   dist_.clear();
   run_of_.clear();
   done_of_.clear();
+  target_of_.clear();
   parent_.clear();
   run_ = 0;
   map_updates_seen_ = 0;
@@ -68,6 +66,7 @@ void SafePathField::allocate(const OccupancyMap& map, const Eigen::Vector3d& cen
   dist_.assign(n, std::numeric_limits<float>::infinity());
   run_of_.assign(n, 0u);
   done_of_.assign(n, 0u);
+  target_of_.assign(n, 0u);
   parent_.assign(n, -1);
   run_ = 0;
 }
@@ -141,17 +140,17 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
   if (++run_ == 0) {
     std::fill(run_of_.begin(), run_of_.end(), 0u);
     std::fill(done_of_.begin(), done_of_.end(), 0u);
+    std::fill(target_of_.begin(), target_of_.end(), 0u);
     run_ = 1;
   }
   const Eigen::Vector3i s = cell_of(start).cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
   if (!inside(cell_of(start))) return;
   // Targets still to settle (cells not passable can never settle; they are not waited for).
   size_t pending = 0;
-  std::unordered_map<std::uint32_t, int> target_cells;
   for (const auto& t : targets) {
     const Eigen::Vector3i c = cell_of(t);
     if (!inside(c) || !std::isfinite(cost_factor(map, c))) continue;
-    if (target_cells.emplace(static_cast<std::uint32_t>(index(c)), 1).second) ++pending;
+    if (target_of_[index(c)] != run_) target_of_[index(c)] = run_, ++pending;
   }
   const bool all = targets.empty();
   const size_t si = index(s);
@@ -164,41 +163,71 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
     return;
   }
   done_of_[si] = 0;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-  open.push({0.0f, static_cast<std::uint32_t>(si)});
+  // Neighbour index offsets and step lengths in steps26() order; a cell off the lattice's
+  // border has all 26 neighbours inside, so only border cells need the bounds test. The heap is
+  // a member (no allocation per field) and is ordered exactly as std::priority_queue orders it,
+  // so the fields are bit-identical to the plain loop's.
+  const std::vector<Step>& steps = steps26();
   const float cell = static_cast<float>(options_.cell);
+  std::array<std::int64_t, 26> offset{};
+  std::array<float, 26> step_length{};
+  for (size_t k = 0; k < steps.size(); ++k) {
+    offset[k] = (static_cast<std::int64_t>(steps[k].d.z()) * dims_.y() + steps[k].d.y()) * dims_.x() + steps[k].d.x();
+    step_length[k] = steps[k].length * cell;
+  }
+  heap_.clear();
+  const auto push = [&](Item it) {
+    heap_.push_back(it);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<Item>());
+  };
+  push({0.0f, static_cast<std::uint32_t>(si)});
   const float max_d = static_cast<float>(options_.max_distance);
-  while (!open.empty()) {
-    const Item top = open.top();
-    open.pop();
+  const int dx = dims_.x(), dy = dims_.y(), dz = dims_.z();
+  const float unknown_factor = static_cast<float>(options_.unknown_cost);
+  const int reach = static_cast<int>(std::ceil(options_.free_start_radius / options_.cell)) + 1;
+  const auto near_start = [&](int nx, int ny, int nz) {
+    return std::abs(nx - s.x()) <= reach && std::abs(ny - s.y()) <= reach && std::abs(nz - s.z()) <= reach;
+  };
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<Item>());
+    const Item top = heap_.back();
+    heap_.pop_back();
     if (top.key > dist_[top.index] || done_of_[top.index] == run_) continue;
     done_of_[top.index] = run_;  // settled: distance() reports only these
     ++settled_;
-    if (!all) {
-      auto it = target_cells.find(top.index);
-      if (it != target_cells.end() && it->second) {
-        it->second = 0;
-        if (--pending == 0) break;
-      }
+    if (!all && target_of_[top.index] == run_) {
+      target_of_[top.index] = 0;
+      if (--pending == 0) break;
     }
     if (top.key > max_d) break;
-    const Eigen::Vector3i c(static_cast<int>(top.index % dims_.x()),
-                            static_cast<int>((top.index / dims_.x()) % dims_.y()),
-                            static_cast<int>(top.index / (static_cast<size_t>(dims_.x()) * dims_.y())));
-    for (const auto& st : steps26()) {
-      const Eigen::Vector3i n = c + st.d;
-      if (!inside(n)) continue;
-      const size_t ni = index(n);
+    const int x = static_cast<int>(top.index % dx), y = static_cast<int>((top.index / dx) % dy),
+              z = static_cast<int>(top.index / (static_cast<size_t>(dx) * dy));
+    const bool interior = x > 0 && x < dx - 1 && y > 0 && y < dy - 1 && z > 0 && z < dz - 1;
+    for (size_t k = 0; k < steps.size(); ++k) {
+      if (!interior && !inside(Eigen::Vector3i(x, y, z) + steps[k].d)) continue;
+      const size_t ni = static_cast<size_t>(static_cast<std::int64_t>(top.index) + offset[k]);
       const bool fresh = run_of_[ni] != run_;
       if (!fresh && dist_[ni] <= top.key) continue;
-      const float f = cost_factor(map, n);
-      if (!std::isfinite(f)) continue;
-      const float nd = top.key + st.length * cell * f;
+      CellClass known = class_[ni];
+      if (known == CellClass::untested) known = cell_class(map, Eigen::Vector3i(x, y, z) + steps[k].d);
+      if (known == CellClass::blocked) continue;
+      float f = 1.0f;
+      if (known != CellClass::clear) {
+        // cost_factor's rule for a cell touching unknown space; its distance test to the start
+        // only where the cell can be within free_start_radius (a whole-cell bound per axis).
+        if (options_.unknown_blocked && !near_start(x + steps[k].d.x(), y + steps[k].d.y(), z + steps[k].d.z()))
+          continue;
+        f = near_start(x + steps[k].d.x(), y + steps[k].d.y(), z + steps[k].d.z())
+                ? cost_factor(map, Eigen::Vector3i(x, y, z) + steps[k].d)
+                : unknown_factor;
+        if (!std::isfinite(f)) continue;
+      }
+      const float nd = top.key + step_length[k] * f;
       if (!fresh && nd >= dist_[ni]) continue;
       dist_[ni] = nd;
       run_of_[ni] = run_;
       parent_[ni] = static_cast<std::int32_t>(top.index);
-      open.push({nd, static_cast<std::uint32_t>(ni)});
+      push({nd, static_cast<std::uint32_t>(ni)});
     }
   }
 }

@@ -65,6 +65,13 @@ class SafePathField {
   const SafePathOptions& options() const { return options_; }
   size_t settled_cells() const { return settled_; }
 
+  // An open cell of the Dijkstra and A* searches: ties broken by index, so the order is total.
+  struct HeapItem {
+    float key;
+    std::uint32_t index;
+    bool operator>(const HeapItem& o) const { return key > o.key || (key == o.key && index > o.index); }
+  };
+
  private:
   bool allocated() const { return !class_.empty(); }
   void allocate(const OccupancyMap& map, const Eigen::Vector3d& centre);
@@ -86,6 +93,8 @@ class SafePathField {
   std::vector<float> dist_;
   std::vector<std::uint32_t> run_of_;   // dist_ is current where run_of_ == run_
   std::vector<std::uint32_t> done_of_;  // ... and final (settled) where done_of_ == run_
+  std::vector<HeapItem> heap_;            // update()'s open set, kept between fields
+  std::vector<std::uint32_t> target_of_;  // a target of the current field not settled yet where == run_
   std::vector<std::int32_t> parent_;    // index of the predecessor step (-1 at the start)
   std::uint32_t run_ = 0;
   std::uint64_t map_updates_seen_ = 0;
