@@ -166,12 +166,17 @@ PerceptionReport run_perception_report(Pipeline& p, const Dataset& dataset, cons
       // The goal description exactly as the episode makes it: same detector seed, same rule.
       const ImageRGB goal_image = p.environment->goal_image(*ep, opt.dataset_dir);
       std::vector<Detection> kept;
-      const GoalDescription goal = describe_goal(p, goal_image, seed, &kept);
+      GoalDescription goal = describe_goal(p, goal_image, seed, &kept);
       const ObjectInstance* inst = truth->instance(ep->goal_object_id);
       if (!inst) throw Error("episode " + ep->episode_id + ": no instance " + std::to_string(ep->goal_object_id));
-      for (const Detection& d : kept) class_ids = class_ids || d.label_id >= 0;
+      // Boxes and labels are all the judgement reads: masks and embeddings are not kept.
+      for (Detection& d : kept) class_ids = class_ids || d.label_id >= 0, d.mask = MaskImage();
+      GoalDescription boxed;
+      boxed.has_object = goal.has_object;
+      boxed.object = std::move(goal.object);
+      boxed.object.mask = MaskImage();
       pending_goals.push_back({ep->episode_id, ep->goal_object_id, inst->category, truth->goal_instance_image(),
-                               goal, std::move(kept)});
+                               std::move(boxed), std::move(kept)});
     }
     p.detector->reset(seed);  // the views draw as before the goal descriptions were added
     int skipped = 0;

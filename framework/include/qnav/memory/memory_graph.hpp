@@ -73,8 +73,8 @@ struct ObjectObservationEdge {
 // What is known of the goal: I_g through the same detector and encoders as every frame.
 struct GoalDescription {
   std::vector<float> visual;         // g^obs: the goal image's whole-frame embedding
-  bool has_object = false;           // the detector found an object in I_g
-  Detection object;                  // the goal object: the detection at the image centre, else the largest
+  bool has_object = false;           // the goal-object rule found the goal object in I_g
+  Detection object;                  // the goal object (goal_object_index, memory.goal_object)
   std::vector<float> object_visual;  // r^obj_g
   std::vector<float> semantic;       // c^obj_g
 };
