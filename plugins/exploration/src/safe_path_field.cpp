@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <cmath>
 #include <queue>
 #include <unordered_map>
@@ -183,11 +184,10 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
   push({0.0f, static_cast<std::uint32_t>(si)});
   const float max_d = static_cast<float>(options_.max_distance);
   const int dx = dims_.x(), dy = dims_.y(), dz = dims_.z();
-  const float unknown_factor = static_cast<float>(options_.unknown_cost);
+  const float unknown_factor =
+      options_.unknown_blocked ? std::numeric_limits<float>::infinity() : static_cast<float>(options_.unknown_cost);
   const int reach = static_cast<int>(std::ceil(options_.free_start_radius / options_.cell)) + 1;
-  const auto near_start = [&](int nx, int ny, int nz) {
-    return std::abs(nx - s.x()) <= reach && std::abs(ny - s.y()) <= reach && std::abs(nz - s.z()) <= reach;
-  };
+  const auto near_start = [&](const Eigen::Vector3i& c) { return ((c - s).array().abs() <= reach).all(); };
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<Item>());
     const Item top = heap_.back();
@@ -215,11 +215,8 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
       if (known != CellClass::clear) {
         // cost_factor's rule for a cell touching unknown space; its distance test to the start
         // only where the cell can be within free_start_radius (a whole-cell bound per axis).
-        if (options_.unknown_blocked && !near_start(x + steps[k].d.x(), y + steps[k].d.y(), z + steps[k].d.z()))
-          continue;
-        f = near_start(x + steps[k].d.x(), y + steps[k].d.y(), z + steps[k].d.z())
-                ? cost_factor(map, Eigen::Vector3i(x, y, z) + steps[k].d)
-                : unknown_factor;
+        const Eigen::Vector3i nc = Eigen::Vector3i(x, y, z) + steps[k].d;
+        f = near_start(nc) ? cost_factor(map, nc) : unknown_factor;
         if (!std::isfinite(f)) continue;
       }
       const float nd = top.key + step_length[k] * f;
