@@ -18,9 +18,16 @@ class ObjectViewpointsPlugin final : public qnav::NodeGenerator {
     using qnav::param;
     return band_params() + path_params() +
            qnav::ParamList{
-               param<double>("radius_min", 0.6, "innermost ring, m beyond the box's horizontal half-diagonal")
+               param<std::string>("rings", "footprint",
+                                  "inspection rings at a fixed distance from the box's footprint (footprint), or "
+                                  "circles about its centre beyond its horizontal half-diagonal (centre, the earlier "
+                                  "sampling; it used radius_max 1.6)")
+                   .one_of({"footprint", "centre"}),
+               param<double>("radius_min", 0.6, "innermost ring, m from the box's footprint (centre: beyond its half-diagonal)")
                    .range(0.0, 20),
-               param<double>("radius_max", 1.6, "outermost ring, m beyond the half-diagonal").range(0.0, 20),
+               param<double>("radius_max", 1.1,
+                             "outermost ring, m (within the goal_object stop's reach, task.success_distance - 0.2)")
+                   .range(0.0, 20),
                param<double>("height_span", 0.5, "candidate heights from the box centre's z - span to z + span, m")
                    .range(0.0, 5),
                param<double>("object_margin", 0.5, "viewpoints stay at least this far from the box, m").range(0.0, 5),
@@ -47,6 +54,7 @@ class ObjectViewpointsPlugin final : public qnav::NodeGenerator {
     ObjectViewpointOptions o;
     o.path = path_options(p, ctx);
     o.sampling = cylinder_options(p, s);
+    o.footprint_rings = p.get<std::string>("rings") == "footprint";
     o.safety_margin = p.get_double("object_margin");
     o.surface_spacing = p.get_double("surface_spacing");
     o.unknown_occludes = p.get<bool>("unknown_occludes");

@@ -99,5 +99,32 @@ TEST(CylinderSampling, RingsAreSpacedAlongTheirLength) {
   EXPECT_NEAR(yaw_change(3.0, -3.0), 2 * M_PI - 6.0, 1e-12);
 }
 
+// Rings about a footprint: every sample lies exactly r from the footprint (a 2 m x 0.4 m
+// bookcase's front viewpoints as near as its ends'), `spacing` apart along each ring.
+TEST(CylinderSampling, FootprintRingsKeepTheirDistanceFromTheBox) {
+  CylinderSampling s;
+  s.r_min = 0.6;
+  s.r_max = 1.1;
+  s.spacing = 0.5;
+  s.height_span = 0.0;
+  const Eigen::AlignedBox3d box(V(1, 1, 0), V(3, 1.4, 2));
+  const auto pts = footprint_ring_samples(box, s);
+  // Perimeters 2 (2 + 0.4) + 2π r: 8.57 and 11.71 m, so 17 and 23 samples at one height.
+  EXPECT_EQ(pts.size(), 17u + 23u);
+  int front = 0;
+  for (const auto& p : pts) {
+    const Eigen::Vector2d q(p.x(), p.y());
+    const Eigen::Vector2d nearest = q.cwiseMax(Eigen::Vector2d(1, 1)).cwiseMin(Eigen::Vector2d(3, 1.4));
+    const double d = (q - nearest).norm();
+    EXPECT_TRUE(std::abs(d - 0.6) < 1e-9 || std::abs(d - 1.1) < 1e-9) << p.transpose() << " at " << d;
+    EXPECT_DOUBLE_EQ(p.z(), 1.0);
+    front += p.x() > 1.2 && p.x() < 2.8 && p.y() < 1;  // facing the long side
+  }
+  EXPECT_GE(front, 6) << "the long side has viewpoints along it on both rings";
+  // Neighbours on a ring are about `spacing` apart.
+  for (size_t i = 1; i < 17; ++i) EXPECT_NEAR((pts[i] - pts[i - 1]).norm(), 8.57 / 17, 0.08);
+  EXPECT_TRUE(footprint_ring_samples(Eigen::AlignedBox3d(), s).empty());
+}
+
 }  // namespace
 }  // namespace qnav::exploration

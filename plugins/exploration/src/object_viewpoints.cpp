@@ -23,11 +23,17 @@ std::vector<InspectionCandidate> ObjectViewpoints::candidates(const OccupancyMap
   if (box.isEmpty() || !box.min().allFinite() || !box.max().allFinite()) return out;
   const BoxCoverage coverage(box, options_.surface_spacing);
   const Eigen::Vector3d c = box.center();
-  const double half = 0.5 * Eigen::Vector2d(box.sizes().x(), box.sizes().y()).norm();
-  CylinderSampling s = options_.sampling;
-  s.r_min += half;
-  s.r_max += half;
-  for (const Eigen::Vector3d& sample : cylinder_samples(c, s)) {
+  std::vector<Eigen::Vector3d> samples;
+  if (options_.footprint_rings) {
+    samples = footprint_ring_samples(box, options_.sampling);
+  } else {
+    const double half = 0.5 * Eigen::Vector2d(box.sizes().x(), box.sizes().y()).norm();
+    CylinderSampling s = options_.sampling;
+    s.r_min += half;
+    s.r_max += half;
+    samples = cylinder_samples(c, s);
+  }
+  for (const Eigen::Vector3d& sample : samples) {
     const Eigen::Vector3d p = field_.snap(sample);
     if (p.z() < options_.path.min_z || p.z() > options_.path.max_z) continue;
     if (box_distance(box, p) < options_.safety_margin) continue;  // never inside the safety margin

@@ -3,6 +3,7 @@
 // "Action Node Set Update", after [19]): rings of radius r_min ... r_max around a vertical
 // axis, samples every `spacing` metres along each ring (paper: 0.5 m), at several heights.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <vector>
 
 namespace qnav::exploration {
@@ -14,6 +15,13 @@ struct CylinderSampling {
 };
 
 std::vector<Eigen::Vector3d> cylinder_samples(const Eigen::Vector3d& axis_point, const CylinderSampling& s);
+
+// Rings at horizontal distance r_min ... r_max from a box's footprint (rounded rectangles, the
+// footprint grown by r), samples `spacing` apart along each ring, at heights around the box
+// centre as cylinder_samples. Every sample on ring r is exactly r from the footprint, whatever
+// the box's shape: around a 2 m bookcase, a circle about its centre puts the viewpoints
+// facing its front 0.8 m farther from it than those at its ends.
+std::vector<Eigen::Vector3d> footprint_ring_samples(const Eigen::AlignedBox3d& box, const CylinderSampling& s);
 
 // The yaw candidates: every `step` radians around the circle, starting at `first`.
 std::vector<double> yaw_candidates(double first, double step);

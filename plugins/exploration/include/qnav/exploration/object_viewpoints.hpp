@@ -1,7 +1,8 @@
 #pragma once
 // Object-inspection viewpoints: the geometry of the paper's shortcut action nodes (Eq. 4).
-// Around a suspected goal object's 3D box, cylindrical samples (rings r_min ... r_max beyond
-// the box's horizontal half-diagonal, at heights around its centre) that keep the safety
+// Around a suspected goal object's 3D box, samples on rings r_min ... r_max from the box's
+// footprint (footprint_ring_samples; or, with footprint_rings false, circles about its centre
+// r beyond its horizontal half-diagonal), at heights around its centre, that keep the safety
 // margin from the box and fit the body in known-free space, each looking at the box centre;
 // scored S = λ_cov·Cov + λ_yaw·|Δψ| − λ_path·D with Cov the visible fraction of the box
 // surface (occlusion-aware against the map). The best max_nodes per object become nodes.
@@ -18,7 +19,11 @@
 namespace qnav::exploration {
 
 struct ObjectViewpointOptions {
-  CylinderSampling sampling{0.6, 1.6, 0.5, 0.5};  // radii beyond the box's half-diagonal
+  CylinderSampling sampling{0.6, 1.1, 0.5, 0.5};  // radii beyond the box's footprint (or half-diagonal)
+  // Rings at a fixed distance from the footprint (true) or circles about the box centre beyond
+  // its half-diagonal (false, the earlier sampling: in front of a long bookcase they lie
+  // beyond the stop's reach).
+  bool footprint_rings = true;
   double safety_margin = 0.5;    // viewpoints stay at least this far from the box, m
   Frustum frustum;
   double surface_spacing = 0.1;  // box surface sampling for Cov, m
