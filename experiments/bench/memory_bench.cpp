@@ -206,6 +206,24 @@ void histogram_object(benchmark::State& state) {
 }
 BENCHMARK(histogram_object)->Name("encoder/color_histogram_object")->Unit(benchmark::kMicrosecond);
 
+// The context features of a frame's detections (four strips beside each box through the
+// object encoder, memory.context_scale), the extra work the context test adds per frame.
+void context_features(benchmark::State& state) {
+  auto encoder = make_stage<ObjectEncoder>(state, "pipeline.object_encoder");
+  const auto& dets = frame_detections(state);
+  if (!encoder || dets.empty()) return;
+  const double scale = method_settings().memory.context_scale;
+  size_t i = 0, objects = 0;
+  for (auto _ : state) {
+    const size_t k = i++ % views().size();
+    objects += dets[k].size();
+    benchmark::DoNotOptimize(encode_contexts(*encoder, views()[k].rgb, dets[k], scale));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(objects));
+  state.counters["objects_per_frame"] = static_cast<double>(objects) / static_cast<double>(state.iterations());
+}
+BENCHMARK(context_features)->Name("encoder/context_strips")->Unit(benchmark::kMicrosecond);
+
 // One frame ready for the memory graph: its embedding and its detections' evidence (encoded,
 // boxes back-projected), as Perception::observe hands them over.
 struct FrameEvidence {

@@ -4,7 +4,9 @@
 // `min_visual_similarity`; the best sighting's unless memory.recognition_view is kept) and be
 // of its kind (semantic similarity c^obj vs c^obj_g at least `min_semantic_similarity`, when
 // both have label embeddings: a sofa of the goal chair's fabric must not stop the drone), its estimated 3D box within `max_distance` of the camera, and its
-// mask large enough to count as "in view". A hand-set rule over the memory, beside the learned
+// mask large enough to count as "in view". With `min_context_similarity`, the surroundings of
+// the node's best-matching sighting must also look like the goal object's surroundings in I_g
+// (MemoryGraph's context similarity): an identical chair at another table is not the goal. A hand-set rule over the memory, beside the learned
 // Siamese stop.
 #include <algorithm>
 #include <cmath>
@@ -29,6 +31,10 @@ class GoalObjectStop final : public qnav::StopCriterion {
         param<double>("min_semantic_similarity", 0.95,
                       "label-embedding similarity to the goal object needed to stop (c^obj; ignored without one)")
             .range(-1.0, 1.0),
+        param<double>("min_context_similarity", 0.77,
+                      "context similarity to the goal object's surroundings in I_g needed to stop (-1: off; "
+                      "ignored for a node without context features)")
+            .range(-1.0, 1.0),
         param<double>("max_distance", 0.0,
                       "stop only within this distance of the object's estimated box, m (0: task.success_distance - margin)")
             .range(0.0, 100),
@@ -39,6 +45,7 @@ class GoalObjectStop final : public qnav::StopCriterion {
   GoalObjectStop(const qnav::Params& p, const qnav::PluginContext& ctx)
       : min_visual_(p.get_double("min_visual_similarity")),
         min_semantic_(p.get_double("min_semantic_similarity")),
+        min_context_(p.get_double("min_context_similarity")),
         max_distance_(p.get_double("max_distance") > 0
                           ? p.get_double("max_distance")
                           : std::max(0.1, ctx.settings->task.success_distance - p.get_double("margin"))),
@@ -68,8 +75,11 @@ class GoalObjectStop final : public qnav::StopCriterion {
       std::ostringstream os;
       os.precision(3);
       os << n.label << " #" << n.id << " visual " << visual << " semantic " << n.semantic_similarity
-         << " at " << dist << " m, " << px << " px";
-      const bool like = visual >= min_visual_ && (!in.memory->has_semantic(n) || n.semantic_similarity >= min_semantic_);
+         << " context " << n.best_context_similarity << " at " << dist << " m, " << px << " px";
+      // -1: no sighting of this node had a context feature (no evidence either way).
+      const bool context = n.best_context_similarity <= -1.0 || n.best_context_similarity >= min_context_;
+      const bool like = visual >= min_visual_ &&
+                        (!in.memory->has_semantic(n) || n.semantic_similarity >= min_semantic_) && context;
       if (like && dist <= max_distance_ && px >= min_pixels_) {
         d.stop = true;
         d.confidence = s;
@@ -90,7 +100,7 @@ class GoalObjectStop final : public qnav::StopCriterion {
     for (auto m : det.mask.data) n += m != 0;
     return n;
   }
-  double min_visual_, min_semantic_, max_distance_;
+  double min_visual_, min_semantic_, min_context_, max_distance_;
   int min_pixels_;
   std::string key_;
 };

@@ -66,7 +66,7 @@ TEST(MemoryGraph, ObservationNodesAreStoredWhenTheViewIsNew) {
 
 TEST(MemoryGraph, DetectionsMergeByPlaceAndLookAndKeepTheBestFeatures) {
   MemoryGraph m;
-  m.set_goal({{}, true, Detection{}, {0, 1}, {}});
+  m.set_goal({{}, true, Detection{}, {0, 1}, {}, {}});
   const int obs = m.add_observation({1, 0}, at(0, 0), 0);
   auto ids = m.add_objects({evidence({2, 0, 0}, {2.5, 0.5, 0.8}, {0.2f, 1.f}, 0.5f)}, obs, 0);
   ASSERT_EQ(ids.size(), 1u);
@@ -141,6 +141,62 @@ TEST(MemoryGraph, RecognitionReadsTheBestSightingUnlessAskedForTheKeptOne) {
   }
 }
 
+// A context feature is kContextStrips strips; its similarity is the mean cosine over the
+// strips that both have (a strip clipped away is zeros), -1 when they share none.
+TEST(MemoryGraph, ContextSimilarityAveragesTheStripsPresentInBoth) {
+  const std::vector<float> a = {1, 0, 0, 1, 1, 0, 0, 0}, b = {1, 0, 1, 0, 0, 0, 0, 1};
+  EXPECT_NEAR(context_similarity(a, b, 4), 0.5, 1e-9) << "strips 0 (1) and 1 (0) are in both";
+  EXPECT_NEAR(context_similarity(a, a, 4), 1.0, 1e-9);
+  EXPECT_EQ(context_similarity(a, {0, 0, 0, 0, 0, 0, 1, 0}, 4), -1.0);
+  EXPECT_EQ(context_similarity(a, {}, 4), -1.0);
+  EXPECT_THROW(context_similarity(a, {1, 0, 0, 1, 1, 0}, 4), Error);
+}
+
+// Each sighting's surroundings are compared with the goal object's in I_g and the node keeps
+// the best; a sighting without a context feature changes nothing.
+TEST(MemoryGraph, TheNodeKeepsTheBestContextSimilarityOverItsSightings) {
+  MemoryGraph m;
+  GoalDescription g = goal_object_description();
+  g.object_context = {1, 0, 1, 0, 0, 1, 0, 1};
+  m.set_goal(g);
+  const int obs = m.add_observation({}, at(0, 0), 0);
+  ObjectEvidence e = evidence({1, 0, 0}, {1.5, 0.5, 0.5}, {1, 0}, 0.5f);
+  m.add_objects({e}, obs, 0);
+  EXPECT_EQ(m.objects()[0].best_context_similarity, -1.0) << "no context feature yet";
+  e.context = {0, 1, 0, 1, 1, 0, 1, 0};  // every strip unlike I_g's
+  m.add_objects({e}, obs, 1);
+  EXPECT_NEAR(m.objects()[0].best_context_similarity, 0.0, 1e-9);
+  e.context = {1, 0, 1, 0, 0, 0, 0, 0};  // the two strips it has match
+  m.add_objects({e}, obs, 2);
+  EXPECT_NEAR(m.objects()[0].best_context_similarity, 1.0, 1e-9);
+  e.context = {0, 1, 0, 1, 1, 0, 1, 0};
+  m.add_objects({e}, obs, 3);
+  EXPECT_NEAR(m.objects()[0].best_context_similarity, 1.0, 1e-9) << "the best sighting is kept";
+  ASSERT_EQ(m.objects().size(), 1u);
+}
+
+// The strips beside a box: left, right, above, below, `scale` box sides deep, clipped to the
+// image; one clipped to under 2 pixels has zero area.
+TEST(ContextStrips, FourStripsBesideTheBoxClippedToTheImage) {
+  Detection d;
+  d.x0 = 100, d.y0 = 50, d.x1 = 140, d.y1 = 255;
+  const auto s = context_strips(d, 256, 256, 1.0);
+  ASSERT_EQ(s.size(), static_cast<size_t>(kContextStrips));
+  EXPECT_FLOAT_EQ(s[0].x0, 60);
+  EXPECT_FLOAT_EQ(s[0].x1, 100);
+  EXPECT_FLOAT_EQ(s[0].y0, 50);
+  EXPECT_FLOAT_EQ(s[0].y1, 255);
+  EXPECT_FLOAT_EQ(s[1].x0, 140);
+  EXPECT_FLOAT_EQ(s[1].x1, 180);
+  EXPECT_FLOAT_EQ(s[2].y0, 0) << "205 px above, clipped at the top";
+  EXPECT_FLOAT_EQ(s[2].y1, 50);
+  EXPECT_FLOAT_EQ(s[2].x0, 100);
+  EXPECT_FLOAT_EQ(s[2].x1, 140);
+  EXPECT_FLOAT_EQ(s[3].area(), 0.f) << "1 px below the box: clipped to nothing";
+  d.x0 = 0.5f;
+  EXPECT_FLOAT_EQ(context_strips(d, 256, 256, 1.0)[0].area(), 0.f);
+}
+
 // A single confident confusion (a chair reported once as a sofa) loses the vote to the label
 // most sightings gave; with label_fusion: confident the most confident detection's label wins.
 TEST(MemoryGraph, TheLabelIsVotedOverSightingsUnlessAskedForTheConfidentOne) {
@@ -186,7 +242,7 @@ TEST(MemoryGraph, AZeroLabelEmbeddingIsNoEvidence) {
 
 TEST(MemoryGraph, JsonHoldsNodesEdgesAndTheGoal) {
   MemoryGraph m;
-  m.set_goal({{1, 0}, true, Detection{}, {0, 1}, {}});
+  m.set_goal({{1, 0}, true, Detection{}, {0, 1}, {}, {}});
   const int obs = m.add_observation({1, 0}, at(0, 0), 0);
   m.add_objects({evidence({2, 0, 0}, {2.5, 0.5, 0.8}, {0.f, 1.f}, 0.9f)}, obs, 0);
   std::ostringstream os;

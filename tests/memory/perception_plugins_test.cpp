@@ -3,6 +3,7 @@
 // stop.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "qnav/config/config.hpp"
@@ -152,11 +153,42 @@ TEST(HistogramEncoders, SameColoursAreSimilarOthersAreNot) {
   EXPECT_NEAR(cosine_similarity(f[0], full_red[0]), 1.0, 1e-6);
 }
 
+// Two identical red objects, one on a blue wall and one on a green wall: their own features are
+// the same, their context features tell them apart; strips clipped by the border are zeros.
+TEST(HistogramEncoders, ContextFeaturesSeparateIdenticalObjectsInOtherSurroundings) {
+  Inline c("pipeline:\n  object_encoder: {type: color_histogram}\n");
+  auto obj = registry().create<ObjectEncoder>(c.stage("pipeline.object_encoder"), c.settings);
+  ImageRGB img(128, 64);
+  for (int v = 0; v < 64; ++v)
+    for (int u = 0; u < 128; ++u) {
+      const bool object = ((u >= 24 && u < 40) || (u >= 88 && u < 104)) && v >= 16 && v < 48;
+      const std::uint8_t red[3] = {200, 30, 30}, blue[3] = {30, 30, 200}, green[3] = {30, 200, 30};
+      const std::uint8_t* px = object ? red : (u < 64 ? blue : green);
+      std::copy(px, px + 3, img.at(u, v));
+    }
+  Detection a, b;
+  a.x0 = 24, a.x1 = 40, b.x0 = 88, b.x1 = 104;
+  a.y0 = b.y0 = 16, a.y1 = b.y1 = 48;
+  const auto own = obj->encode(img, {a, b});
+  EXPECT_NEAR(cosine_similarity(own[0], own[1]), 1.0, 1e-6);
+  const auto ctx = encode_contexts(*obj, img, {a, b}, 1.0);
+  ASSERT_EQ(ctx.size(), 2u);
+  ASSERT_EQ(ctx[0].size(), own[0].size() * kContextStrips);
+  EXPECT_NEAR(context_similarity(ctx[0], ctx[0], kContextStrips), 1.0, 1e-6);
+  EXPECT_LT(context_similarity(ctx[0], ctx[1], kContextStrips), 0.2);
+  // A box at the left border has no left strip: that block is zeros.
+  Detection edge = a;
+  edge.x0 = 0, edge.x1 = 16;
+  const auto e = encode_contexts(*obj, img, {edge}, 1.0)[0];
+  EXPECT_TRUE(std::all_of(e.begin(), e.begin() + static_cast<long>(own[0].size()), [](float x) { return x == 0; }));
+  EXPECT_TRUE(std::any_of(e.begin() + static_cast<long>(own[0].size()), e.end(), [](float x) { return x != 0; }));
+}
+
 TEST(MemoryGreedy, ObjectsLikeTheGoalPullTheChoice) {
   Inline c("pipeline:\n  selection_policy: {type: memory_greedy, semantic_weight: 2.0}\n");
   auto policy = registry().create<SelectionPolicy>(c.stage("pipeline.selection_policy"), c.settings);
   MemoryGraph m;
-  m.set_goal({{}, true, Detection{}, {0, 1}, {}});
+  m.set_goal({{}, true, Detection{}, {0, 1}, {}, {}});
   const int near_goal = m.add_observation({}, Pose::from_position_yaw({5, 0, 1}, 0), 0);
   const int elsewhere = m.add_observation({}, Pose::from_position_yaw({-5, 0, 1}, 0), 1);
   ObjectEvidence e;
@@ -179,7 +211,7 @@ TEST(GoalObjectStop, StopsOnlyNearAGoalLikeDetection) {
   auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
   stop->reset(ImageRGB(8, 8));
   MemoryGraph m;
-  m.set_goal({{}, true, Detection{}, {0, 1}, {1, 0}});
+  m.set_goal({{}, true, Detection{}, {0, 1}, {1, 0}, {}});
   Observation obs;
   obs.pose = Pose::from_position_yaw({0, 0, 1}, 0);
   const int o = m.add_observation({}, obs.pose, 0);
@@ -214,6 +246,44 @@ TEST(GoalObjectStop, StopsOnlyNearAGoalLikeDetection) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("pipeline.detector"), std::string::npos) << e.what();
   }
+}
+
+// The goal's twin (the same look and kind) in other surroundings does not stop the drone; the
+// goal in I_g's surroundings does; -1 turns the test off, and a node without context features
+// is no evidence either way.
+TEST(GoalObjectStop, ATwinInOtherSurroundingsDoesNotStopIt) {
+  auto decide = [](double min_context, std::vector<float> context) {
+    Inline c("pipeline:\n  stop_criterion: {type: goal_object, min_context_similarity: " + std::to_string(min_context) +
+             "}\n");
+    auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
+    MemoryGraph m;
+    m.set_goal({{}, true, Detection{}, {0, 1}, {1, 0}, {1, 0, 1, 0, 1, 0, 1, 0}});
+    Observation obs;
+    obs.pose = Pose::from_position_yaw({0, 0, 1}, 0);
+    const int o = m.add_observation({}, obs.pose, 0);
+    ObjectEvidence e;
+    e.box = Eigen::AlignedBox3d(Eigen::Vector3d(0.8, -0.2, 0.5), Eigen::Vector3d(1.2, 0.2, 1.0));
+    e.visual = {0, 1};
+    e.semantic = {1, 0};
+    e.context = std::move(context);
+    e.detection.score = 0.9f;
+    e.detection.x1 = e.detection.y1 = 100;
+    FramePerception f;
+    f.object_nodes = m.add_objects({e}, o, 0);
+    f.detections.push_back(e.detection);
+    StopInput in;
+    in.observation = &obs;
+    in.memory = &m;
+    in.perception = &f;
+    return stop->decide(in);
+  };
+  const std::vector<float> goal_surroundings = {1, 0, 1, 0, 1, 0, 1, 0}, other = {0, 1, 0, 1, 0, 1, 1, 0};
+  EXPECT_TRUE(decide(0.77, goal_surroundings).stop);
+  const StopDecision twin = decide(0.77, other);  // context similarity 0.25
+  EXPECT_FALSE(twin.stop);
+  EXPECT_NE(twin.reason.find("context 0.25"), std::string::npos) << twin.reason;
+  EXPECT_TRUE(decide(-1.0, other).stop);
+  EXPECT_TRUE(decide(0.77, {}).stop) << "no context feature: no evidence against it";
 }
 
 }  // namespace

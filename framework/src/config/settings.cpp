@@ -136,7 +136,11 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<double>("goal_centre_tolerance", MemoryOptions{}.goal_centre_tolerance,
                       "(centred) largest distance of the goal box's centre from the centre column, in half-widths "
                       "of the box")
-            .range(0.0, 1.0)}},
+            .range(0.0, 1.0),
+        param<double>("context_scale", MemoryOptions{}.context_scale,
+                      "the context strips left of, right of, above and below each detection (its surroundings, "
+                      "compared with the goal object's in I_g), in widths and heights of its box; 0: off")
+            .range(0.0, 4.0)}},
       {"shortcut",
        {param<std::string>("trigger", "match",
                            "what makes an object a suspect: the goal matcher's count (match), the memory recognising a "
@@ -275,6 +279,7 @@ Settings Settings::from_config(const Config& config) {
   s.memory.vote_labels = mem.get<std::string>("label_fusion") == "vote";
   s.memory.goal_object_centred = mem.get<std::string>("goal_object") == "centred";
   s.memory.goal_centre_tolerance = mem.get_double("goal_centre_tolerance");
+  s.memory.context_scale = mem.get_double("context_scale");
   const Params sc = section("shortcut");
   const std::string trigger = sc.get<std::string>("trigger");
   s.shortcut.match_trigger = trigger != "recognition";

@@ -25,6 +25,28 @@ double cosine_similarity(const std::vector<float>& a, const std::vector<float>& 
   return ab / std::sqrt(aa * bb);
 }
 
+double context_similarity(const std::vector<float>& a, const std::vector<float>& b, int blocks) {
+  if (a.empty() || b.empty() || blocks <= 0) return -1.0;
+  if (a.size() != b.size() || a.size() % blocks != 0)
+    throw Error("context_similarity: context feature lengths " + std::to_string(a.size()) + " and " +
+                std::to_string(b.size()) + " are not " + std::to_string(blocks) + " equal strips each");
+  const size_t k = a.size() / blocks;
+  double sum = 0;
+  int n = 0;
+  for (int s = 0; s < blocks; ++s) {
+    double ab = 0, aa = 0, bb = 0;
+    for (size_t i = s * k; i < (s + 1) * k; ++i) {
+      ab += static_cast<double>(a[i]) * b[i];
+      aa += static_cast<double>(a[i]) * a[i];
+      bb += static_cast<double>(b[i]) * b[i];
+    }
+    if (aa <= 0 || bb <= 0) continue;
+    sum += ab / std::sqrt(aa * bb);
+    ++n;
+  }
+  return n > 0 ? sum / n : -1.0;
+}
+
 MemoryGraph::MemoryGraph(MemoryOptions options) : options_(options) {}
 
 void MemoryGraph::reset() {
@@ -42,6 +64,7 @@ void MemoryGraph::set_goal(GoalDescription goal) {
   for (auto& n : objects_) {
     n.visual_similarity = cosine_similarity(n.visual, goal_.object_visual);
     n.best_visual_similarity = n.visual_similarity;
+    n.best_context_similarity = -1.0;
     n.semantic_similarity = cosine_similarity(n.semantic, goal_.semantic);
   }
 }
@@ -145,6 +168,9 @@ std::vector<int> MemoryGraph::add_objects(const std::vector<ObjectEvidence>& evi
     if (!e.visual.empty())
       n.best_visual_similarity = std::max(n.sightings == 1 ? -1.0 : n.best_visual_similarity,
                                           cosine_similarity(e.visual, goal_.object_visual));
+    if (!e.context.empty())
+      n.best_context_similarity = std::max(
+          n.best_context_similarity, context_similarity(e.context, goal_.object_context, kContextStrips));
     // "If a corresponding node already exists, its features are updated using the detection
     // with the higher confidence score."
     const bool kept = n.sightings == 1 || e.detection.score > n.confidence;
@@ -226,6 +252,7 @@ void MemoryGraph::write_json(std::ostream& out, bool features) const {
            {"visual_similarity", n.visual_similarity},
            {"semantic_similarity", n.semantic_similarity},
            {"best_visual_similarity", n.best_visual_similarity},
+           {"best_context_similarity", n.best_context_similarity},
            {"goal_similarity", goal_similarity(n)}};
     if (features) {
       o["visual"] = n.visual;

@@ -41,6 +41,51 @@ int goal_object_index(const std::vector<Detection>& dets, int width, int height,
   return best;
 }
 
+std::vector<Detection> context_strips(const Detection& d, int width, int height, double scale) {
+  const float sw = static_cast<float>(scale) * (d.x1 - d.x0), sh = static_cast<float>(scale) * (d.y1 - d.y0);
+  auto strip = [&](float x0, float y0, float x1, float y1) {
+    Detection s;
+    s.label = d.label;
+    s.label_id = d.label_id;
+    s.score = d.score;
+    s.x0 = std::clamp(x0, 0.0f, static_cast<float>(width));
+    s.x1 = std::clamp(x1, 0.0f, static_cast<float>(width));
+    s.y0 = std::clamp(y0, 0.0f, static_cast<float>(height));
+    s.y1 = std::clamp(y1, 0.0f, static_cast<float>(height));
+    if (s.x1 - s.x0 < 2.0f || s.y1 - s.y0 < 2.0f) s.x1 = s.x0, s.y1 = s.y0;
+    return s;
+  };
+  return {strip(d.x0 - sw, d.y0, d.x0, d.y1), strip(d.x1, d.y0, d.x1 + sw, d.y1), strip(d.x0, d.y0 - sh, d.x1, d.y0),
+          strip(d.x0, d.y1, d.x1, d.y1 + sh)};
+}
+
+std::vector<std::vector<float>> encode_contexts(ObjectEncoder& encoder, const ImageRGB& rgb,
+                                                const std::vector<Detection>& detections, double scale) {
+  std::vector<std::vector<float>> out(detections.size());
+  std::vector<Detection> strips;
+  std::vector<std::pair<size_t, int>> owner;  // (detection, strip) of each encoded strip
+  for (size_t i = 0; i < detections.size(); ++i) {
+    const auto s = context_strips(detections[i], rgb.width, rgb.height, scale);
+    for (int k = 0; k < kContextStrips; ++k)
+      if (s[k].area() > 0) strips.push_back(s[k]), owner.emplace_back(i, k);
+  }
+  if (strips.empty()) return out;
+  auto feats = encoder.encode(rgb, strips);
+  if (feats.size() != strips.size())
+    throw Error("pipeline.object_encoder: returned " + std::to_string(feats.size()) + " features for " +
+                std::to_string(strips.size()) + " context strips");
+  const size_t dim = feats[0].size();
+  for (size_t j = 0; j < feats.size(); ++j) {
+    if (feats[j].size() != dim)
+      throw Error("pipeline.object_encoder: returned features of " + std::to_string(feats[j].size()) + " and " +
+                  std::to_string(dim) + " values for one frame");
+    auto& c = out[owner[j].first];
+    if (c.empty()) c.assign(dim * kContextStrips, 0.0f);
+    std::copy(feats[j].begin(), feats[j].end(), c.begin() + static_cast<std::ptrdiff_t>(dim * owner[j].second));
+  }
+  return out;
+}
+
 Perception::Perception(Pipeline& pipeline, MemoryGraph& memory)
     : p_(pipeline), memory_(memory), camera_(pipeline.settings.camera.model()), shortcut_(pipeline.settings.shortcut) {}
 
@@ -68,6 +113,9 @@ GoalDescription describe_goal(Pipeline& p, const ImageRGB& goal_image, std::uint
       if (v.size() != 1)
         throw Error("pipeline.object_encoder: returned " + std::to_string(v.size()) + " features for 1 detection");
       goal.object_visual = std::move(v[0]);
+      if (p.settings.memory.context_scale > 0)
+        goal.object_context =
+            std::move(encode_contexts(*p.object_encoder, goal_image, {dets[g]}, p.settings.memory.context_scale)[0]);
     }
     if (p.label_encoder) goal.semantic = p.label_encoder->encode(dets[g].label);
   }
@@ -115,6 +163,10 @@ FramePerception Perception::observe(const Observation& obs, int step) {
       throw Error("pipeline.object_encoder: returned " + std::to_string(feats.size()) + " features for " +
                   std::to_string(evidence.size()) + " detections");
     for (size_t i = 0; i < feats.size(); ++i) evidence[i].visual = std::move(feats[i]);
+    if (mo.context_scale > 0 && !memory_.goal().object_context.empty()) {
+      auto ctx = encode_contexts(*p_.object_encoder, obs.rgb, out.detections, mo.context_scale);
+      for (size_t i = 0; i < ctx.size(); ++i) evidence[i].context = std::move(ctx[i]);
+    }
   }
   if (p_.label_encoder)
     for (auto& e : evidence) e.semantic = p_.label_encoder->encode(e.detection.label);

@@ -20,6 +20,14 @@ namespace qnav {
 // qnav::Error when both are non-empty and their lengths differ (two encoders mixed up).
 double cosine_similarity(const std::vector<float>& a, const std::vector<float>& b);
 
+// Strips in a context feature: left of the box, right of it, above it and below it.
+inline constexpr int kContextStrips = 4;
+
+// Similarity of two context features (the concatenated features of `blocks` strips around a
+// detection, Perception's context_strips): the mean cosine over the strips present in both
+// (a strip clipped away by the image border is all zeros); -1 when no strip is in both.
+double context_similarity(const std::vector<float>& a, const std::vector<float>& b, int blocks);
+
 // One label the detector gave an object node, with the summed scores of the detections that
 // gave it (MemoryOptions::vote_labels).
 struct LabelVote {
@@ -50,6 +58,11 @@ struct ObjectNode {
   // (the highest-confidence detection) may be from another side (MemoryOptions::recognition_view).
   double best_visual_similarity = 0.0;
   double semantic_similarity = 0.0;  // cos(c^obj_t, c^obj_g)
+  // The largest context similarity (the strips around the detection against those around the
+  // goal object in I_g) over the node's sightings; -1 when no sighting had a context feature
+  // (MemoryOptions::context_scale 0, or no object encoder). The sighting from a viewpoint like
+  // I_g's matches best, and an identical instance elsewhere has other surroundings.
+  double best_context_similarity = -1.0;
 };
 
 // f^obs_t = (r^obs_t, g^obs_t, c^obs_t) of Eq. 2; g^obs_t (the goal image's embedding) is in
@@ -77,6 +90,7 @@ struct GoalDescription {
   Detection object;                  // the goal object (goal_object_index, memory.goal_object)
   std::vector<float> object_visual;  // r^obj_g
   std::vector<float> semantic;       // c^obj_g
+  std::vector<float> object_context; // the goal object's surroundings in I_g (context strips)
 };
 
 // One detection ready for the object layer: its features and back-projected box.
@@ -84,6 +98,7 @@ struct ObjectEvidence {
   Detection detection;
   std::vector<float> visual;
   std::vector<float> semantic;
+  std::vector<float> context;  // its surroundings (context strips), empty when not computed
   Eigen::AlignedBox3d box;
 };
 

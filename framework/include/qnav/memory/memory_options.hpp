@@ -53,6 +53,12 @@ struct MemoryOptions {
   // the largest anywhere).
   bool goal_object_centred = true;
   double goal_centre_tolerance = 0.4;
+  // The surroundings of each detection (context_strips): four strips beside its box (left,
+  // right, above, below), each `context_scale` times the box's width or height, encoded by
+  // the object encoder. Two instances of one furniture model look alike, their surroundings do
+  // not; the object node keeps the best context similarity to the goal object's surroundings in
+  // I_g over its sightings. 0 turns it off.
+  double context_scale = 1.0;
 };
 
 // When the matcher fires, the suspected goal object is retrieved from the memory (Eq. 4's input).

@@ -17,6 +17,7 @@
 namespace qnav {
 
 class Pipeline;
+class ObjectEncoder;
 
 // What perception made of one frame.
 struct FramePerception {
@@ -66,6 +67,18 @@ class Perception {
 //  - spanning (the earlier rule): the largest box that spans the centre column and lies wholly
 //    inside the image; else the largest spanning it; else the largest; -1 when there is none.
 int goal_object_index(const std::vector<Detection>& detections, int width, int height, const MemoryOptions& options);
+
+// The surroundings of detection `d` in a width x height image: kContextStrips boxes (without
+// masks) left of it, right of it, above and below it, each `scale` times the box's width (left,
+// right) or height (above, below) and as long as the box's side, clipped to the image. A strip
+// clipped to less than 2 pixels across comes back with zero area.
+std::vector<Detection> context_strips(const Detection& d, int width, int height, double scale);
+
+// The context feature of each detection: the object encoder's features of its context strips,
+// concatenated in strip order, zeros for a strip of zero area; empty when every strip has zero
+// area. One encoder call for all strips of the frame.
+std::vector<std::vector<float>> encode_contexts(ObjectEncoder& encoder, const ImageRGB& rgb,
+                                                const std::vector<Detection>& detections, double scale);
 
 // The goal description of I_g ("the goal image is processed by the same detector and
 // encoders"): reseeds the detector with `episode_seed`, detects, keeps the detections with at
