@@ -5,4 +5,9 @@
 # simulated open-vocabulary one: an ORACLE (it reads the simulator's instance masks).
 defaults: [ours_greedy.yaml]
 pipeline:
+  # The checkpoints (ours.pt and the ablations' that build on this file) were trained on the
+  # earlier inspection rings (circles about the box centre); a policy is evaluated on the
+  # action nodes it was trained on until it is retrained (docs/learned_policy.md).
+  node_generators:
+    shortcut: {type: object_viewpoints, rings: centre, radius_max: 1.6}
   selection_policy: {type: gnn_pointer, checkpoint: ours.pt}
