@@ -35,6 +35,14 @@ class GoalObjectStop final : public qnav::StopCriterion {
                       "context similarity to the goal object's surroundings in I_g needed to stop (-1: off; "
                       "ignored for a node without context features)")
             .range(-1.0, 1.0),
+        param<double>("related_semantic_similarity", 1.0,
+                      "a node of a related label (label-embedding similarity at least this, below "
+                      "min_semantic_similarity) also stops the drone when it looks like the goal object at "
+                      "related_min_visual and its surroundings match at related_min_context: the detector may have "
+                      "confused the goal's label in I_g (1: off)")
+            .range(-1.0, 1.0),
+        param<double>("related_min_visual", 0.97, "(related labels) visual similarity needed").range(-1.0, 1.0),
+        param<double>("related_min_context", 0.85, "(related labels) context similarity needed").range(-1.0, 1.0),
         param<double>("max_distance", 0.0,
                       "stop only within this distance of the object's estimated box, m (0: task.success_distance - margin)")
             .range(0.0, 100),
@@ -46,6 +54,9 @@ class GoalObjectStop final : public qnav::StopCriterion {
       : min_visual_(p.get_double("min_visual_similarity")),
         min_semantic_(p.get_double("min_semantic_similarity")),
         min_context_(p.get_double("min_context_similarity")),
+        related_semantic_(p.get_double("related_semantic_similarity")),
+        related_visual_(p.get_double("related_min_visual")),
+        related_context_(p.get_double("related_min_context")),
         max_distance_(p.get_double("max_distance") > 0
                           ? p.get_double("max_distance")
                           : std::max(0.1, ctx.settings->task.success_distance - p.get_double("margin"))),
@@ -78,8 +89,13 @@ class GoalObjectStop final : public qnav::StopCriterion {
          << " context " << n.best_context_similarity << " at " << dist << " m, " << px << " px";
       // -1: no sighting of this node had a context feature (no evidence either way).
       const bool context = n.best_context_similarity <= -1.0 || n.best_context_similarity >= min_context_;
-      const bool like = visual >= min_visual_ &&
-                        (!in.memory->has_semantic(n) || n.semantic_similarity >= min_semantic_) && context;
+      const bool semantic = !in.memory->has_semantic(n) || n.semantic_similarity >= min_semantic_;
+      // A related label: I_g's one detection of the goal may carry a confused label, while the
+      // node's label is voted over several sightings; only a near-identical look in matching
+      // surroundings stands in for the label.
+      const bool related = in.memory->has_semantic(n) && n.semantic_similarity >= related_semantic_ &&
+                           visual >= related_visual_ && n.best_context_similarity >= related_context_;
+      const bool like = visual >= min_visual_ && (semantic || related) && context;
       if (like && dist <= max_distance_ && px >= min_pixels_) {
         d.stop = true;
         d.confidence = s;
@@ -100,7 +116,7 @@ class GoalObjectStop final : public qnav::StopCriterion {
     for (auto m : det.mask.data) n += m != 0;
     return n;
   }
-  double min_visual_, min_semantic_, min_context_, max_distance_;
+  double min_visual_, min_semantic_, min_context_, related_semantic_, related_visual_, related_context_, max_distance_;
   int min_pixels_;
   std::string key_;
 };

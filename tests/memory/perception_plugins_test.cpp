@@ -286,4 +286,40 @@ TEST(GoalObjectStop, ATwinInOtherSurroundingsDoesNotStopIt) {
   EXPECT_TRUE(decide(0.77, {}).stop) << "no context feature: no evidence against it";
 }
 
+// A node of a related label (cos 0.8 to the goal's, below min_semantic_similarity) stops the
+// drone only with related_semantic_similarity set, a near-identical look and matching surroundings.
+TEST(GoalObjectStop, ARelatedLabelNeedsTheLookAndTheSurroundings) {
+  auto decide = [](const std::string& extra, std::vector<float> visual, std::vector<float> context) {
+    Inline c("pipeline:\n  stop_criterion: {type: goal_object" + extra + "}\n");
+    auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
+    MemoryGraph m;
+    m.set_goal({{}, true, Detection{}, {0, 1}, {1, 0}, {1, 0, 1, 0, 1, 0, 1, 0}});
+    Observation obs;
+    obs.pose = Pose::from_position_yaw({0, 0, 1}, 0);
+    const int o = m.add_observation({}, obs.pose, 0);
+    ObjectEvidence e;
+    e.box = Eigen::AlignedBox3d(Eigen::Vector3d(0.8, -0.2, 0.5), Eigen::Vector3d(1.2, 0.2, 1.0));
+    e.visual = std::move(visual);
+    e.semantic = {0.8f, 0.6f};
+    e.context = std::move(context);
+    e.detection.score = 0.9f;
+    e.detection.x1 = e.detection.y1 = 100;
+    FramePerception f;
+    f.object_nodes = m.add_objects({e}, o, 0);
+    f.detections.push_back(e.detection);
+    StopInput in;
+    in.observation = &obs;
+    in.memory = &m;
+    in.perception = &f;
+    return stop->decide(in).stop;
+  };
+  const std::string on = ", related_semantic_similarity: 0.75";
+  const std::vector<float> same = {1, 0, 1, 0, 1, 0, 1, 0}, half = {1, 0, 1, 0, 0, 1, 0, 1};
+  EXPECT_FALSE(decide("", {0, 1}, same)) << "off by default";
+  EXPECT_TRUE(decide(on, {0, 1}, same));
+  EXPECT_FALSE(decide(on, {0.3f, 1}, same)) << "visual 0.96 < related_min_visual 0.97";
+  EXPECT_FALSE(decide(on, {0, 1}, half)) << "context 0.5 < related_min_context 0.85";
+  EXPECT_FALSE(decide(", related_semantic_similarity: 0.85", {0, 1}, same)) << "label similarity 0.8 < 0.85";
+}
+
 }  // namespace
