@@ -248,34 +248,42 @@ TEST(GoalObjectStop, StopsOnlyNearAGoalLikeDetection) {
   }
 }
 
+// The goal_object stop (with `options` appended to its YAML) on one detection 1 m ahead whose
+// object node has `visual`, `semantic` and `context` features; the goal object's are {0, 1},
+// {1, 0} and {1, 0, 1, 0, 1, 0, 1, 0}.
+StopDecision decide_one_detection(const std::string& options, std::vector<float> visual, std::vector<float> semantic,
+                                  std::vector<float> context) {
+  Inline c("pipeline:\n  stop_criterion: {type: goal_object" + options + "}\n");
+  auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
+  MemoryGraph m;
+  m.set_goal({{}, true, Detection{}, {0, 1}, {1, 0}, {1, 0, 1, 0, 1, 0, 1, 0}});
+  Observation obs;
+  obs.pose = Pose::from_position_yaw({0, 0, 1}, 0);
+  const int o = m.add_observation({}, obs.pose, 0);
+  ObjectEvidence e;
+  e.box = Eigen::AlignedBox3d(Eigen::Vector3d(0.8, -0.2, 0.5), Eigen::Vector3d(1.2, 0.2, 1.0));
+  e.visual = std::move(visual);
+  e.semantic = std::move(semantic);
+  e.context = std::move(context);
+  e.detection.score = 0.9f;
+  e.detection.x1 = e.detection.y1 = 100;
+  FramePerception f;
+  f.object_nodes = m.add_objects({e}, o, 0);
+  f.detections.push_back(e.detection);
+  StopInput in;
+  in.observation = &obs;
+  in.memory = &m;
+  in.perception = &f;
+  return stop->decide(in);
+}
+
 // The goal's twin (the same look and kind) in other surroundings does not stop the drone; the
 // goal in I_g's surroundings does; -1 turns the test off, and a node without context features
 // is no evidence either way.
 TEST(GoalObjectStop, ATwinInOtherSurroundingsDoesNotStopIt) {
   auto decide = [](double min_context, std::vector<float> context) {
-    Inline c("pipeline:\n  stop_criterion: {type: goal_object, min_context_similarity: " + std::to_string(min_context) +
-             "}\n");
-    auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
-    MemoryGraph m;
-    m.set_goal({{}, true, Detection{}, {0, 1}, {1, 0}, {1, 0, 1, 0, 1, 0, 1, 0}});
-    Observation obs;
-    obs.pose = Pose::from_position_yaw({0, 0, 1}, 0);
-    const int o = m.add_observation({}, obs.pose, 0);
-    ObjectEvidence e;
-    e.box = Eigen::AlignedBox3d(Eigen::Vector3d(0.8, -0.2, 0.5), Eigen::Vector3d(1.2, 0.2, 1.0));
-    e.visual = {0, 1};
-    e.semantic = {1, 0};
-    e.context = std::move(context);
-    e.detection.score = 0.9f;
-    e.detection.x1 = e.detection.y1 = 100;
-    FramePerception f;
-    f.object_nodes = m.add_objects({e}, o, 0);
-    f.detections.push_back(e.detection);
-    StopInput in;
-    in.observation = &obs;
-    in.memory = &m;
-    in.perception = &f;
-    return stop->decide(in);
+    return decide_one_detection(", min_context_similarity: " + std::to_string(min_context), {0, 1}, {1, 0},
+                                std::move(context));
   };
   const std::vector<float> goal_surroundings = {1, 0, 1, 0, 1, 0, 1, 0}, other = {0, 1, 0, 1, 0, 1, 1, 0};
   EXPECT_TRUE(decide(0.77, goal_surroundings).stop);
@@ -289,29 +297,8 @@ TEST(GoalObjectStop, ATwinInOtherSurroundingsDoesNotStopIt) {
 // A node of a related label (cos 0.8 to the goal's, below min_semantic_similarity) stops the
 // drone only with related_semantic_similarity set, a near-identical look and matching surroundings.
 TEST(GoalObjectStop, ARelatedLabelNeedsTheLookAndTheSurroundings) {
-  auto decide = [](const std::string& extra, std::vector<float> visual, std::vector<float> context) {
-    Inline c("pipeline:\n  stop_criterion: {type: goal_object" + extra + "}\n");
-    auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
-    MemoryGraph m;
-    m.set_goal({{}, true, Detection{}, {0, 1}, {1, 0}, {1, 0, 1, 0, 1, 0, 1, 0}});
-    Observation obs;
-    obs.pose = Pose::from_position_yaw({0, 0, 1}, 0);
-    const int o = m.add_observation({}, obs.pose, 0);
-    ObjectEvidence e;
-    e.box = Eigen::AlignedBox3d(Eigen::Vector3d(0.8, -0.2, 0.5), Eigen::Vector3d(1.2, 0.2, 1.0));
-    e.visual = std::move(visual);
-    e.semantic = {0.8f, 0.6f};
-    e.context = std::move(context);
-    e.detection.score = 0.9f;
-    e.detection.x1 = e.detection.y1 = 100;
-    FramePerception f;
-    f.object_nodes = m.add_objects({e}, o, 0);
-    f.detections.push_back(e.detection);
-    StopInput in;
-    in.observation = &obs;
-    in.memory = &m;
-    in.perception = &f;
-    return stop->decide(in).stop;
+  auto decide = [](const std::string& options, std::vector<float> visual, std::vector<float> context) {
+    return decide_one_detection(options, std::move(visual), {0.8f, 0.6f}, std::move(context)).stop;
   };
   const std::string on = ", related_semantic_similarity: 0.75";
   const std::vector<float> same = {1, 0, 1, 0, 1, 0, 1, 0}, half = {1, 0, 1, 0, 0, 1, 0, 1};
