@@ -63,6 +63,7 @@ add_executable(qnav_sim_tests
   sim/episodes_test.cpp
   sim/evaluation_test.cpp
   sim/map_agreement_test.cpp
+  sim/ray_kernels_test.cpp
   sim/perception_report_test.cpp
   sim/eval_scale_test.cpp
   sim/train_policy_test.cpp)

@@ -198,6 +198,20 @@ TEST(DatasetCheck, AnotherEnvironmentConfigIsShownOnOneLine) {
   EXPECT_EQ(m[0].config_value, "{type: apartment, scenes: 3}");
 }
 
+TEST(DatasetCheck, KeysThatOnlySayHowFastFramesAreMadeAreNotPartOfTheRecord) {
+  const Settings s;
+  const YAML::Node faster = YAML::Load("{type: apartment, render_threads: 1, scene_cache: 9, rays: coherent}");
+  EXPECT_EQ(dataset_environment_yaml(faster), dataset_environment_yaml(YAML::Load("{type: apartment}")));
+  Dataset d = made_with(s);
+  d.environment_config = dataset_environment_yaml(YAML::Load("{type: apartment}"));
+  EXPECT_TRUE(dataset_mismatches(d, s, dataset_environment_yaml(faster)).empty());
+  // A key that shapes episodes still counts.
+  const auto m = dataset_mismatches(d, s, dataset_environment_yaml(YAML::Load("{type: apartment, rays: single, "
+                                                                               "test_scenes: 3}")));
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0].config_value, "{type: apartment, test_scenes: 3}");
+}
+
 TEST(DatasetCheck, ADatasetThatDidNotRecordItsSettingsMustBeRegenerated) {
   const Settings s;
   Dataset old = made_with(s);

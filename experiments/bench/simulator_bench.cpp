@@ -57,9 +57,13 @@ void bvh_build(benchmark::State& state) {
 }
 BENCHMARK(bvh_build)->Name("scene_build/embree_bvh")->Unit(benchmark::kMillisecond)->Iterations(5);
 
+// Args: render threads, and the ray kernel (0 single, 1 packets, 2 coherent).
+RayKernel kernel_arg(std::int64_t k) { return k == 0 ? RayKernel::single : k == 1 ? RayKernel::packets : RayKernel::coherent; }
+
 void render(benchmark::State& state) {
   RenderOptions opt;
   opt.threads = static_cast<int>(state.range(0));
+  opt.rays = kernel_arg(state.range(1));
   const Renderer r(std::make_shared<TriMesh>(scene().mesh), scene().lights, opt);
   const CameraModel cam = CameraModel::from_fov(256, 256, 90, 90);
   const auto ps = poses();
@@ -74,7 +78,15 @@ void render(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());  // frames per second
   state.counters["triangles"] = static_cast<double>(scene().mesh.triangles.size());
 }
-BENCHMARK(render)->Name("render/rgb_depth_instance_256")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(render)
+    ->Name("render/rgb_depth_instance_256")
+    ->ArgNames({"threads", "rays"})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Args({2, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // The benchmark scene as a one-scene source, so frames go through SimEnvironment::observe as
 // in an episode (the Observation allocated and filled as the navigation loop receives it).
@@ -90,12 +102,14 @@ class BenchSceneSource final : public SceneSource {
 // max_range 4.5 m, every pixel), the two things the navigation loop does per frame. The map
 // has seen the whole flight once before the timing starts and keeps growing, as a map does
 // in the middle of an episode (about 1100 frames in one map). Args: render threads, and
-// rgb = 0 for a depth-only render (what a frame costs when nobody looks at its colours).
+// rgb = 0 for a depth-only render (what a frame costs when nobody looks at its colours), and the
+// ray kernel (0 single, 1 packets: the default, 2 coherent).
 void frame(benchmark::State& state) {
   const auto& flight = qnav::bench::recorded_flight();
   SimOptions o;
   o.camera = qnav::bench::camera();
   o.render.threads = static_cast<int>(state.range(0));
+  o.render.rays = kernel_arg(state.range(2));
   const bool rgb = state.range(1) != 0;
   SimEnvironment env(std::make_unique<BenchSceneSource>(), o);
   Episode ep;
@@ -126,10 +140,13 @@ void frame(benchmark::State& state) {
 }
 BENCHMARK(frame)
     ->Name("frame/render_integrate_octomap")
-    ->ArgNames({"threads", "rgb"})
-    ->Args({1, 1})
-    ->Args({2, 1})
-    ->Args({1, 0})
+    ->ArgNames({"threads", "rgb", "rays"})
+    ->Args({1, 1, 0})
+    ->Args({1, 1, 1})
+    ->Args({2, 1, 1})
+    ->Args({1, 0, 0})
+    ->Args({1, 0, 1})
+    ->Args({1, 0, 2})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

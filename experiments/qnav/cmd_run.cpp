@@ -60,9 +60,7 @@ std::string option(const std::vector<std::pair<std::string, std::string>>& opts,
 }
 
 std::string environment_yaml(const Config& config) {
-  YAML::Emitter e;
-  e << config.at("pipeline.environment");
-  return e.c_str();
+  return dataset_environment_yaml(config.at("pipeline.environment"));
 }
 
 }  // namespace

@@ -34,6 +34,15 @@ std::string one_line_yaml(const std::string& text) {
 }
 }  // namespace
 
+std::string dataset_environment_yaml(const YAML::Node& environment) {
+  YAML::Node env = YAML::Clone(environment);
+  if (env.IsMap())
+    for (const char* key : {"render_threads", "scene_cache", "rays"}) env.remove(key);
+  YAML::Emitter e;
+  e << env;
+  return e.c_str();
+}
+
 std::map<std::string, double> episode_settings(const Settings& s) {
   return {
       {"camera.width", s.camera.width},

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "qnav/config/settings.hpp"
 #include "qnav/episode_io.hpp"
 
@@ -22,6 +24,13 @@ namespace qnav {
 // success region L ends in). camera.depth_noise_std and camera.rate_hz only touch the
 // observations of a run, never a goal image or an episode, so they are left out.
 std::map<std::string, double> episode_settings(const Settings& settings);
+
+// The config's pipeline.environment section as a dataset records it and is checked against:
+// YAML text, less the keys that say how fast frames are made, not what is in them
+// (render_threads and scene_cache change no pixel; rays, the ray kernel, at most float
+// roundings of a few depth pixels, tests/sim/ray_kernels_test.cpp). Changing one of those
+// must not make `qnav eval` refuse a dataset.
+std::string dataset_environment_yaml(const YAML::Node& environment);
 
 struct DatasetMismatch {
   std::string key;            // "seed", "dataset.episodes_per_difficulty", "pipeline.environment", "camera.width", ...

@@ -190,6 +190,13 @@ void init_ray(RTCRayHit& rh, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
 
 }  // namespace
 
+RayKernel ray_kernel_from_name(const std::string& name) {
+  if (name == "single") return RayKernel::single;
+  if (name == "packets") return RayKernel::packets;
+  if (name == "coherent") return RayKernel::coherent;
+  throw Error("renderer: unknown ray kernel '" + name + "' (single, packets or coherent)");
+}
+
 int render_threads_for(int requested) {
   int threads = std::max(1, requested);
   // A worker process of `qnav eval` shares the machine's cores with the other workers; its
@@ -255,49 +262,99 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
   for (int v = 0; v < cam.height; ++v) row_b[v] = static_cast<float>((v - cam.cy) / cam.fy);
   const PointLights& point_lights = impl_->point_lights;
 
+  // One pixel from its ray's hit: depth, instance and (when asked) colour.
+  auto shade = [&](int u, int v, const Eigen::Vector3f& dir, float tfar, unsigned prim, float bu, float bv,
+                   const Eigen::Vector3f& ng) {
+    if (tfar < min_t) {
+      if (depth) *depth->at(u, v) = 0.0f;  // a surface too near to measure (as RGB-D sensors report)
+      return;
+    }
+    if (depth) *depth->at(u, v) = tfar;
+    if (ids) *ids->at(u, v) = mesh.triangle_instance.empty() ? -1 : mesh.triangle_instance[prim];
+    if (!rgb) return;
+    const Material& m = mesh.materials[mesh.triangle_material[prim]];
+    Eigen::Vector3f albedo = m.diffuse;
+    if (m.texture && m.texture->width > 0 && !mesh.uvs.empty()) {
+      const Eigen::Vector3i& t = mesh.triangles[prim];
+      const Eigen::Vector2f uv = (1 - bu - bv) * mesh.uvs[t[0]] + bu * mesh.uvs[t[1]] + bv * mesh.uvs[t[2]];
+      albedo = albedo.cwiseProduct(sample_texture(*m.texture, uv.x(), uv.y())) * 1.25f;
+    }
+    Eigen::Vector3f n = ng;
+    n.normalize();
+    const Eigen::Vector3f view = -dir.normalized();
+    if (n.dot(view) < 0) n = -n;  // two-sided: models are not always closed or consistently wound
+    const Eigen::Vector3f p = origin + tfar * dir;
+    const float light = point_lights.add(opt.ambient + opt.headlight * n.dot(view), p, n);
+    const Eigen::Vector3f c = (albedo * light).cwiseMin(1.0f).cwiseMax(0.0f) * 255.0f;
+    std::uint8_t* px = rgb->at(u, v);
+    for (int k = 0; k < 3; ++k) px[k] = round_channel(c[k]);
+  };
+  // Optical axis = body x; image right = -body y; image down = -body z. The forward component
+  // of the direction is 1, so the hit distance t is the z-depth itself.
+  auto direction = [&](int u, int v) -> Eigen::Vector3f { return fwd - col_a[u] * left - row_b[v] * up; };
+
   auto rows = [&](int v0, int v1) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh;
     for (int v = v0; v < v1; ++v)
       for (int u = 0; u < cam.width; ++u) {
-        // Optical axis = body x; image right = -body y; image down = -body z. The forward
-        // component of the direction is 1, so the hit distance t is the z-depth itself.
-        const float a = col_a[u], b = row_b[v];
-        const Eigen::Vector3f dir = fwd - a * left - b * up;
+        const Eigen::Vector3f dir = direction(u, v);
         init_ray(rh, origin, dir, max_t);
         rtcIntersect1(impl_->scene, &ctx, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;  // no return: +Inf depth
-        if (rh.ray.tfar < min_t) {
-          if (depth) *depth->at(u, v) = 0.0f;  // a surface too near to measure (as RGB-D sensors report)
-          continue;
-        }
-        const unsigned prim = rh.hit.primID;
-        if (depth) *depth->at(u, v) = rh.ray.tfar;
-        if (ids) *ids->at(u, v) = mesh.triangle_instance.empty() ? -1 : mesh.triangle_instance[prim];
-        if (!rgb) continue;
-        const Material& m = mesh.materials[mesh.triangle_material[prim]];
-        Eigen::Vector3f albedo = m.diffuse;
-        if (m.texture && m.texture->width > 0 && !mesh.uvs.empty()) {
-          const Eigen::Vector3i& t = mesh.triangles[prim];
-          const float bu = rh.hit.u, bv = rh.hit.v;
-          const Eigen::Vector2f uv = (1 - bu - bv) * mesh.uvs[t[0]] + bu * mesh.uvs[t[1]] + bv * mesh.uvs[t[2]];
-          albedo = albedo.cwiseProduct(sample_texture(*m.texture, uv.x(), uv.y())) * 1.25f;
-        }
-        Eigen::Vector3f n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
-        n.normalize();
-        const Eigen::Vector3f view = -dir.normalized();
-        if (n.dot(view) < 0) n = -n;  // two-sided: models are not always closed or consistently wound
-        const Eigen::Vector3f p = origin + rh.ray.tfar * dir;
-        const float light = point_lights.add(opt.ambient + opt.headlight * n.dot(view), p, n);
-        const Eigen::Vector3f c = (albedo * light).cwiseMin(1.0f).cwiseMax(0.0f) * 255.0f;
-        std::uint8_t* px = rgb->at(u, v);
-        for (int k = 0; k < 3; ++k) px[k] = round_channel(c[k]);
+        shade(u, v, dir, rh.ray.tfar, rh.hit.primID, rh.hit.u, rh.hit.v,
+              Eigen::Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
       }
   };
+  // The same rays sixteen at a time (16 pixels of one row) through Embree's packet kernel. Its
+  // incoherent traversal gives each ray the hit rtcIntersect1 gives it (checked pixel by pixel
+  // in the tests); the coherent hint traverses the packet's frustum and may not.
+  auto rows16 = [&](int v0, int v1) {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    if (opt.rays == RayKernel::coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    Eigen::Vector3f dirs[16];
+    for (int v = v0; v < v1; ++v)
+      for (int u0 = 0; u0 < cam.width; u0 += 16) {
+        for (int k = 0; k < 16; ++k) {
+          const bool in = u0 + k < cam.width;
+          valid[k] = in ? -1 : 0;
+          const Eigen::Vector3f d = in ? direction(u0 + k, v) : fwd;
+          dirs[k] = d;
+          rh.ray.org_x[k] = origin.x();
+          rh.ray.org_y[k] = origin.y();
+          rh.ray.org_z[k] = origin.z();
+          rh.ray.dir_x[k] = d.x();
+          rh.ray.dir_y[k] = d.y();
+          rh.ray.dir_z[k] = d.z();
+          rh.ray.tnear[k] = 0.0f;
+          rh.ray.tfar[k] = max_t;
+          rh.ray.time[k] = 0.0f;
+          rh.ray.mask[k] = 0xFFFFFFFFu;
+          rh.ray.id[k] = 0;
+          rh.ray.flags[k] = 0;
+          rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+          rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
+          rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect16(valid, impl_->scene, &ctx, &rh);
+        for (int k = 0; k < 16; ++k) {
+          if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;  // no return: +Inf depth
+          shade(u0 + k, v, dirs[k], rh.ray.tfar[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k],
+                Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
+        }
+      }
+  };
+  const bool packets = opt.rays != RayKernel::single;
   const int threads = std::max(1, std::min(impl_->threads, cam.height));
   parallel_ranges(static_cast<size_t>(cam.height), threads,
-                  [&](size_t a, size_t b) { rows(static_cast<int>(a), static_cast<int>(b)); });
+                  [&](size_t a, size_t b) {
+                    if (packets) rows16(static_cast<int>(a), static_cast<int>(b));
+                    else rows(static_cast<int>(a), static_cast<int>(b));
+                  });
 }
 
 float Renderer::distance(const Eigen::Vector3f& p, float max_distance) const {

@@ -28,6 +28,10 @@ ParamList sim_parameters() {
           .range(0.5, 400),
       param<double>("ambient", 0.45, "ambient light of the renderer").range(0.0, 2.0),
       param<int>("render_threads", 2, "threads that render a frame").range(1, 64),
+      param<std::string>("rays", "packets",
+                         "ray kernel: packets (16 at a time, the same pixels as single), single, or coherent "
+                         "(faster, 0.015% of depth pixels differ)")
+          .one_of({"packets", "single", "coherent"}),
       param<int>("scene_cache", 3, "scenes kept loaded").range(1, 100),
   };
 }
@@ -45,6 +49,7 @@ SimOptions sim_options(const Params& p, const Settings& s) {
   o.flight.kd = 2.0 * std::sqrt(o.flight.kp);
   o.render.ambient = static_cast<float>(p.get_double("ambient"));
   o.render.threads = p.get_int("render_threads");
+  o.render.rays = ray_kernel_from_name(p.get<std::string>("rays"));
   o.true_map.resolution = s.map.resolution;
   o.true_map.clearance = s.agent.body_radius + p.get_double("clearance_margin");
   o.success_distance = s.task.success_distance;

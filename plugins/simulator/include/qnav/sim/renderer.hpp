@@ -4,6 +4,7 @@
 // z-depth and per-pixel instance ids, and answers the geometric queries of collision checking
 // (nearest-surface distance) and visibility (segment occlusion).
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "qnav/sim/mesh.hpp"
@@ -13,12 +14,23 @@
 
 namespace qnav::sim {
 
+// How the renderer casts its rays (docs/evaluation_at_scale.md, "Ray packets"):
+// - single: one rtcIntersect1 per pixel;
+// - packets: 16 rays of a row at a time through Embree's packet kernel (rtcIntersect16), the
+//   default; every pixel equal, bit for bit, to `single` on the benchmark's frames;
+// - coherent: the same packets with Embree's coherent-ray hint (frustum traversal), faster
+//   again, but Embree does not promise the same hit: on the benchmark's frames 0.015% of the
+//   depth pixels differ (by up to 1.6%). Off by default: it changes what the agent observes.
+enum class RayKernel { single, packets, coherent };
+RayKernel ray_kernel_from_name(const std::string& name);  // throws qnav::Error on another name
+
 struct RenderOptions {
   float ambient = 0.45f;          // light everywhere
   float headlight = 0.35f;        // a light at the camera, so no view is ever black
   float light_intensity = 0.55f;  // each point light, at distance 0
   float light_range = 4.0f;       // metres at which a point light falls to half
   int threads = 2;                // rows are split among this many threads (see render_threads_for)
+  RayKernel rays = RayKernel::packets;
 };
 
 // The threads a renderer asked for `requested` uses: QNAV_RENDER_THREADS (1..64) instead when
