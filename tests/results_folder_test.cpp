@@ -281,3 +281,38 @@ TEST(ResultsWriterLock, ASecondWriterIsRefusedUntilTheFirstIsGone) {
   }
   EXPECT_NO_THROW(ResultsWriterLock again(dir));
 }
+
+// eval.episode_ids picks episodes by id (in the dataset's order, before difficulties and
+// max_episodes apply); an id the dataset lacks is refused by name, not evaluated as nothing.
+TEST(SelectEpisodes, ByIdThenDifficultyThenCount) {
+  Dataset ds;
+  for (const char* id : {"test_easy_000", "test_medium_000", "test_hard_000", "test_easy_001", "test_hard_001"}) {
+    Episode e;
+    e.episode_id = id;
+    e.difficulty = difficulty_from_string(std::string(id).substr(5, std::string(id).find('_', 5) - 5));
+    ds.episodes.push_back(e);
+  }
+  EvaluationOptions opt;
+  opt.dataset_dir = "data/datasets/apartment/test";
+  auto ids = [&] {
+    std::vector<std::string> out;
+    for (const Episode* e : select_episodes(ds, opt)) out.push_back(e->episode_id);
+    return out;
+  };
+  EXPECT_EQ(ids().size(), 5u);
+  opt.episode_ids = {"test_hard_001", "test_easy_000", "test_hard_000"};
+  EXPECT_EQ(ids(), (std::vector<std::string>{"test_easy_000", "test_hard_000", "test_hard_001"}));
+  opt.difficulties = {Difficulty::hard};
+  EXPECT_EQ(ids(), (std::vector<std::string>{"test_hard_000", "test_hard_001"}));
+  opt.max_episodes = 1;
+  EXPECT_EQ(ids(), (std::vector<std::string>{"test_hard_000"}));
+  opt.episode_ids = {"test_hard_000", "test_hard_06"};
+  try {
+    select_episodes(ds, opt);
+    FAIL() << "an unknown episode id must be refused";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("eval.episode_ids: 'test_hard_06' is not an episode"), std::string::npos) << what;
+    EXPECT_NE(what.find("data/datasets/apartment/test"), std::string::npos) << what;
+  }
+}

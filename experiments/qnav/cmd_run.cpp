@@ -126,7 +126,7 @@ void help_eval() {
                "map and the last decision's action nodes; eval.map_pictures=decisions adds\n"
                "pictures/<episode>/decision_NNN.png). Default folder: eval.out, else\n"
                "results/<config file name>.\n"
-               "Filter with eval.max_episodes=N and eval.difficulties=[easy].\n\n"
+               "Filter with eval.max_episodes=N, eval.difficulties=[easy] and eval.episode_ids=[test_hard_006].\n\n"
                "Episodes run in eval.workers worker processes at once (default: the cores available;\n"
                "1 runs them in this process), all into the one folder; the summary is the same for any\n"
                "count. eval.episode_time_limit_s=S kills an episode's worker after S seconds and records\n"
@@ -253,6 +253,7 @@ EvaluationOptions eval_options(const Settings& s, const Environment& environment
   opt.dataset_dir = dataset_dir(s.dataset.root, environment.dataset_name(), s.dataset.split);
   opt.out_dir = out;
   opt.max_episodes = s.eval.max_episodes;
+  opt.episode_ids = s.eval.episode_ids;
   opt.difficulties.clear();
   for (const auto& d : s.eval.difficulties) opt.difficulties.push_back(difficulty_from_string(d));
   opt.pictures = s.eval.pictures;

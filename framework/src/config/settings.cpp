@@ -63,6 +63,8 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<std::vector<std::string>>("difficulties", std::vector<std::string>{"easy", "medium", "hard"},
                                         "difficulties to evaluate")
             .one_of({"easy", "medium", "hard"}),
+        param<std::vector<std::string>>("episode_ids", std::vector<std::string>{},
+                                        "evaluate only these episodes, e.g. [test_hard_006] ([] = all)"),
         param<bool>("pictures", true, "write a top-down picture per episode"),
         param<std::string>("map_pictures", "episode",
                            "3D occupancy map with the action nodes (Fig. 2 middle): per episode, per decision, or none")
@@ -251,6 +253,7 @@ Settings Settings::from_config(const Config& config) {
   s.eval.out = ev.get<std::string>("out");
   s.eval.max_episodes = ev.get_int("max_episodes");
   s.eval.difficulties = ev.get<std::vector<std::string>>("difficulties");
+  s.eval.episode_ids = ev.get<std::vector<std::string>>("episode_ids");
   s.eval.pictures = ev.get<bool>("pictures");
   s.eval.map_pictures = ev.get<std::string>("map_pictures");
   s.eval.max_planning_failures = ev.get_int("max_planning_failures");

@@ -145,10 +145,19 @@ std::vector<OracleStage> oracle_stages(const std::vector<PipelineEntry>& entries
 
 std::vector<const Episode*> select_episodes(const Dataset& dataset, const EvaluationOptions& opt,
                                             std::vector<const Episode*>* unsharded) {
+  for (const auto& id : opt.episode_ids)
+    if (std::none_of(dataset.episodes.begin(), dataset.episodes.end(), [&](const Episode& e) { return e.episode_id == id; }))
+      throw ConfigError("eval.episode_ids: '" + id + "' is not an episode of the dataset in " + opt.dataset_dir.string() +
+                        " (" + std::to_string(dataset.episodes.size()) + " episodes, e.g. '" +
+                        (dataset.episodes.empty() ? std::string() : dataset.episodes.front().episode_id) + "')");
   std::vector<const Episode*> selected;
-  for (const auto& e : dataset.episodes)
+  for (const auto& e : dataset.episodes) {
+    if (!opt.episode_ids.empty() &&
+        std::find(opt.episode_ids.begin(), opt.episode_ids.end(), e.episode_id) == opt.episode_ids.end())
+      continue;
     if (std::find(opt.difficulties.begin(), opt.difficulties.end(), e.difficulty) != opt.difficulties.end())
       selected.push_back(&e);
+  }
   if (opt.max_episodes > 0 && static_cast<int>(selected.size()) > opt.max_episodes) selected.resize(opt.max_episodes);
   if (unsharded) *unsharded = selected;
   if (!opt.shard.active()) return selected;

@@ -139,7 +139,7 @@ MergeReport merge_shards(const fs::path& out, const std::vector<fs::path>& shard
     if (s.selection != first.selection)
       throw Error(where + ": its run selected other episodes" + versus + " (" + std::to_string(s.selection.size()) +
                   " vs " + std::to_string(first.selection.size()) +
-                  " episodes; compare eval.max_episodes and eval.difficulties in their config.yaml)");
+                  " episodes; compare eval.max_episodes, eval.difficulties and eval.episode_ids in their config.yaml)");
     const auto [it, fresh] = by_index.emplace(s.shard.index, &s);
     if (!fresh)
       throw Error(s.dir.string() + " and " + it->second->dir.string() + " are both shard " + shard_text(s.shard));

@@ -74,6 +74,7 @@ struct EvalSettings {
   std::string out;            // "" = results/<config file stem>
   int max_episodes = 0;       // 0 = all
   std::vector<std::string> difficulties{"easy", "medium", "hard"};
+  std::vector<std::string> episode_ids;  // empty = all
   bool pictures = true;
   std::string map_pictures = "episode";  // "episode", "decisions" or "none"
   int max_planning_failures = 5;

@@ -21,6 +21,7 @@ struct EvaluationOptions {
   std::filesystem::path out_dir;
   int max_episodes = 0;               // 0 = all
   std::vector<Difficulty> difficulties{Difficulty::easy, Difficulty::medium, Difficulty::hard};
+  std::vector<std::string> episode_ids;  // only these (in the dataset's order); empty = all
   bool pictures = true;
   // The occupancy map with the action nodes: "episode" (the last decision, beside the top-down
   // picture), "decisions" (also pictures/<episode>/decision_NNN.png) or "none".
@@ -54,7 +55,8 @@ EpisodeRecord judge_episode(const Episode& episode, const NavigationOutcome& out
 // order: what every summary of the pipeline's records names.
 std::vector<OracleStage> oracle_stages(const std::vector<PipelineEntry>& entries);
 
-// The episodes a run evaluates, in the dataset's order: those of options.difficulties, the
+// The episodes a run evaluates, in the dataset's order: those of options.episode_ids (all when
+// empty; an id the dataset lacks is a qnav::ConfigError naming it) of options.difficulties, the
 // first options.max_episodes of them, then options.shard's share. `unsharded` receives the
 // selection before the shard is taken.
 std::vector<const Episode*> select_episodes(const Dataset& dataset, const EvaluationOptions& options,
