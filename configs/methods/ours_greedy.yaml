@@ -6,10 +6,17 @@
 # when ORB matching fires (the paper's trigger) or when the memory recognises a detection as
 # the goal object (our addition: ORB rarely fires on these renders), memory_greedy selection
 # (score + a bonus for nodes whose observation node sees objects like the goal) and the
-# memory's goal-object stop.
+# memory's goal-object stop. Flight: the bspline planner (FUEL's hybrid A* + B-spline, Eq. 5).
 defaults: [../benchmark.yaml]
 shortcut:
   trigger: either
+# bspline re-plans every 1.5 s of flight and each re-plan is a decision, where the paper's 150
+# steps are node selections each flown to its end (astar_follower's decisions). The budget is
+# therefore flight time: 400 s, the longest flight of astar_follower's 150-decision episodes on
+# the test split (docs/trajectory_planning.md, "The paper's configs fly bspline").
+task:
+  step_limit: 5000
+  max_flight_time: 400
 pipeline:
   occupancy_map:
     type: octomap
@@ -24,5 +31,5 @@ pipeline:
     frontier: {type: frontier_viewpoints}
     shortcut: {type: object_viewpoints}
   selection_policy: {type: memory_greedy}
-  trajectory_planner: {type: astar_follower, horizon: 3.0}
+  trajectory_planner: {type: bspline}
   stop_criterion: {type: goal_object}
