@@ -317,6 +317,17 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
     Eigen::Vector3f dirs[16];
+    // Embree writes only tfar and the hit: the rest of the packet is set once per slice.
+    for (int k = 0; k < 16; ++k) {
+      rh.ray.org_x[k] = origin.x();
+      rh.ray.org_y[k] = origin.y();
+      rh.ray.org_z[k] = origin.z();
+      rh.ray.tnear[k] = 0.0f;
+      rh.ray.time[k] = 0.0f;
+      rh.ray.mask[k] = 0xFFFFFFFFu;
+      rh.ray.id[k] = 0;
+      rh.ray.flags[k] = 0;
+    }
     for (int v = v0; v < v1; ++v)
       for (int u0 = 0; u0 < cam.width; u0 += 16) {
         for (int k = 0; k < 16; ++k) {
@@ -324,18 +335,10 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
           valid[k] = in ? -1 : 0;
           const Eigen::Vector3f d = in ? direction(u0 + k, v) : fwd;
           dirs[k] = d;
-          rh.ray.org_x[k] = origin.x();
-          rh.ray.org_y[k] = origin.y();
-          rh.ray.org_z[k] = origin.z();
           rh.ray.dir_x[k] = d.x();
           rh.ray.dir_y[k] = d.y();
           rh.ray.dir_z[k] = d.z();
-          rh.ray.tnear[k] = 0.0f;
           rh.ray.tfar[k] = max_t;
-          rh.ray.time[k] = 0.0f;
-          rh.ray.mask[k] = 0xFFFFFFFFu;
-          rh.ray.id[k] = 0;
-          rh.ray.flags[k] = 0;
           rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
           rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
           rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
