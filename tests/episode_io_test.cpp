@@ -200,14 +200,21 @@ TEST(DatasetCheck, AnotherEnvironmentConfigIsShownOnOneLine) {
 
 TEST(DatasetCheck, KeysThatOnlySayHowFastFramesAreMadeAreNotPartOfTheRecord) {
   const Settings s;
-  const YAML::Node faster = YAML::Load("{type: apartment, render_threads: 1, scene_cache: 9, rays: coherent}");
-  EXPECT_EQ(dataset_environment_yaml(faster), dataset_environment_yaml(YAML::Load("{type: apartment}")));
+  // As an environment plugin declares them.
+  const ParamList params = {param<int>("render_threads", 2, "threads").outside_dataset_record(),
+                            param<int>("scene_cache", 3, "scenes kept").outside_dataset_record(),
+                            param<std::string>("rays", "packets", "kernel").outside_dataset_record(),
+                            param<int>("test_scenes", 10, "scenes")};
+  auto record = [&](const char* yaml) { return dataset_environment_yaml(YAML::Load(yaml), params); };
+  const std::string faster = record("{type: apartment, render_threads: 1, scene_cache: 9, rays: coherent}");
+  EXPECT_EQ(faster, record("{type: apartment}"));
   Dataset d = made_with(s);
-  d.environment_config = dataset_environment_yaml(YAML::Load("{type: apartment}"));
-  EXPECT_TRUE(dataset_mismatches(d, s, dataset_environment_yaml(faster)).empty());
+  d.environment_config = record("{type: apartment}");
+  EXPECT_TRUE(dataset_mismatches(d, s, faster).empty());
+  // Undeclared, a key is recorded.
+  EXPECT_NE(dataset_environment_yaml(YAML::Load("{type: apartment, rays: coherent}"), {}), record("{type: apartment}"));
   // A key that shapes episodes still counts.
-  const auto m = dataset_mismatches(d, s, dataset_environment_yaml(YAML::Load("{type: apartment, rays: single, "
-                                                                               "test_scenes: 3}")));
+  const auto m = dataset_mismatches(d, s, record("{type: apartment, rays: single, test_scenes: 3}"));
   ASSERT_EQ(m.size(), 1u);
   EXPECT_EQ(m[0].config_value, "{type: apartment, test_scenes: 3}");
 }

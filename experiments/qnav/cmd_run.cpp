@@ -19,6 +19,8 @@
 #include "qnav/evaluation/workers.hpp"
 #include "qnav/image_io.hpp"
 #include "qnav/pipeline.hpp"
+#include "qnav/plugin/registry.hpp"
+#include "qnav/stages/environment.hpp"
 
 namespace fs = std::filesystem;
 
@@ -59,8 +61,16 @@ std::string option(const std::vector<std::pair<std::string, std::string>>& opts,
   return "";
 }
 
+// What the dataset records of the config's environment: its plugin's declarations say which
+// keys are left out (an environment type the registry lacks records everything; building its
+// pipeline names the missing plugin).
 std::string environment_yaml(const Config& config) {
-  return dataset_environment_yaml(config.at("pipeline.environment"));
+  const YAML::Node env = config.at("pipeline.environment");
+  ParamList parameters;
+  if (env.IsMap() && env["type"] && env["type"].IsScalar())
+    if (const PluginInfo* info = PluginRegistry::global().find(Environment::kStageName, env["type"].as<std::string>()))
+      parameters = info->parameters();
+  return dataset_environment_yaml(env, parameters);
 }
 
 }  // namespace

@@ -34,10 +34,11 @@ std::string one_line_yaml(const std::string& text) {
 }
 }  // namespace
 
-std::string dataset_environment_yaml(const YAML::Node& environment) {
+std::string dataset_environment_yaml(const YAML::Node& environment, const ParamList& parameters) {
   YAML::Node env = YAML::Clone(environment);
   if (env.IsMap())
-    for (const char* key : {"render_threads", "scene_cache", "rays"}) env.remove(key);
+    for (const ParamSpec& p : parameters)
+      if (!p.in_dataset_record) env.remove(p.name);
   YAML::Emitter e;
   e << env;
   return e.c_str();

@@ -249,5 +249,14 @@ TEST(Episodes, RgbStrideLeavesOutColourOnlyWhereAsked) {
   }
 }
 
+// Every simulator environment (apartment, scene_file) takes these declarations: the keys that
+// only say how fast frames are made stay out of a dataset's record, the others are in it.
+TEST(SimParameters, OnlyTheSpeedKeysStayOutOfTheDatasetRecord) {
+  std::set<std::string> outside;
+  for (const ParamSpec& p : sim::sim_parameters())
+    if (!p.in_dataset_record) outside.insert(p.name);
+  EXPECT_EQ(outside, (std::set<std::string>{"render_threads", "scene_cache", "rays"}));
+}
+
 }  // namespace
 }  // namespace qnav

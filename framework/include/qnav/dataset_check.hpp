@@ -26,11 +26,12 @@ namespace qnav {
 std::map<std::string, double> episode_settings(const Settings& settings);
 
 // The config's pipeline.environment section as a dataset records it and is checked against:
-// YAML text, less the keys that say how fast frames are made, not what is in them
-// (render_threads and scene_cache change no pixel; rays, the ray kernel, at most float
-// roundings of a few depth pixels, tests/sim/ray_kernels_test.cpp). Changing one of those
-// must not make `qnav eval` refuse a dataset.
-std::string dataset_environment_yaml(const YAML::Node& environment);
+// YAML text, less the keys whose declaration in `parameters` (the environment plugin's) is
+// outside_dataset_record(): they say how fast frames are made, not what is in them (the
+// simulator's render_threads and scene_cache change no pixel; rays, the ray kernel, at most
+// float roundings of a few depth pixels, tests/sim/ray_kernels_test.cpp). Changing one of
+// those must not make `qnav eval` refuse a dataset.
+std::string dataset_environment_yaml(const YAML::Node& environment, const ParamList& parameters);
 
 struct DatasetMismatch {
   std::string key;            // "seed", "dataset.episodes_per_difficulty", "pipeline.environment", "camera.width", ...

@@ -42,6 +42,11 @@ ParamSpec ParamSpec::one_of(std::vector<std::string> allowed) const {
   s.choices = std::move(allowed);
   return s;
 }
+ParamSpec ParamSpec::outside_dataset_record() const {
+  ParamSpec s = *this;
+  s.in_dataset_record = false;
+  return s;
+}
 
 namespace {
 void set_flow(YAML::Node n) {

@@ -27,12 +27,13 @@ ParamList sim_parameters() {
       param<double>("tracking_gain", 16.0, "position gain kp of the tracking controller (kd = 2 sqrt(kp))")
           .range(0.5, 400),
       param<double>("ambient", 0.45, "ambient light of the renderer").range(0.0, 2.0),
-      param<int>("render_threads", 2, "threads that render a frame").range(1, 64),
+      param<int>("render_threads", 2, "threads that render a frame").range(1, 64).outside_dataset_record(),
       param<std::string>("rays", "packets",
                          "ray kernel: packets (16 at a time, the same pixels as single), single, or coherent "
                          "(faster, 0.015% of depth pixels differ)")
-          .one_of({"packets", "single", "coherent"}),
-      param<int>("scene_cache", 3, "scenes kept loaded").range(1, 100),
+          .one_of({"packets", "single", "coherent"})
+          .outside_dataset_record(),
+      param<int>("scene_cache", 3, "scenes kept loaded").range(1, 100).outside_dataset_record(),
   };
 }
 

@@ -30,6 +30,9 @@ struct ParamSpec {
   std::vector<std::string> choices;  // strings and string-list elements; empty = any
   std::string stage;                 // plugin parameters: the stage interface of the nested plugin
   bool narrow_int = false;           // declared as `int`: values must fit 32 bits (Params::get_int)
+  // Environment parameters: part of a dataset's record (dataset_check.hpp). False for those that
+  // say how fast frames are made, not what is in them (threads, caches, a ray kernel).
+  bool in_dataset_record = true;
 
   bool required() const { return std::holds_alternative<std::monostate>(default_value); }
 
@@ -38,6 +41,7 @@ struct ParamSpec {
   ParamSpec at_least(double lo) const;
   ParamSpec at_most(double hi) const;
   ParamSpec one_of(std::vector<std::string> allowed) const;
+  ParamSpec outside_dataset_record() const;  // in_dataset_record = false
 
   // "[0, 10]", "≥ 0", "one of: a, b" or "" for the reference docs and error messages.
   std::string constraint_text() const;
