@@ -199,7 +199,11 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     double interval = knot_interval_;
     if (!kino.empty() && kino.positions.size() >= 2) {
       seed = kino.positions;
-      interval = kino.sample_dt;
+      // The front end's samples divide its duration; a path of one sample step to a target
+      // beside the start can last microseconds, and a spline fitted over that flies at
+      // thousands of m/s. Half the nominal interval at least: the seed is then slower than the
+      // front end's, which the optimiser and the feasibility pass may shorten again.
+      interval = std::max(kino.sample_dt, 0.5 * knot_interval_);
     } else {
       ++stats_.front_end_failures;
       seed = resample(qnav::time_parametrize(local, in.start.yaw(), in.start.yaw(), timing_), knot_interval_);

@@ -213,6 +213,36 @@ TEST(BsplineOptimizer, FeasibilityPassEnforcesLimitsExactlyByReallocatingTime) {
   }
 }
 
+TEST(BsplineOptimizer, FeasibilityPassRefusesADegenerateSplineInsteadOfFittingThousandsOfKnots) {
+  // Two points 2 mm apart fitted over 2 microseconds (what a front end whose path to a target
+  // beside the start lasts microseconds once gave the planner): 1000 m/s. Re-timing it at its
+  // own interval would take ~10^4 knots, a dense re-fit of gigabytes (an evaluation worker grew
+  // to 10 GB); the pass stops at the knot limit and says infeasible.
+  UniformBspline s = fit_rest({{1, 1, 1}, {1.002, 1, 1}}, 2e-6);
+  BsplineOptimizerOptions o;
+  FeasibilityOptions fo;
+  fo.reoptimize = false;
+  const FeasibilityResult f = enforce_feasibility(s, {}, o, fo);
+  EXPECT_TRUE(f.knot_limit);
+  EXPECT_FALSE(f.feasible);
+  EXPECT_LT(s.num_segments(), 100);
+}
+
+TEST(BsplineOptimizer, FeasibilityPassStopsAtTheKnotLimit) {
+  // With room for no more knots than the spline has (growth 1, + 64), slowing a 45 m line at
+  // 3 m/s (300 knots) to 2 m/s would need about 450: the pass says so instead of fitting them.
+  UniformBspline s = fit_rest(sample_polyline({{0, 0, 1}, {45, 0, 1}}, 3.0, 0.15), 0.15);
+  BsplineOptimizerOptions o;
+  FeasibilityOptions fo;
+  fo.reoptimize = false;
+  fo.max_knot_growth = 1.0;
+  const FeasibilityResult f = enforce_feasibility(s, {}, o, fo);
+  EXPECT_TRUE(f.knot_limit);
+  EXPECT_FALSE(f.feasible);
+  fo.max_knot_growth = 0.5;
+  EXPECT_THROW(enforce_feasibility(s, {}, o, fo), Error);
+}
+
 TEST(BsplineOptimizer, FeasibilityPassLeavesFeasibleSplineAlone) {
   // Constant 0.8 m/s along a line: feasible as it is.
   const Eigen::Vector3d v(0.8, 0, 0), z = Eigen::Vector3d::Zero();

@@ -123,6 +123,27 @@ TEST(BsplinePlanner, FliesThroughAClutteredRoom) {
   EXPECT_LT((f.final_position - goal.position).norm(), 0.05);
 }
 
+TEST(BsplinePlanner, ANodeBesideTheStartGivesAShortFlyableReference) {
+  // A node a few millimetres from the drone (the policy chose the node it is at, with another
+  // yaw): the front end's path lasts microseconds. The reference must still be flyable, short
+  // and end at the node (once its spline was fitted over that duration and the feasibility
+  // pass asked for tens of thousands of knots).
+  TestGrid map;
+  test::wall_room(map, 1.0);
+  for (const double offset : {0.0005, 0.002, 0.01}) {
+    auto p = planner("bspline");
+    Viewpoint goal;
+    goal.position = V(1 + offset, 1, 1.2);
+    goal.yaw = M_PI / 2;
+    const std::string what = "node " + std::to_string(offset) + " m away";
+    const Flight f = fly_to(*p, map, V(1, 1, 1.2), goal, what);
+    ASSERT_FALSE(HasFatalFailure()) << what;
+    EXPECT_TRUE(f.arrived) << what;
+    EXPECT_LE(f.plans, 3) << what;
+    EXPECT_LT((f.final_position - goal.position).norm(), 0.05) << what;
+  }
+}
+
 TEST(BsplinePlanner, ContinuesAClearReferenceAndReplansWhenAnObstacleAppearsOnIt) {
   TestGrid map;
   test::free_room(map, V(10, 4, 2.5));

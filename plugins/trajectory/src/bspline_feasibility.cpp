@@ -61,6 +61,11 @@ FeasibilityResult enforce_feasibility(UniformBspline& spline, const DistanceQuer
     os << "FeasibilityOptions: weight_growth must be finite and >= 1, got " << fo.weight_growth;
     throw Error(os.str());
   }
+  if (!(fo.max_knot_growth >= 1.0) || !std::isfinite(fo.max_knot_growth)) {
+    std::ostringstream os;
+    os << "FeasibilityOptions: max_knot_growth must be finite and >= 1, got " << fo.max_knot_growth;
+    throw Error(os.str());
+  }
   if (fo.max_reallocations < 0) {
     std::ostringstream os;
     os << "FeasibilityOptions: max_reallocations must be >= 0, got " << fo.max_reallocations;
@@ -74,6 +79,7 @@ FeasibilityResult enforce_feasibility(UniformBspline& spline, const DistanceQuer
   const BoundaryState end = spline.end_state();
   res.start_state_infeasible = start.velocity.norm() > v_max || start.acceleration.norm() > a_max;
   const double nominal_ts = spline.interval();
+  const int initial_segments = spline.num_segments();
   const double v_aim = v_max * (1.0 - fo.margin), a_aim = a_max * (1.0 - fo.margin);
   BsplineOptimizerOptions reopt = options;
   reopt.v_max = v_aim;
@@ -131,7 +137,17 @@ FeasibilityResult enforce_feasibility(UniformBspline& spline, const DistanceQuer
     const double U = u.back();
     // Knots at about the nominal interval, shortened so that they divide U (never lengthened,
     // and measured from the nominal interval so that repeated rounds do not compound).
-    const int M = std::max(1, static_cast<int>(std::ceil(U / nominal_ts - 1e-9)));
+    const double knots = std::ceil(U / nominal_ts - 1e-9);
+    if (!std::isfinite(knots) || knots > fo.max_knot_growth * initial_segments + 64) {
+      // A sane path never needs this many more knots to be slowed down; a degenerate one does
+      // (a seed of a few millimetres fitted over microseconds: its speeds are thousands of m/s
+      // and the re-timing asked for tens of thousands of knots, a dense re-fit of gigabytes).
+      // Give up (the result says infeasible and the planner falls back) instead.
+      res.knot_limit = true;
+      res.feasible = false;
+      break;
+    }
+    const int M = std::max(1, static_cast<int>(knots));
     const double new_ts = U / M;
 
     // The current spline at the new knots' times (u inverted by linear interpolation on the grid).

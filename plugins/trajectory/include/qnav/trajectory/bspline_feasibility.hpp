@@ -15,12 +15,17 @@ struct FeasibilityOptions {
   double margin = 0.03;       // reallocation aims at (1 - margin) of the limits, so rounding cannot violate them
   bool reoptimize = true;     // re-run the optimiser (with the distance term) after each re-fit
   double weight_growth = 10;  // the hinge weights of each re-optimisation grow by this factor per round
+  // A re-timing may lengthen the spline to at most this many times its segments (+ 64) in
+  // one round; beyond that the pass stops and says infeasible (knot_limit) instead of fitting
+  // a system of that size.
+  double max_knot_growth = 20;
 };
 
 struct FeasibilityResult {
   bool feasible = false;                // the delivered spline satisfies both limits on all of [0, duration]
   bool start_state_infeasible = false;  // |v(0)| > v_max or |a(0)| > a_max: no spline with this start can be feasible
   int reallocations = 0;                // re-fit rounds done (0: the input was already feasible)
+  bool knot_limit = false;              // stopped because a re-timing needed more than max_knot_growth x the knots
   double max_speed = 0.0, max_acceleration = 0.0;  // exact maxima of the delivered spline
   double initial_duration = 0.0, duration = 0.0;   // seconds, before and after
 };
