@@ -40,6 +40,11 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
                    .one_of({"voxels", "frustum", "frontier_cells"}),
                param<int>("refresh_top", 3, "the best this many nodes get a fresh IG (cached ones go stale)").range(0, 1000),
                param<bool>("turn_in_place", true, "also offer the current position with its best other yaw"),
+               param<double>("looked_radius", 0.1,
+                             "a viewpoint already reached (a decision pose this close, and within looked_yaw_deg) "
+                             "is not offered again, m; 0: offer it whenever its IG counts")
+                   .range(0.0, 10),
+               param<double>("looked_yaw_deg", 7.5, "yaw tolerance of looked_radius, degrees").range(0.0, 180),
                param<bool>("connect_observation_nodes", true,
                            "connect each node to its nearest observation node (safe A* edge weight)"),
            };
@@ -76,6 +81,8 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
                    : scale == "frontier_cells" ? GainScale::frontier_cells
                                                : GainScale::voxels;
     o.turn_in_place = p.get<bool>("turn_in_place");
+    o.looked_radius = p.get_double("looked_radius");
+    o.looked_yaw = p.get_double("looked_yaw_deg") * M_PI / 180.0;
     o.connect_observation_nodes = p.get<bool>("connect_observation_nodes");
     o.weights = viewpoint_weights(s);
     return o;

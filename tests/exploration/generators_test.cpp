@@ -133,6 +133,56 @@ TEST(FrontierViewpoints, GainScalesPutIGOnThePathScale) {
   EXPECT_LT(fr_top, 1.0);
 }
 
+TEST(FrontierViewpoints, AViewAlreadyTakenIsNotOfferedAgain) {
+  // The drone flies to a viewpoint and takes its view, but the map does not change (what its
+  // IG counted was out of the sensor's reach): the same viewpoint must not come back, or a
+  // policy that takes it flips between two such views for the rest of the episode.
+  TestGrid map;
+  half_seen_room(map);
+  const Pose start = Pose::from_position_yaw(V(1.05, 2.05, 1.25), M_PI);
+  auto offered = [](const std::vector<ActionNode>& nodes, const Viewpoint& v) {
+    for (const auto& n : nodes)
+      if ((n.viewpoint.position - v.position).norm() < 1e-9 && std::abs(std::remainder(n.viewpoint.yaw - v.yaw, 2 * M_PI)) < 1e-9)
+        return true;
+    return false;
+  };
+  for (const double radius : {0.1, 0.0}) {
+    FrontierViewpointOptions o = viewpoint_options();
+    o.looked_radius = radius;
+    FrontierViewpoints gen(o);
+    const auto first = gen.generate(map, start);
+    const ActionNode* far = nullptr;  // a cluster viewpoint away from the start
+    for (const auto& n : first)
+      if (n.path_length > 1.0 && (!far || n.viewpoint.score > far->viewpoint.score)) far = &n;
+    ASSERT_NE(far, nullptr);
+    const Viewpoint taken = far->viewpoint;
+    // Passing a little off it (0.25 m away, or 20 degrees turned) is not taking its view.
+    gen.generate(map, Pose::from_position_yaw(taken.position + V(0, 0.25, 0), taken.yaw));
+    gen.generate(map, Pose::from_position_yaw(taken.position, taken.yaw + 20 * M_PI / 180));
+    EXPECT_TRUE(offered(gen.generate(map, start), taken)) << "looked_radius " << radius;
+    gen.generate(map, Pose::from_position_yaw(taken.position, taken.yaw + 0.05));  // the view is taken
+    const auto again = gen.generate(map, start);
+    EXPECT_EQ(offered(again, taken), radius == 0.0) << "looked_radius " << radius;
+    // Other viewpoints stay on offer.
+    EXPECT_FALSE(again.empty());
+  }
+  // The turn in place: from the start looking west, the best other yaw is offered; once the
+  // drone has turned there and back, it is not offered from here again. A viewpoint a little
+  // off one already reached is still offered (the memory is of views taken, not of places).
+  FrontierViewpoints gen(viewpoint_options());
+  const auto nodes = gen.generate(map, start);
+  const ActionNode* turn = nullptr;
+  for (const auto& n : nodes)
+    if (n.cluster < 0 && n.path_length == 0.0) turn = &n;
+  ASSERT_NE(turn, nullptr);
+  const Viewpoint turned = turn->viewpoint;
+  gen.generate(map, Pose::from_position_yaw(start.position, turned.yaw));
+  const auto back = gen.generate(map, start);
+  for (const auto& n : back)
+    if (n.cluster < 0 && n.path_length == 0.0)
+      EXPECT_GT(std::abs(std::remainder(n.viewpoint.yaw - turned.yaw, 2 * M_PI)), viewpoint_options().looked_yaw);
+}
+
 TEST(FrontierCentroids, GiveOneReachableNodePerCluster) {
   TestGrid map;
   half_seen_room(map);

@@ -17,6 +17,32 @@ void FrontierViewpoints::reset() {
   field_.reset();
   observations_.reset();
   candidates_.clear();
+  looked_.clear();
+}
+
+namespace {
+std::int64_t cell_key(const Eigen::Vector3i& c) {
+  return (static_cast<std::int64_t>(c.x()) & 0x1fffff) | ((static_cast<std::int64_t>(c.y()) & 0x1fffff) << 21) |
+         ((static_cast<std::int64_t>(c.z()) & 0x1fffff) << 42);
+}
+Eigen::Vector3i cell_of(const Eigen::Vector3d& p, double size) { return (p / size).array().floor().cast<int>(); }
+std::int64_t cell_key(const Eigen::Vector3d& p, double size) { return cell_key(cell_of(p, size)); }
+}  // namespace
+
+bool FrontierViewpoints::view_taken(const Eigen::Vector3d& position, double yaw) const {
+  const double r = options_.looked_radius;
+  if (!(r > 0) || looked_.empty()) return false;
+  const Eigen::Vector3i c = cell_of(position, r);
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto it = looked_.find(cell_key(Eigen::Vector3i(c.x() + dx, c.y() + dy, c.z() + dz)));
+        if (it == looked_.end()) continue;
+        for (const Pose& p : it->second)
+          if ((p.position - position).norm() <= r && yaw_change(p.yaw(), yaw) <= options_.looked_yaw + 1e-9)
+            return true;
+      }
+  return false;
 }
 
 size_t FrontierViewpoints::candidate_count() const {
@@ -123,7 +149,7 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
     std::vector<Scored> scored;
     for (auto& c : cs) {
       const double d = field_.distance(c.position);
-      if (!std::isfinite(d)) continue;
+      if (!std::isfinite(d) || view_taken(c.position, c.yaw)) continue;
       scored.push_back({&c, d, options_.weights.exploration(scaled_gain(map, c.gain, c.covers.size()), yaw_change(yaw_now, c.yaw), d)});
     }
     std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.s > b.s; });
@@ -201,7 +227,7 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
     std::vector<double> ig(yaws.size());
     for (size_t i = 0; i < yaws.size(); ++i) ig[i] = scaled_gain(map, gains[i], cells[i]);
     for (int i = 0; i < static_cast<int>(yaws.size()); ++i)
-      if (gains[i] >= options_.min_gain &&
+      if (gains[i] >= options_.min_gain && !view_taken(here, yaws[i]) &&
           (best < 0 || options_.weights.exploration(ig[i], yaw_change(yaw_now, yaws[i]), 0) >
                            options_.weights.exploration(ig[best], yaw_change(yaw_now, yaws[best]), 0)))
         best = i;
@@ -215,6 +241,7 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
       nodes.push_back(n);
     }
   }
+  if (options_.looked_radius > 0) looked_[cell_key(here, options_.looked_radius)].push_back(pose);
   if (options_.connect_observation_nodes) observations_.connect(nodes, map, field_);
   return nodes;
 }

@@ -10,6 +10,7 @@
 // before they are offered.
 #include <cstdint>
 #include <map>
+#include <unordered_map>
 #include <vector>
 
 #include "qnav/exploration/cylinder_sampling.hpp"
@@ -46,6 +47,16 @@ struct FrontierViewpointOptions {
   GainScale gain_scale = GainScale::frontier_cells;  // IG in S (and ActionNode::information): the exploration benchmark's choice
   int refresh_top = 3;            // the best nodes get a fresh IG before they are offered
   bool turn_in_place = true;      // also offer the current position with its best new yaw
+  // A viewpoint the drone has already reached (a decision pose within looked_radius, m, and
+  // looked_yaw, rad, of it) is not offered again (looked_radius 0: no such memory). Its IG is
+  // a prediction; where taking the view revealed nothing (the unknown voxels it counts are out
+  // of the sensor's reach or behind surfaces) the cluster keeps its cells and the same
+  // viewpoint, at D = 0, would be offered at every decision: a policy that takes it flips
+  // between two such yaws for the rest of the episode. Tight on purpose: a view from a little
+  // farther or turned a little more sees other frontier cells (0.3 m and 15 deg left 9 of 30
+  // learned-policy episodes with no node to fly to).
+  double looked_radius = 0.1;
+  double looked_yaw = 7.5 * M_PI / 180;
   bool connect_observation_nodes = true;
   SafePathOptions path;           // also gives the flight band (min_z, max_z)
   ViewpointWeights weights;
@@ -86,6 +97,9 @@ class FrontierViewpoints {
   int unknown_world_gain_ = 0;    // the frustum scale, computed at the first decision
   ObservationNodes observations_;
   std::map<std::uint64_t, std::vector<ViewpointCandidate>> candidates_;  // per cluster id
+  // The pose of every decision of this episode, hashed by cell of looked_radius.
+  std::unordered_map<std::int64_t, std::vector<Pose>> looked_;
+  bool view_taken(const Eigen::Vector3d& position, double yaw) const;
 };
 
 }  // namespace qnav::exploration
