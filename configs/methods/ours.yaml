@@ -4,14 +4,12 @@
 # with `qnav train configs/methods/ours.yaml` (docs/learned_policy.md). The detector is the
 # simulated open-vocabulary one: an ORACLE (it reads the simulator's instance masks).
 defaults: [ours_greedy.yaml]
-# The checkpoints were trained with astar_follower's decisions (a node flown to its end, 150 of
-# them; the policy reads step / task.step_limit), so this file and the ablations on it keep them
-# until the policy is retrained on bspline's (docs/learned_policy.md).
-task:
-  step_limit: 150
-  max_flight_time: 0
+# Flight: bspline with ours_greedy's budgets (400 s of flight), so the two rows differ only in
+# the selection policy. The checkpoints were trained with astar_follower's decisions (150 of
+# them, a node flown to its end or 3 m); flying bspline, whose re-plans are decisions too, it
+# reached 0.47 SR on the test split against 0.33 with astar_follower (docs/learned_policy.md,
+# "Flying bspline"). The step feature reads step / task.step_limit, so it stays near 0 here.
 pipeline:
-  trajectory_planner: {type: astar_follower, horizon: 3.0}
   # The checkpoints (ours.pt and the ablations' that build on this file) were trained on the
   # earlier inspection rings (circles about the box centre); a policy is evaluated on the
   # action nodes it was trained on until it is retrained (docs/learned_policy.md).
