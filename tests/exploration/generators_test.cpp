@@ -156,7 +156,8 @@ TEST(FrontierViewpoints, AViewAlreadyTakenIsNotOfferedAgain) {
       if (n.path_length > 1.0 && (!far || n.viewpoint.score > far->viewpoint.score)) far = &n;
     ASSERT_NE(far, nullptr);
     const Viewpoint taken = far->viewpoint;
-    // Passing a little off it (0.25 m away, or 20 degrees turned) is not taking its view.
+    // Passing a little off it (0.25 m away, or 20 degrees turned) is not taking its view: the
+    // memory is of views taken, not of places.
     gen.generate(map, Pose::from_position_yaw(taken.position + V(0, 0.25, 0), taken.yaw));
     gen.generate(map, Pose::from_position_yaw(taken.position, taken.yaw + 20 * M_PI / 180));
     EXPECT_TRUE(offered(gen.generate(map, start), taken)) << "looked_radius " << radius;
@@ -167,8 +168,7 @@ TEST(FrontierViewpoints, AViewAlreadyTakenIsNotOfferedAgain) {
     EXPECT_FALSE(again.empty());
   }
   // The turn in place: from the start looking west, the best other yaw is offered; once the
-  // drone has turned there and back, it is not offered from here again. A viewpoint a little
-  // off one already reached is still offered (the memory is of views taken, not of places).
+  // drone has turned there and back, it is not offered from here again.
   FrontierViewpoints gen(viewpoint_options());
   const auto nodes = gen.generate(map, start);
   const ActionNode* turn = nullptr;

@@ -1,5 +1,7 @@
 #include "qnav/exploration/frontier_viewpoints.hpp"
 
+#include "qnav/mapping/voxel_traversal.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -20,23 +22,14 @@ void FrontierViewpoints::reset() {
   looked_.clear();
 }
 
-namespace {
-std::int64_t cell_key(const Eigen::Vector3i& c) {
-  return (static_cast<std::int64_t>(c.x()) & 0x1fffff) | ((static_cast<std::int64_t>(c.y()) & 0x1fffff) << 21) |
-         ((static_cast<std::int64_t>(c.z()) & 0x1fffff) << 42);
-}
-Eigen::Vector3i cell_of(const Eigen::Vector3d& p, double size) { return (p / size).array().floor().cast<int>(); }
-std::int64_t cell_key(const Eigen::Vector3d& p, double size) { return cell_key(cell_of(p, size)); }
-}  // namespace
-
 bool FrontierViewpoints::view_taken(const Eigen::Vector3d& position, double yaw) const {
   const double r = options_.looked_radius;
   if (!(r > 0) || looked_.empty()) return false;
-  const Eigen::Vector3i c = cell_of(position, r);
+  const Eigen::Vector3i c = voxel_key(position, r);
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
-        const auto it = looked_.find(cell_key(Eigen::Vector3i(c.x() + dx, c.y() + dy, c.z() + dz)));
+        const auto it = looked_.find(Eigen::Vector3i(c.x() + dx, c.y() + dy, c.z() + dz));
         if (it == looked_.end()) continue;
         for (const Pose& p : it->second)
           if ((p.position - position).norm() <= r && yaw_change(p.yaw(), yaw) <= options_.looked_yaw + 1e-9)
@@ -241,7 +234,7 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
       nodes.push_back(n);
     }
   }
-  if (options_.looked_radius > 0) looked_[cell_key(here, options_.looked_radius)].push_back(pose);
+  if (options_.looked_radius > 0) looked_[voxel_key(here, options_.looked_radius)].push_back(pose);
   if (options_.connect_observation_nodes) observations_.connect(nodes, map, field_);
   return nodes;
 }

@@ -53,7 +53,7 @@ struct FrontierViewpointOptions {
   // of the sensor's reach or behind surfaces) the cluster keeps its cells and the same
   // viewpoint, at D = 0, would be offered at every decision: a policy that takes it flips
   // between two such yaws for the rest of the episode. Tight on purpose: a view from a little
-  // farther or turned a little more sees other frontier cells (0.3 m and 15 deg left 9 of 30
+  // farther or turned a little more sees other frontier cells (0.3 m and 15 deg left 8 of 30
   // learned-policy episodes with no node to fly to).
   double looked_radius = 0.1;
   double looked_yaw = 7.5 * M_PI / 180;
@@ -97,8 +97,8 @@ class FrontierViewpoints {
   int unknown_world_gain_ = 0;    // the frustum scale, computed at the first decision
   ObservationNodes observations_;
   std::map<std::uint64_t, std::vector<ViewpointCandidate>> candidates_;  // per cluster id
-  // The pose of every decision of this episode, hashed by cell of looked_radius.
-  std::unordered_map<std::int64_t, std::vector<Pose>> looked_;
+  // The pose of every decision of this episode, by cell of side looked_radius.
+  std::unordered_map<Eigen::Vector3i, std::vector<Pose>, KeyHash> looked_;
   bool view_taken(const Eigen::Vector3d& position, double yaw) const;
 };
 

@@ -15,9 +15,9 @@ struct FeasibilityOptions {
   double margin = 0.03;       // reallocation aims at (1 - margin) of the limits, so rounding cannot violate them
   bool reoptimize = true;     // re-run the optimiser (with the distance term) after each re-fit
   double weight_growth = 10;  // the hinge weights of each re-optimisation grow by this factor per round
-  // A re-timing may lengthen the spline to at most this many times its segments (+ 64) in
-  // one round; beyond that the pass stops and says infeasible (knot_limit) instead of fitting
-  // a system of that size.
+  // A re-timing may ask for at most this many times the input spline's segments (+ 64);
+  // beyond that the pass stops and says infeasible (knot_limit) instead of fitting a system of
+  // that size.
   double max_knot_growth = 20;
 };
 
