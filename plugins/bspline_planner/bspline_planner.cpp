@@ -186,7 +186,9 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     start_clearance = esdf_.distance(start.position);
     auto safe = [&](const Vec3& p) {
       if (!inside.contains(p) || p.z() < safety.min_z || p.z() > safety.max_z) return false;
-      if (esdf_.distance(p) >= safety.radius) return true;
+      // The ESDF measures from voxel centres and body_fits from voxel boxes: half a voxel more
+      // makes the two agree beside a wall (the final check, body_fits, decides at edges).
+      if (esdf_.distance(p) >= safety.radius + 0.5 * map.resolution()) return true;
       // Near the start unknown space is allowed (the body is there): ask the map itself.
       return (p - safety.start).norm() <= safety.free_start_radius && fits(p);
     };

@@ -32,7 +32,7 @@ class MatchApproach final : public qnav::NodeGenerator {
         standoff_(p.get_double("standoff")),
         score_(p.get_double("score")),
         camera_(ctx.settings->camera.model()),
-        radius_(ctx.settings->agent.body_radius + 0.1) {}
+        radius_(ctx.settings->agent.body_radius + 0.05) {}  // from voxel boxes, as the planners keep
 
   std::vector<qnav::ActionNode> generate(const qnav::NodeGenerationInput& in) override {
     if (!in.goal_image || in.goal_image->empty()) return {};

@@ -47,9 +47,10 @@ Eigen::Vector3d hermite(const Eigen::Vector3d& p0, const Eigen::Vector3d& v0, co
 
 // Everything a found path must satisfy: it starts at the start state, ends at the goal state,
 // the samples are evenly spaced and consistent with their velocities, within the per-axis limits,
-// safe at every sample with the planning radius and between samples with 2 cm less (the search
-// checks points at most v_max * check_step = 0.1 m apart, so between two of them the body may
-// pass ~4 mm closer to a voxel than at either).
+// safe at every sample with 5 mm less than the planning radius and between samples with 2 cm
+// less (the search checks points at most v_max * check_step = 0.1 m apart, not the samples, so
+// between two of them the body may pass up to 4.2 mm closer to a voxel than at either: the
+// sagitta of a 0.1 m chord of the 0.3 m ball).
 void expect_valid_path(const KinodynamicResult& r, const OccupancyMap& map, const Eigen::Vector3d& start_p,
                        const Eigen::Vector3d& start_v, const Eigen::Vector3d& goal_p, const Eigen::Vector3d& goal_v,
                        const KinodynamicOptions& o, double sample_dt) {
@@ -66,7 +67,7 @@ void expect_valid_path(const KinodynamicResult& r, const OccupancyMap& map, cons
   EXPECT_NEAR(r.sample_dt * static_cast<double>(r.positions.size() - 1), r.duration, 1e-9);
   EXPECT_GT(r.cost, o.time_weight * r.duration - 1e-9);
 
-  const MapSafety strict = body(start_p), loose = body(start_p, 0.28);
+  const MapSafety strict = body(start_p, 0.295), loose = body(start_p, 0.28);
   const double h = r.sample_dt;
   for (size_t k = 0; k < r.positions.size(); ++k) {
     EXPECT_TRUE(body_fits(map, r.positions[k], strict)) << "sample " << k << " at " << r.positions[k].transpose();

@@ -6,7 +6,8 @@ namespace qnav {
 
 ParamList route_params() {
   return {
-      param<double>("margin", 0.1, "extra clearance over the body radius, m").range(0.0, 2.0),
+      param<double>("margin", 0.05,
+                    "extra clearance over the body radius, m, from the boxes of occupied (and unknown) voxels").range(0.0, 2.0),
       param<bool>("unknown_is_free", false, "plan through unknown space (optimistic)"),
       param<double>("min_height", 0.3, "lowest flying height, m above floor_z").range(0.0, 10),
       param<double>("max_height", 2.4, "highest flying height, m above floor_z").range(0.1, 10),

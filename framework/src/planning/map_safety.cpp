@@ -7,16 +7,22 @@
 namespace qnav {
 
 BodyClass body_class(const OccupancyMap& map, const Eigen::Vector3d& p, double radius) {
+  // A voxel is known only as a cube: the surface that made it occupied may lie anywhere inside
+  // it, up to half its diagonal (0.087 m at 0.1 m) nearer than its centre. So the ball is tested
+  // against each voxel's box, not its centre: a body that keeps `radius` from every occupied box
+  // keeps `radius` from the mapped surface itself.
   const double res = map.resolution();
+  const double half = 0.5 * res;
   const Eigen::Vector3i c = voxel_key(p, res);
-  const int n = static_cast<int>(std::ceil(radius / res));
-  const double r2 = (radius + 1e-6) * (radius + 1e-6);  // a voxel centre exactly at the radius counts
+  const int n = static_cast<int>(std::ceil(radius / res)) + 1;
+  const double r2 = (radius + 1e-6) * (radius + 1e-6);  // a box exactly at the radius counts
   bool unknown = false;
   for (int dz = -n; dz <= n; ++dz)
     for (int dy = -n; dy <= n; ++dy)
       for (int dx = -n; dx <= n; ++dx) {
         const Eigen::Vector3i k = c + Eigen::Vector3i(dx, dy, dz);
-        if ((voxel_center(k, res) - p).squaredNorm() > r2 && !(dx == 0 && dy == 0 && dz == 0)) continue;
+        const Eigen::Vector3d gap = ((voxel_center(k, res) - p).cwiseAbs().array() - half).cwiseMax(0.0);
+        if (gap.squaredNorm() > r2) continue;
         const VoxelState v = map.voxel_state(k);
         if (v == VoxelState::occupied) return BodyClass::blocked;
         unknown |= v == VoxelState::unknown;

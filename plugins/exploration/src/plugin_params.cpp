@@ -33,7 +33,8 @@ ParamList clustering_params() {
 
 ParamList path_params() {
   return {
-      param<double>("safety_margin", 0.1, "added to agent.body_radius for the safe A* and viewpoint clearance, m")
+      param<double>("safety_margin", 0.05,
+                    "added to agent.body_radius for the safe A* and viewpoint clearance, m, from voxel boxes")
           .range(0.0, 2),
       param<std::string>("unknown_space", "blocked", "unknown space in the safe A*: blocked, or costly (unknown_cost per m)")
           .one_of({"blocked", "costly"}),

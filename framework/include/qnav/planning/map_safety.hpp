@@ -1,16 +1,15 @@
 #pragma once
 // Where the body may be on the online occupancy map: a point is passable when no occupied voxel
-// (and, unless allowed, no unknown one) has its centre within the body radius + margin of it.
-// Every voxel of that ball is tested, so a wall one voxel thin cannot slip between samples; a
-// voxel whose centre is just outside may still reach half a voxel into the ball, which the
-// margin absorbs.
+// (and, unless allowed, no unknown one) reaches within the body radius + margin of it, each voxel
+// taken as its whole box (the mapped surface may lie anywhere inside it), not as its centre.
+// Every voxel of that ball is tested, so a wall one voxel thin cannot slip between samples.
 #include "qnav/planning/grid_search.hpp"
 #include "qnav/stages/occupancy_map.hpp"
 
 namespace qnav {
 
 struct MapSafety {
-  double radius = 0.3;            // body radius + margin, metres
+  double radius = 0.25;           // body radius + margin, metres, from voxel boxes
   bool unknown_is_free = false;   // optimistic planning through unseen space
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   double free_start_radius = 0.3; // unknown counts as free this close to the start (the body is there)
@@ -18,7 +17,7 @@ struct MapSafety {
 };
 
 enum class BodyClass { clear, touches_unknown, blocked };
-// What the ball of `radius` around `p` touches: an occupied voxel (blocked), else an unknown one.
+// What the ball of `radius` around `p` touches: an occupied voxel's box (blocked), else an unknown one's.
 BodyClass body_class(const OccupancyMap& map, const Eigen::Vector3d& p, double radius);
 
 bool body_fits(const OccupancyMap& map, const Eigen::Vector3d& p, const MapSafety& safety);
