@@ -84,6 +84,34 @@ TEST_P(EveryMatcher, WarpedCopyMatchesFarBetterThanAnotherImage) {
   EXPECT_GT(same.inliers, 4 * std::max(other.inliers, 1));
 }
 
+// The goal image's features are kept between calls (the loop matches one goal against every
+// view): a matcher that has seen other images first gives what a fresh one gives, also after
+// the goal changes and when the goal image is edited in place.
+TEST_P(EveryMatcher, KeptGoalFeaturesGiveWhatAFreshMatcherGives) {
+  auto same_result = [](const MatchResult& x, const MatchResult& y) {
+    EXPECT_EQ(x.keypoints_a, y.keypoints_a);
+    EXPECT_EQ(x.keypoints_b, y.keypoints_b);
+    EXPECT_EQ(x.matches, y.matches);
+    EXPECT_EQ(x.inliers, y.inliers);
+    EXPECT_EQ(x.points_b, y.points_b);
+  };
+  ImageRGB goal = textured_scene(21);
+  const ImageRGB other_goal = textured_scene(22);
+  const ImageRGB view = warped(goal, 15.0, 0.9, 4.0, 3.0);
+  auto used = make_matcher(GetParam());
+  const MatchResult first = used->match(goal, view);
+  EXPECT_GT(first.inliers, 20);
+  same_result(used->match(goal, view), first);
+  same_result(used->match(other_goal, view), make_matcher(GetParam())->match(other_goal, view));
+  same_result(used->match(goal, view), first);
+  // An edit in place (same size, same buffer) is a new goal image.
+  const ImageRGB unrelated = textured_scene(23);
+  std::copy(unrelated.data.begin(), unrelated.data.end(), goal.data.begin());
+  const MatchResult edited = used->match(goal, view);
+  same_result(edited, make_matcher(GetParam())->match(goal, view));
+  EXPECT_LT(edited.inliers, first.inliers);
+}
+
 TEST_P(EveryMatcher, HomographyInliersLieWhereTheWarpPutsThem) {
   auto m = make_matcher(GetParam(), ", geometry: homography");
   const ImageRGB a = textured_scene(13);

@@ -3,6 +3,8 @@
 //   matcher/orb, matcher/sift, matcher/akaze   one goal/view pair (256x256 renders) per
 //       iteration, 1 thread: the goal seen from a room's centre, the view from 0.3 m to the
 //       side turned 15°, cycling over the rooms of the bench apartment
+//   matcher/orb/one_goal     the same views against one goal image (the loop's case: the
+//       goal's features are found once)
 //   encoder/wordnet          one label per iteration, cache off (the WordNet search every time)
 //   encoder/wordnet/cached   one label per iteration from a few repeated labels, cache on
 //   encoder/label_id         one label per iteration (a hash lookup), for scale
@@ -46,7 +48,10 @@ const std::vector<ImagePair>& image_pairs() {
   return pairs;
 }
 
-void matcher(benchmark::State& state, const std::string& type) {
+// `one_goal`: the first pair's goal against every room's view, as the loop matches one goal
+// image per episode against each decision's view (the matcher keeps the goal's features);
+// otherwise the goal changes every iteration and is detected every time.
+void matcher(benchmark::State& state, const std::string& type, bool one_goal = false) {
   cv::setNumThreads(1);
   auto m = make_stage<FeatureMatcher>("{type: " + type + "}", "pipeline.feature_matcher");
   const auto& pairs = image_pairs();
@@ -54,7 +59,7 @@ void matcher(benchmark::State& state, const std::string& type) {
   double inliers = 0, keypoints = 0;
   for (auto _ : state) {
     const ImagePair& p = pairs[i++ % pairs.size()];
-    const MatchResult r = m->match(p.goal, p.view);
+    const MatchResult r = m->match(one_goal ? pairs.front().goal : p.goal, p.view);
     inliers += r.inliers;
     keypoints += r.keypoints_a;
     benchmark::DoNotOptimize(r.inliers);
@@ -66,6 +71,7 @@ void matcher(benchmark::State& state, const std::string& type) {
 BENCHMARK_CAPTURE(matcher, orb, "orb")->Name("matcher/orb")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(matcher, sift, "sift")->Name("matcher/sift")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(matcher, akaze, "akaze")->Name("matcher/akaze")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(matcher, orb_one_goal, "orb", true)->Name("matcher/orb/one_goal")->Unit(benchmark::kMillisecond);
 
 // Labels an indoor detector emits: single nouns, compounds, head-noun fallbacks.
 const std::vector<std::string> kLabels = {

@@ -81,10 +81,18 @@ DetectorMatcher::DetectorMatcher(cv::Ptr<cv::Feature2D> detector, int norm, Matc
     : detector_(std::move(detector)), norm_(norm), options_(std::move(options)) {}
 
 MatchResult DetectorMatcher::match(const ImageRGB& a, const ImageRGB& b) {
-  const cv::Mat ga = grey_image(a), gb = grey_image(b);
-  const Features fa = ga.empty() ? Features{} : detect(ga);
+  // The loop matches the one goal image against every decision's view: its features are found
+  // once and kept while `a` is the same image (compared byte for byte, so a new goal or an
+  // edited one is detected again; detection is deterministic, so nothing else changes).
+  if (!(a.width == cached_a_.width && a.height == cached_a_.height && a.data == cached_a_.data) || !cached_) {
+    const cv::Mat ga = grey_image(a);
+    cached_fa_ = ga.empty() ? Features{} : detect(ga);
+    cached_a_ = a;
+    cached_ = true;
+  }
+  const cv::Mat gb = grey_image(b);
   const Features fb = gb.empty() ? Features{} : detect(gb);
-  return match_features(fa, fb, norm_, options_);
+  return match_features(cached_fa_, fb, norm_, options_);
 }
 
 Features DetectorMatcher::detect(const cv::Mat& grey) {

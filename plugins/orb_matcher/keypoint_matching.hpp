@@ -63,6 +63,10 @@ class DetectorMatcher : public FeatureMatcher {
  private:
   int norm_;
   MatchingOptions options_;
+  // The last `a` image and its features (the goal image, matched against every view).
+  bool cached_ = false;
+  ImageRGB cached_a_;
+  Features cached_fa_;
 };
 
 }  // namespace qnav::matching
