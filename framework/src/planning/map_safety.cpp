@@ -1,7 +1,10 @@
 #include "qnav/planning/map_safety.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "qnav/error.hpp"
 #include "qnav/mapping/voxel_traversal.hpp"
 
 namespace qnav {
@@ -16,17 +19,33 @@ BodyClass body_class(const OccupancyMap& map, const Eigen::Vector3d& p, double r
   const Eigen::Vector3i c = voxel_key(p, res);
   const int n = static_cast<int>(std::ceil(radius / res)) + 1;
   const double r2 = (radius + 1e-6) * (radius + 1e-6);  // a box exactly at the radius counts
+  // Squared gap between p and the boxes of the voxels at offset -n..n along each axis.
+  constexpr int kMaxSpan = 128;
+  if (2 * n + 1 > kMaxSpan)
+    throw Error("body_class: a body radius of " + std::to_string(radius) + " m spans more than " +
+                std::to_string(kMaxSpan / 2 - 1) + " voxels of " + std::to_string(res) + " m");
+  double gap2[3][kMaxSpan];
+  const Eigen::Vector3d centre = voxel_center(c, res);
+  for (int axis = 0; axis < 3; ++axis)
+    for (int d = -n; d <= n; ++d) {
+      const double g = std::max(0.0, std::abs(centre[axis] + d * res - p[axis]) - half);
+      gap2[axis][d + n] = g * g;
+    }
   bool unknown = false;
-  for (int dz = -n; dz <= n; ++dz)
-    for (int dy = -n; dy <= n; ++dy)
+  for (int dz = -n; dz <= n; ++dz) {
+    const double gz = gap2[2][dz + n];
+    if (gz > r2) continue;
+    for (int dy = -n; dy <= n; ++dy) {
+      const double gyz = gz + gap2[1][dy + n];
+      if (gyz > r2) continue;
       for (int dx = -n; dx <= n; ++dx) {
-        const Eigen::Vector3i k = c + Eigen::Vector3i(dx, dy, dz);
-        const Eigen::Vector3d gap = ((voxel_center(k, res) - p).cwiseAbs().array() - half).cwiseMax(0.0);
-        if (gap.squaredNorm() > r2) continue;
-        const VoxelState v = map.voxel_state(k);
+        if (gyz + gap2[0][dx + n] > r2) continue;
+        const VoxelState v = map.voxel_state(c + Eigen::Vector3i(dx, dy, dz));
         if (v == VoxelState::occupied) return BodyClass::blocked;
         unknown |= v == VoxelState::unknown;
       }
+    }
+  }
   return unknown ? BodyClass::touches_unknown : BodyClass::clear;
 }
 
