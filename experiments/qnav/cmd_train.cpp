@@ -1,6 +1,7 @@
 // qnav train CONFIG [options] [key.path=value ...]: trains the learned action-node policy
 // (selection_policy type 'gnn_pointer') on the train split: DAgger imitation of a privileged
 // expert, then PPO (libqnav_gnn does the work; this file parses and wires).
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,7 +22,7 @@ void help_train() {
       << "usage: qnav train CONFIG [--out DIR] [--fresh] [--scenes N] [--dagger-iterations N]\n"
          "                  [--episodes-per-iteration N] [--ppo-iterations N] [--ppo-episodes N]\n"
          "                  [--imitation-epochs N] [--validation-episodes N] [--step-limit N]\n"
-         "                  [--validation-step-limit N] [key.path=value ...]\n\n"
+         "                  [--validation-step-limit N] [--temperature M] [key.path=value ...]\n\n"
          "Trains the learned action-node policy (selection_policy type 'gnn_pointer') for the config's\n"
          "perception and node generators, on the TRAIN split only (generated first when missing). The\n"
          "network's sizes come from the config's policy: section (policy.cross_layer=false trains the\n"
@@ -44,7 +45,9 @@ void help_train() {
       << "  --validation-episodes N    held-out episodes flown after each iteration (default "
       << d.validation_episodes << ")\n"
       << "  --step-limit N             decisions per training episode (default " << d.step_limit << ")\n"
-      << "  --validation-step-limit N  decisions per validation episode (default: task.step_limit)\n\n"
+      << "  --validation-step-limit N  decisions per validation episode (default: task.step_limit)\n"
+      << "  --temperature M            the expert label's softmax temperature over node costs, metres (default "
+      << d.temperature << "; lower teaches the expert's own choice)\n\n"
       << "Writes DIR/gnn_pointer.pt (set pipeline.selection_policy.checkpoint to it), curves.csv,\n"
          "learning_curve.png, summary.md, and the resumable state (samples.bin, iteration_N.pt, state.txt).\n";
 }
@@ -75,6 +78,12 @@ int run_train(const Args& args) {
       else if (a == "--validation-episodes") o.validation_episodes = value(i, a);
       else if (a == "--step-limit") o.step_limit = value(i, a);
       else if (a == "--validation-step-limit") o.validation_step_limit = value(i, a);
+      else if (a == "--temperature") {
+        if (i + 1 >= args.size()) return usage_error("train: --temperature needs a value in metres", help_train);
+        o.temperature = std::stod(args[++i]);
+        if (!(o.temperature > 0.0) || !std::isfinite(o.temperature))
+          return usage_error("train: --temperature must be a positive number of metres", help_train);
+      }
       else rest.push_back(a);
     }
   } catch (const std::logic_error&) {
