@@ -210,6 +210,61 @@ TEST(SiameseNet, CheckpointOfAnotherShapeIsRefusedNamingFileAndSizes) {
   }
 }
 
+// The scalars carry what the memory graph knows of a node over its sightings: a node first
+// seen as the goal object's very look, then (with a higher detection score, so its kept
+// feature) as something else, still has its best sighting's similarity and surroundings.
+TEST(SiameseFeatures, TheMemoryCuesAreTheNodesBestSightingAndSurroundings) {
+  std::mt19937_64 rng(3);
+  MemoryGraph memory;
+  GoalDescription goal;
+  goal.visual = random_vector(rng, kObs);
+  goal.has_object = true;
+  goal.object_visual = random_vector(rng, kObj);
+  goal.object_context = random_vector(rng, kObj * kContextStrips);
+  memory.set_goal(goal);
+  Observation obs;
+  obs.rgb = ImageRGB(kSize, kSize, 100);
+  obs.depth = DepthImage(kSize, kSize, 1.0f);
+  obs.pose = Pose::from_position_yaw(Eigen::Vector3d(0, 0, 1), 0.0);
+  auto sighting = [&](const std::vector<float>& visual, const std::vector<float>& context, float score, int step) {
+    FramePerception frame;
+    frame.visual = random_vector(rng, kObs);
+    frame.observation_node = memory.add_observation(frame.visual, obs.pose, step);
+    ObjectEvidence e;
+    e.detection.label = "chair";
+    e.detection.score = score;
+    e.detection.x0 = e.detection.y0 = 4;
+    e.detection.x1 = e.detection.y1 = 20;
+    e.visual = visual;
+    e.context = context;
+    e.box = Eigen::AlignedBox3d(Eigen::Vector3d(1.0, -0.3, 0.7), Eigen::Vector3d(1.6, 0.3, 1.3));
+    frame.detections.push_back(e.detection);
+    frame.object_nodes = memory.add_objects({e}, frame.observation_node, step);
+    return frame;
+  };
+  sighting(goal.object_visual, goal.object_context, 0.5f, 0);
+  std::vector<float> other = goal.object_visual;  // alike enough to merge (cos >= 0.5), not the goal's look
+  other[0] = other[1] = other[2] = 0.0f;
+  const FramePerception second = sighting(other, random_vector(rng, kObj * kContextStrips), 0.9f, 1);
+  ASSERT_EQ(memory.objects().size(), 1u) << "both sightings are one node";
+  const FrameFeatures f = frame_features(memory, second, obs, false, -1, 10.0);
+  ASSERT_EQ(f.candidates.size(), 1u);
+  const auto& x = f.candidates[0].scalars;
+  ASSERT_EQ(static_cast<int>(x.size()), kBaseScalars);
+  EXPECT_NEAR(x[kObjectSimilarity], cosine_similarity(goal.object_visual, other), 1e-6);  // the kept feature's
+  EXPECT_NEAR(x[kRecognitionSimilarity], 1.0, 1e-6);
+  EXPECT_NEAR(x[kContextSimilarity], 1.0, 1e-6);
+  EXPECT_LT(x[kObjectSimilarity], 0.9f);
+  // A node no sighting of which had surroundings: -1 (no evidence either way).
+  MemoryGraph bare;
+  GoalDescription g2 = goal;
+  g2.object_context.clear();
+  bare.set_goal(g2);
+  memory = bare;
+  const FramePerception third = sighting(goal.object_visual, {}, 0.5f, 2);
+  EXPECT_EQ(frame_features(memory, third, obs, false, -1, 10.0).candidates[0].scalars[kContextSimilarity], -1.0f);
+}
+
 TEST(SiameseTraining, SeparableSyntheticFeaturesAreLearned) {
   const PairSet set = synthetic_pairs(200, 11);
   std::ostringstream log;

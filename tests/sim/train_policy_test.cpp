@@ -93,6 +93,17 @@ TEST(TrainPolicyCommand, WritesResumesAndRepeats) {
   EXPECT_NE(mixed.exit_code, 0);
   EXPECT_NE(mixed.output.find("other settings"), std::string::npos) << mixed.output;
 
+  // Another label temperature is another run too; a temperature that is not a positive number
+  // of metres is refused before anything runs.
+  const auto warmer = test::run_command(qnav + " --temperature 0.25 --out " + a.string());
+  EXPECT_NE(warmer.exit_code, 0);
+  EXPECT_NE(warmer.output.find("temperature=0.25"), std::string::npos) << warmer.output;
+  for (const char* bad : {"0", "-1", "nan", "metres"}) {
+    const auto r = test::run_command(qnav + " --temperature " + bad + " --out " + a.string());
+    EXPECT_NE(r.exit_code, 0) << bad;
+    EXPECT_NE(r.output.find("temperature"), std::string::npos) << bad << ": " << r.output;
+  }
+
   // Test scenes are never trained on.
   const auto refused = test::run_command(qnav + " --out " + a.string() + " dataset.split=test");
   EXPECT_NE(refused.exit_code, 0);

@@ -45,7 +45,7 @@ void PairSet::add_view(int goal, const std::string& scene, const std::string& ki
 namespace {
 
 constexpr char kMagic[8] = {'q', 'n', 'a', 'v', 'p', 'a', 'i', 'r'};
-constexpr std::int32_t kVersion = 1;
+constexpr std::int32_t kVersion = 2;  // 2: the scalars hold the memory cues
 
 struct Writer {
   std::ofstream& out;

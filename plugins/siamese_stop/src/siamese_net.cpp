@@ -16,7 +16,8 @@ namespace qnav::siamese {
 namespace {
 
 // The checkpoint's record of its shape, written beside the weights.
-constexpr std::int64_t kCheckpointVersion = 1;
+// Version 2: the scalars gained the two memory cues (kRecognitionSimilarity, kContextSimilarity).
+constexpr std::int64_t kCheckpointVersion = 2;
 constexpr const char* kShapeKey = "qnav_siamese_stop_shape";
 
 struct StopNetImpl : torch::nn::Module {
@@ -139,6 +140,9 @@ SiameseNet SiameseNet::load(const std::filesystem::path& file) {
   } catch (const c10::Error& e) {
     throw Error(file.string() + ": not a siamese stop checkpoint (" + e.what_without_backtrace() + ")");
   }
+  if (record.numel() == 6 && record[0].item<std::int64_t>() == 1)
+    throw Error(file.string() + ": a siamese stop checkpoint of version 1, whose inputs lack the memory cues (the best "
+                                "sighting's and the surroundings' similarity); train one with 'qnav train-stop CONFIG'");
   if (record.numel() != 6 || record[0].item<std::int64_t>() != kCheckpointVersion)
     throw Error(file.string() + ": siamese stop checkpoint of an unknown version");
   NetShape s;

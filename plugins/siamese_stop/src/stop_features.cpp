@@ -63,6 +63,8 @@ FrameFeatures frame_features(const MemoryGraph& memory, const FramePerception& f
     c.scalars[kMaskShare] = static_cast<float>(detection_pixels(d) / pixels);
     c.scalars[kMedianDepth] = static_cast<float>(median_depth(d, obs.depth, max_depth));
     c.scalars[kBoxDistance] = static_cast<float>(std::sqrt(n.box.squaredExteriorDistance(obs.pose.position)));
+    c.scalars[kRecognitionSimilarity] = static_cast<float>(memory.recognition_visual(n));
+    c.scalars[kContextSimilarity] = static_cast<float>(std::max(-1.0, n.best_context_similarity));
     if (matcher) c.scalars[kMatchCount] = static_cast<float>(std::log1p(std::max(0, match_count)));
     c.description = n.label + " #" + std::to_string(n.id);
     f.candidates.push_back(std::move(c));

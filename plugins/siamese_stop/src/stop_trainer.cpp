@@ -168,8 +168,22 @@ StopTrainingReport train_on_pairs(const PairSet& set, const std::vector<std::str
   r.training_seconds = seconds_since(t0);
   r.final_train_loss = trainer->loss(set, train.candidates);
   r.final_validation_loss = trainer->loss(set, val.candidates);
-  const std::vector<double> scores = view_scores(set, val.views, net.probabilities(set, val.candidates));
+  const std::vector<float> probability = net.probabilities(set, val.candidates);
+  const std::vector<double> scores = view_scores(set, val.views, probability);
   r.validation = view_metrics(set, val.views, scores, o.threshold);
+  for (int c : val.candidates) {
+    const bool predicted = probability.at(c) >= o.threshold, actual = set.candidates[c].label;
+    if (predicted && actual) ++r.validation_pairs.true_positives;
+    else if (predicted) ++r.validation_pairs.false_positives;
+    else if (actual) ++r.validation_pairs.false_negatives;
+    else ++r.validation_pairs.true_negatives;
+  }
+  for (int v : val.views) {
+    const PairSet::View& view = set.views[v];
+    bool any = false;
+    for (int c = 0; c < view.candidate_count; ++c) any |= set.candidates[view.first_candidate + c].label;
+    r.validation_recognisable_views += view.label && any;
+  }
   if (files) {
     r.checkpoint = o.out / "siamese_stop.pt";
     net.save(r.checkpoint);
@@ -239,6 +253,13 @@ StopTrainingReport train_stop(Pipeline& pipeline, const Dataset& dataset, const 
      << r.validation.recall() << ", F1 " << r.validation.f1() << " (TP " << r.validation.true_positives << ", FP "
      << r.validation.false_positives << ", FN " << r.validation.false_negatives << ", TN "
      << r.validation.true_negatives << ")\n"
+     << "- held-out pairs (goal, detection) at threshold " << o.threshold << ": precision "
+     << r.validation_pairs.precision() << ", recall " << r.validation_pairs.recall() << ", F1 "
+     << r.validation_pairs.f1() << " (TP " << r.validation_pairs.true_positives << ", FP "
+     << r.validation_pairs.false_positives << ", FN " << r.validation_pairs.false_negatives << ", TN "
+     << r.validation_pairs.true_negatives << ")\n"
+     << "- held-out positive views with a detection on the goal: " << r.validation_recognisable_views << " of "
+     << r.validation_positive_views << " (the most a stop that reads detections can recall per view)\n"
      << "- this run: sampling " << std::setprecision(1) << r.sampling_seconds << " s, training " << r.training_seconds
      << " s\n";
   write_text(o.out / "summary.md", md.str());

@@ -25,9 +25,14 @@ enum ScalarFeature {
   kMaskShare,                  // the candidate's mask (or box) pixels / image pixels
   kMedianDepth,                // median depth under the mask, metres (camera max depth when none)
   kBoxDistance,                // camera to the object node's estimated 3D box, metres
+  // What the memory graph has learnt of the node over all its sightings (the cues of the
+  // hand-set goal_object stop): a frame's own crop may be blurred or cut, and a twin of the
+  // goal's furniture model looks the same but stands in other surroundings.
+  kRecognitionSimilarity,      // the best cos(r^obj_g, r^obj) over the node's sightings (MemoryGraph::recognition_visual)
+  kContextSimilarity,          // the best context similarity to I_g's surroundings of the goal (-1: none)
   kMatchCount,                 // log(1 + matcher correspondences between I_g and the view)
 };
-constexpr int kBaseScalars = 7;
+constexpr int kBaseScalars = 9;
 inline int scalar_count(bool matcher) { return kBaseScalars + (matcher ? 1 : 0); }
 
 // The input sizes a network is built for; they follow from the configured encoders.

@@ -44,6 +44,12 @@ struct StopTrainingReport {
   int train_candidates = 0, validation_candidates = 0;
   double final_train_loss = 0.0, final_validation_loss = 0.0;
   BinaryMetrics validation;  // per view, at options.threshold
+  // Per pair (the goal description and one detection, the classifier's own input), at
+  // options.threshold: what the network gets right of what the detector gave it.
+  BinaryMetrics validation_pairs;
+  // Held-out positive views with at least one positive candidate (a detection on the goal):
+  // a stop that reads detections recalls at most these.
+  int validation_recognisable_views = 0;
   double sampling_seconds = 0.0, training_seconds = 0.0;  // this run's (a resumed part is not counted)
   int epochs_resumed = 0;
   std::filesystem::path checkpoint;
