@@ -99,6 +99,7 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     timing_.v_max = v_max_;
     timing_.a_max = a_max_;
     timing_.yaw_rate_max = yaw_rate_max_;
+    timing_.limit_corner_acceleration = true;  // the geometric fallback stays within a_max too
     opt_.v_max = v_max_;
     opt_.a_max = a_max_;
     opt_.weights.jerk = p.get_double("lambda_jerk");

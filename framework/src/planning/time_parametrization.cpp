@@ -16,6 +16,10 @@ Trajectory time_parametrize(const std::vector<Eigen::Vector3d>& path, double yaw
   // Resample the polyline evenly and note the turning angle at each original vertex.
   std::vector<Eigen::Vector3d> pts{path.front()};
   std::vector<double> limit{0.0};
+  auto step_of = [&](size_t i) {  // the resampled step length of segment i -> i + 1 of `path`
+    const double len = (path[i + 1] - path[i]).norm();
+    return len / std::max(1, static_cast<int>(std::ceil(len / o.sample_spacing)));
+  };
   for (size_t i = 1; i < path.size(); ++i) {
     const Eigen::Vector3d a = path[i - 1], b = path[i];
     const double len = (b - a).norm();
@@ -27,22 +31,31 @@ Trajectory time_parametrize(const std::vector<Eigen::Vector3d>& path, double yaw
     if (i + 1 < path.size()) {
       const Eigen::Vector3d d0 = (b - a).normalized(), d1 = (path[i + 1] - b).normalized();
       const double turn = std::acos(std::clamp(d0.dot(d1), -1.0, 1.0));  // 0 = straight
-      const double v_turn = turn < 1e-3 ? o.v_max : std::min(o.v_max, o.corner_speed * (M_PI / 2) / turn);
+      double v_turn = turn < 1e-3 ? o.v_max : std::min(o.v_max, o.corner_speed * (M_PI / 2) / turn);
+      if (o.limit_corner_acceleration && turn >= 1e-3) {
+        // The velocity turns between the sample before the vertex and the vertex: at speeds up
+        // to v there, |dv| <= 2 v sin(turn / 2) in at least ds / v seconds. Half of a_max for
+        // the turn; the passes below leave the other half to the change of speed.
+        const double ds = std::min(step_of(i - 1), step_of(i));
+        v_turn = std::min(v_turn, std::sqrt(0.5 * o.a_max * ds / (2.0 * std::sin(0.5 * turn))));
+        limit[limit.size() - 2] = std::min(limit[limit.size() - 2], v_turn);
+      }
       limit.back() = std::min(limit.back(), v_turn);
     }
   }
   limit.back() = 0.0;
   // v^2 <= v_prev^2 + 2 a ds, forwards then backwards.
+  const double a_track = o.limit_corner_acceleration ? 0.5 * o.a_max : o.a_max;
   std::vector<double> v(limit);
   for (size_t i = 1; i < pts.size(); ++i)
-    v[i] = std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] + 2 * o.a_max * (pts[i] - pts[i - 1]).norm()));
+    v[i] = std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] + 2 * a_track * (pts[i] - pts[i - 1]).norm()));
   for (size_t i = pts.size() - 1; i-- > 0;)
-    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * o.a_max * (pts[i + 1] - pts[i]).norm()));
+    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * a_track * (pts[i + 1] - pts[i]).norm()));
   std::vector<double> t(pts.size(), 0.0);
   for (size_t i = 1; i < pts.size(); ++i) {
     const double ds = (pts[i] - pts[i - 1]).norm();
     const double vm = 0.5 * (v[i] + v[i - 1]);
-    t[i] = t[i - 1] + (vm > 1e-6 ? ds / vm : (ds > 0 ? std::sqrt(2 * ds / o.a_max) : 0.0));
+    t[i] = t[i - 1] + (vm > 1e-6 ? ds / vm : (ds > 0 ? std::sqrt(2 * ds / a_track) : 0.0));
   }
   const double dyaw = wrap(yaw1 - yaw0);
   const double T = std::max(t.back(), std::abs(dyaw) / o.yaw_rate_max);

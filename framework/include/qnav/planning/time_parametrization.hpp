@@ -14,6 +14,11 @@ struct TimeParametrizationOptions {
   double v_max = 2.0, a_max = 2.0, yaw_rate_max = 1.5;
   double corner_speed = 0.4;  // speed at a 90° corner, m/s (straight segments are not slowed)
   double sample_spacing = 0.05;  // metres between samples along the path
+  // Also slow each corner so that turning there needs at most a_max (the direction changes
+  // within one sample step: |dv| = 2 v sin(turn / 2) in ds / v seconds). Off, a corner asks for
+  // what corner_speed gives (astar_follower's references: up to 28 m/s^2, left to the vehicle's
+  // clamp); on, the reference is within a_max everywhere (bspline's last fallback).
+  bool limit_corner_acceleration = false;
 };
 
 Trajectory time_parametrize(const std::vector<Eigen::Vector3d>& path, double yaw_start, double yaw_goal,
