@@ -170,7 +170,11 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
 
     // 3. Route and local target.
     const qnav::Route route = qnav::geometric_route(map, start.position, in.goal.position, route_);
-    if (route.path.empty()) return {};
+    if (route.path.empty()) {
+      debug(std::string("no geometric route (the start ") + (qnav::body_fits(map, start.position, safety) ? "fits" : "does not fit") +
+            ")");
+      return {};
+    }
     bool cut = false;
     const std::vector<Vec3> local = qnav::path_prefix(route.path, horizon_, &cut);
     const bool final_leg = route.reached && !cut;

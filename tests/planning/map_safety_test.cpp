@@ -10,6 +10,8 @@
 #include <random>
 
 #include "exploration/test_grid.hpp"
+#include "planning/planning_maps.hpp"
+#include "qnav/planning/geometric_route.hpp"
 #include "qnav/mapping/voxel_traversal.hpp"
 
 namespace qnav {
@@ -84,6 +86,43 @@ TEST(MapSafety, UnknownVoxelsCountByTheirBoxesToo) {
   EXPECT_FALSE(body_fits(g, c + Eigen::Vector3d(0.29, 0, 0), s));
   s.free_start_radius = 0.25;  // near the start the body is already there
   EXPECT_TRUE(body_fits(g, c + Eigen::Vector3d(0.29, 0, 0), s));
+}
+
+// A drone whose start is nearer than radius + margin to a wall (its start position, or new
+// observations) is not stuck: within escape_radius the route may pass where the bare body fits.
+TEST(GeometricRoute, LeavesAStartNearerThanTheMarginWithinTheEscapeRadius) {
+  // The start lies in a dead-end corridor whose walls are 0.25 m from its centre line: the bare
+  // body (0.2 m) fits there, radius + margin (0.3 m) nowhere, and the corridor opens into the
+  // room 0.4 m ahead.
+  TestGrid g(0.1);
+  test::free_room(g, Eigen::Vector3d(4, 4, 2.5));
+  g.set(Eigen::Vector3d(0.05, 2.35, 0.0), Eigen::Vector3d(1.35, 2.65, 2.5), VoxelState::occupied);
+  g.set(Eigen::Vector3d(0.05, 1.45, 0.0), Eigen::Vector3d(1.35, 1.75, 2.5), VoxelState::occupied);
+  RouteOptions o;
+  o.safety.radius = 0.3;
+  o.escape_clearance = 0.2;
+  const Eigen::Vector3d start(1.05, 2.05, 1.25), goal(3.05, 2.05, 1.25);
+  o.escape_radius = 0.0;
+  EXPECT_TRUE(geometric_route(g, start, goal, o).path.empty()) << "no cell around the start keeps 0.3 m";
+  o.escape_radius = 0.55;
+  const Route r = geometric_route(g, start, goal, o);
+  ASSERT_TRUE(r.reached);
+  EXPECT_EQ(r.path.front(), start);
+  EXPECT_EQ(r.path.back(), goal);
+  // The bare body fits along the whole route, and beyond the escape radius the full radius does
+  // (a few mm less: the line-of-sight test samples cells, not every point of a segment).
+  MapSafety full = o.safety, bare = o.safety;
+  full.radius = 0.29;
+  bare.radius = 0.19;
+  for (size_t i = 0; i + 1 < r.path.size(); ++i)
+    for (int k = 0; k <= 20; ++k) {
+      const Eigen::Vector3d p = r.path[i] + (r.path[i + 1] - r.path[i]) * (k / 20.0);
+      if ((p - start).norm() > 0.65) EXPECT_TRUE(body_fits(g, p, full)) << p.transpose();
+      EXPECT_TRUE(body_fits(g, p, bare)) << p.transpose();
+    }
+  // A corridor closed at its end: no way out is invented.
+  g.set(Eigen::Vector3d(1.45, 1.45, 0.0), Eigen::Vector3d(1.75, 2.65, 2.5), VoxelState::occupied);
+  EXPECT_TRUE(geometric_route(g, start, goal, o).path.empty());
 }
 
 }  // namespace

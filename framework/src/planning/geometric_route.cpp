@@ -1,5 +1,7 @@
 #include "qnav/planning/geometric_route.hpp"
 
+#include <algorithm>
+
 #include "qnav/config/settings.hpp"
 
 namespace qnav {
@@ -27,6 +29,7 @@ RouteOptions route_options(const Params& p, const Settings& settings) {
   o.safety.min_z = p.get_double("floor_z") + p.get_double("min_height");
   o.safety.max_z = p.get_double("floor_z") + p.get_double("max_height");
   o.max_expansions = static_cast<size_t>(p.get_int("max_expansions"));
+  o.escape_clearance = settings.agent.body_radius;
   o.partial_min_progress = p.get_double("partial_min_progress");
   return o;
 }
@@ -36,7 +39,15 @@ Route geometric_route(const OccupancyMap& map, const Eigen::Vector3d& start, con
   MapSafety safety = options.safety;
   safety.start = start;
   const GridShape grid = planning_grid(map, start, goal, 1.0);
-  const Passable passable = map_passable(map, grid, safety);
+  const Passable fits = map_passable(map, grid, safety);
+  MapSafety bare = safety;
+  bare.radius = std::min(safety.radius, options.escape_clearance);
+  const double escape2 = options.escape_radius * options.escape_radius;
+  const Passable passable = [&](const Eigen::Vector3i& c) {
+    if (fits(c)) return true;
+    const Eigen::Vector3d p = grid.center(c);
+    return options.escape_radius > 0 && (p - start).squaredNorm() <= escape2 && body_fits(map, p, bare);
+  };
   const AStarResult result = astar(grid, grid.cell_of(start), grid.cell_of(goal), passable, options.max_expansions,
                                    options.partial_min_progress > 0);
   Route route;

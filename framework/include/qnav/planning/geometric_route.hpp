@@ -19,6 +19,12 @@ struct RouteOptions {
   MapSafety safety;                   // start is set per call
   size_t max_expansions = 200000;
   double partial_min_progress = 0.5;  // 0: an unreachable node gives no route
+  // Leaving a tight start: within escape_radius of the start a cell also passes when the bare
+  // body (escape_clearance, the body radius: no mapped surface touched) fits there. A drone that
+  // new observations or its start put nearer than radius + margin to something is not stuck in
+  // a pocket of one cell (0: off).
+  double escape_radius = 0.5;
+  double escape_clearance = 0.2;
 };
 // The options from route_params() values; the body radius is agent.body_radius + margin.
 RouteOptions route_options(const Params& params, const Settings& settings);
