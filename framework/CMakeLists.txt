@@ -22,6 +22,7 @@ add_library(qnav SHARED
   src/evaluation/success.cpp
   src/evaluation/results_folder.cpp
   src/evaluation/evaluator.cpp
+  src/evaluation/contact_map.cpp
   src/evaluation/workers.cpp
   src/evaluation/shards.cpp
   src/evaluation/topdown_picture.cpp

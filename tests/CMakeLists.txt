@@ -150,6 +150,7 @@ gtest_discover_tests(qnav_torchscript_tests PROPERTIES LABELS fast DISCOVERY_TIM
 # B-splines and their Ceres optimisation, on hand-built maps (a wall, a doorway, a cluttered room).
 add_executable(qnav_planning_tests
   planning/map_safety_test.cpp
+  planning/contact_map_test.cpp
   planning/time_parametrization_test.cpp
   planning/esdf_test.cpp
   planning/kinodynamic_astar_test.cpp

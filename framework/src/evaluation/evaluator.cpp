@@ -9,6 +9,7 @@
 #include <map>
 
 #include "qnav/error.hpp"
+#include "qnav/evaluation/contact_map.hpp"
 #include "qnav/evaluation/flight_picture.hpp"
 #include "qnav/evaluation/map_picture.hpp"
 #include "qnav/evaluation/success.hpp"
@@ -198,6 +199,10 @@ EpisodeRecord run_episode(Pipeline& p, const Episode& episode, const EvaluationO
     const GroundTruth* truth = p.environment->ground_truth();
     if (!truth) throw Error("environment '" + p.environment->dataset_name() + "' has no ground truth to judge episodes");
     record = judge_episode(*ep, outcome, *truth, p.settings.task.success_distance);
+    if (record.collided && p.occupancy_map)
+      record.reason += " (" +
+                       describe(map_at_contact(*p.occupancy_map, record.final_pose.position, p.settings.agent.body_radius)) +
+                       ")";
   } catch (const ConfigError&) {
     throw;  // a broken pipeline fails every episode: stop now, keep what is finished
   } catch (const std::exception& e) {
