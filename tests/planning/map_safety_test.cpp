@@ -117,7 +117,9 @@ TEST(GeometricRoute, LeavesAStartNearerThanTheMarginWithinTheEscapeRadius) {
   for (size_t i = 0; i + 1 < r.path.size(); ++i)
     for (int k = 0; k <= 20; ++k) {
       const Eigen::Vector3d p = r.path[i] + (r.path[i + 1] - r.path[i]) * (k / 20.0);
-      if ((p - start).norm() > 0.65) EXPECT_TRUE(body_fits(g, p, full)) << p.transpose();
+      if ((p - start).norm() > 0.65) {
+        EXPECT_TRUE(body_fits(g, p, full)) << p.transpose();
+      }
       EXPECT_TRUE(body_fits(g, p, bare)) << p.transpose();
     }
   // A corridor closed at its end: no way out is invented.

@@ -9,7 +9,8 @@
 
 namespace qnav {
 
-BodyClass body_class(const OccupancyMap& map, const Eigen::Vector3d& p, double radius) {
+void for_each_voxel_in_reach(const OccupancyMap& map, const Eigen::Vector3d& p, double radius,
+                             const std::function<bool(const Eigen::Vector3i&, VoxelState)>& visit) {
   // A voxel is known only as a cube: the surface that made it occupied may lie anywhere inside
   // it, up to half its diagonal (0.087 m at 0.1 m) nearer than its centre. So the ball is tested
   // against each voxel's box, not its centre: a body that keeps `radius` from every occupied box
@@ -22,7 +23,7 @@ BodyClass body_class(const OccupancyMap& map, const Eigen::Vector3d& p, double r
   // Squared gap between p and the boxes of the voxels at offset -n..n along each axis.
   constexpr int kMaxSpan = 128;
   if (2 * n + 1 > kMaxSpan)
-    throw Error("body_class: a body radius of " + std::to_string(radius) + " m spans more than " +
+    throw Error("map safety: a body radius of " + std::to_string(radius) + " m spans more than " +
                 std::to_string(kMaxSpan / 2 - 1) + " voxels of " + std::to_string(res) + " m");
   double gap2[3][kMaxSpan];
   const Eigen::Vector3d centre = voxel_center(c, res);
@@ -31,7 +32,6 @@ BodyClass body_class(const OccupancyMap& map, const Eigen::Vector3d& p, double r
       const double g = std::max(0.0, std::abs(centre[axis] + d * res - p[axis]) - half);
       gap2[axis][d + n] = g * g;
     }
-  bool unknown = false;
   for (int dz = -n; dz <= n; ++dz) {
     const double gz = gap2[2][dz + n];
     if (gz > r2) continue;
@@ -40,13 +40,24 @@ BodyClass body_class(const OccupancyMap& map, const Eigen::Vector3d& p, double r
       if (gyz > r2) continue;
       for (int dx = -n; dx <= n; ++dx) {
         if (gyz + gap2[0][dx + n] > r2) continue;
-        const VoxelState v = map.voxel_state(c + Eigen::Vector3i(dx, dy, dz));
-        if (v == VoxelState::occupied) return BodyClass::blocked;
-        unknown |= v == VoxelState::unknown;
+        const Eigen::Vector3i k = c + Eigen::Vector3i(dx, dy, dz);
+        if (!visit(k, map.voxel_state(k))) return;
       }
     }
   }
-  return unknown ? BodyClass::touches_unknown : BodyClass::clear;
+}
+
+BodyClass body_class(const OccupancyMap& map, const Eigen::Vector3d& p, double radius) {
+  BodyClass out = BodyClass::clear;
+  for_each_voxel_in_reach(map, p, radius, [&](const Eigen::Vector3i&, VoxelState v) {
+    if (v == VoxelState::occupied) {
+      out = BodyClass::blocked;
+      return false;
+    }
+    if (v == VoxelState::unknown) out = BodyClass::touches_unknown;
+    return true;
+  });
+  return out;
 }
 
 bool body_fits(const OccupancyMap& map, const Eigen::Vector3d& p, const MapSafety& s) {

@@ -3,6 +3,8 @@
 // (and, unless allowed, no unknown one) reaches within the body radius + margin of it, each voxel
 // taken as its whole box (the mapped surface may lie anywhere inside it), not as its centre.
 // Every voxel of that ball is tested, so a wall one voxel thin cannot slip between samples.
+#include <functional>
+
 #include "qnav/planning/grid_search.hpp"
 #include "qnav/stages/occupancy_map.hpp"
 
@@ -15,6 +17,12 @@ struct MapSafety {
   double free_start_radius = 0.3; // unknown counts as free this close to the start (the body is there)
   double min_z = -1e9, max_z = 1e9;  // flying band, world z
 };
+
+// Calls visit(key, state) for every voxel whose box (not its centre) reaches within `radius`
+// of `p`, until it returns false. The ball test of body_class; the evaluator's look at the
+// map after a collision (contact_map.hpp) counts the same voxels.
+void for_each_voxel_in_reach(const OccupancyMap& map, const Eigen::Vector3d& p, double radius,
+                             const std::function<bool(const Eigen::Vector3i&, VoxelState)>& visit);
 
 enum class BodyClass { clear, touches_unknown, blocked };
 // What the ball of `radius` around `p` touches: an occupied voxel's box (blocked), else an unknown one's.
