@@ -171,8 +171,9 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     // 3. Route and local target.
     const qnav::Route route = qnav::geometric_route(map, start.position, in.goal.position, route_);
     if (route.path.empty()) {
-      debug(std::string("no geometric route (the start ") + (qnav::body_fits(map, start.position, safety) ? "fits" : "does not fit") +
-            ")");
+      if (std::getenv("QNAV_DEBUG_PLANNER"))
+        debug(std::string("no geometric route (the start ") +
+              (qnav::body_fits(map, start.position, safety) ? "fits" : "does not fit") + ")");
       return {};
     }
     bool cut = false;
