@@ -122,7 +122,8 @@ gtest_discover_tests(qnav_centernet_tests TEST_FILTER "CenterNetRealModel.*" PRO
 # training on synthetic separable features and the `siamese` plugin on a hand-filled memory graph.
 add_executable(qnav_siamese_tests test_util.cpp perception/siamese_stop_test.cpp)
 target_link_libraries(qnav_siamese_tests PRIVATE qnav_siamese qnav qnav_warnings GTest::gtest_main)
-target_compile_definitions(qnav_siamese_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
+target_compile_definitions(qnav_siamese_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}"
+                                                  QNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/perception/data")
 target_include_directories(qnav_siamese_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(qnav_siamese_tests qnav_plugin_siamese_stop qnav_plugin_orb_matcher)
 gtest_discover_tests(qnav_siamese_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "qnav/config/config.hpp"
@@ -263,6 +264,22 @@ TEST(SiameseFeatures, TheMemoryCuesAreTheNodesBestSightingAndSurroundings) {
   memory = bare;
   const FramePerception third = sighting(goal.object_visual, {}, 0.5f, 2);
   EXPECT_EQ(frame_features(memory, third, obs, false, -1, 10.0).candidates[0].scalars[kContextSimilarity], -1.0f);
+}
+
+// A checkpoint of version 1 (7 scalars, before the memory cues; the one committed until stop
+// 22, kept here as a fixture) is refused with a message that names the file and says to retrain.
+TEST(SiameseNet, AVersionOneCheckpointIsRefusedWithWhatToDo) {
+  const std::filesystem::path old = std::filesystem::path(QNAV_TEST_DATA_DIR) / "siamese_stop_v1.pt";
+  ASSERT_TRUE(std::filesystem::exists(old)) << old;
+  try {
+    SiameseNet::load(old);
+    FAIL() << "a version-1 checkpoint loaded";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(old.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("version 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("qnav train-stop"), std::string::npos) << m;
+  }
 }
 
 TEST(SiameseTraining, SeparableSyntheticFeaturesAreLearned) {
