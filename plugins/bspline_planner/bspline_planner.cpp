@@ -44,7 +44,6 @@ using qnav::TrajectorySample;
 using Vec3 = Eigen::Vector3d;
 
 constexpr double kSampleDt = 0.05;     // seconds between samples of the delivered reference
-constexpr double kEscapeRadius = 0.5;  // metres around the start where a too-near drone may fly out
 
 class BsplinePlanner final : public qnav::TrajectoryPlanner {
  public:
@@ -147,7 +146,7 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     double start_clearance = start_clearance_unset;
     auto fits = [&](const Vec3& p) {
       if (qnav::body_fits(map, p, safety)) return true;
-      if (start_clearance == start_clearance_unset || (p - in.start.position).norm() > kEscapeRadius) return false;
+      if (start_clearance == start_clearance_unset || (p - in.start.position).norm() > route_.escape_radius) return false;
       return esdf_.distance(p) >= start_clearance - 1e-3;
     };
 

@@ -22,7 +22,8 @@ struct RouteOptions {
   // Leaving a tight start: within escape_radius of the start a cell also passes when the bare
   // body (escape_clearance, the body radius: no mapped surface touched) fits there. A drone that
   // new observations or its start put nearer than radius + margin to something is not stuck in
-  // a pocket of one cell (0: off).
+  // a pocket of one cell (0: off). bspline lets its reference leave a tight start within the
+  // same radius (never nearer to an obstacle than the start, by the ESDF).
   double escape_radius = 0.5;
   double escape_clearance = 0.2;
 };
