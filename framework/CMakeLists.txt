@@ -36,6 +36,7 @@ add_library(qnav SHARED
   src/planning/grid_search.cpp
   src/planning/time_parametrization.cpp
   src/planning/map_safety.cpp
+  src/planning/reference_watch.cpp
   src/planning/geometric_route.cpp
   src/mapping/depth_endpoints.cpp
   src/mapping/occupancy_queries.cpp

@@ -152,6 +152,7 @@ gtest_discover_tests(qnav_torchscript_tests PROPERTIES LABELS fast DISCOVERY_TIM
 add_executable(qnav_planning_tests
   planning/map_safety_test.cpp
   planning/contact_map_test.cpp
+  planning/reference_watch_test.cpp
   planning/time_parametrization_test.cpp
   planning/esdf_test.cpp
   planning/kinodynamic_astar_test.cpp

@@ -17,7 +17,9 @@
 //     fallbacks;
 //  7. the yaw interpolated from the current yaw to the node's yaw within the yaw-rate limit
 //     (the paper's choice; the camera does not look along the flight).
-// The drone flies `commit_time` seconds of the result and the next decision continues from there.
+// The drone flies `commit_time` seconds of the result and the next decision continues from there;
+// after every frame of that flight the part still to be flown is checked against the updated map,
+// and a new obstacle on it takes control back at once (replan_in_flight, qnav::ReferenceWatch).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +28,7 @@
 #include "qnav/config/settings.hpp"
 #include "qnav/error.hpp"
 #include "qnav/planning/geometric_route.hpp"
+#include "qnav/planning/reference_watch.hpp"
 #include "qnav/planning/time_parametrization.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/occupancy_map.hpp"
@@ -78,6 +81,10 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
         qnav::param<double>("tracking_tolerance", 0.2,
                             "continue the last reference when the drone is this close to it, m")
             .range(0.0, 10),
+        qnav::param<bool>("replan_in_flight", true,
+                          "check the part of the reference still to be flown after every frame and take control "
+                          "back at once when the map puts a new obstacle on it (FUEL's replanning); false: a "
+                          "committed reference is checked only at the next decision"),
     };
     p.insert(p.end(), own.begin(), own.end());
     return p;
@@ -89,9 +96,12 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
         knot_interval_(p.get_double("knot_interval")),
         esdf_margin_(p.get_double("esdf_margin")),
         tracking_tolerance_(p.get_double("tracking_tolerance")),
-        yaw_early_(p.get<std::string>("yaw") == "early") {
+        yaw_early_(p.get<std::string>("yaw") == "early"),
+        replan_in_flight_(p.get<bool>("replan_in_flight")) {
     const qnav::AgentSettings& agent = ctx.settings->agent;
     route_ = qnav::route_options(p, *ctx.settings);
+    // The same ball as the plan's own check (body radius + margin, from voxel boxes).
+    watch_ = qnav::ReferenceWatch({route_.safety.radius, 0.5 * ctx.settings->map.resolution});
     v_max_ = agent.v_max;
     a_max_ = agent.a_max;
     yaw_rate_max_ = agent.yaw_rate_max_deg * M_PI / 180.0;
@@ -126,14 +136,42 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
   void reset() override {
     if (std::getenv("QNAV_DEBUG_PLANNER"))
       std::fprintf(stderr,
-                   "bspline: optimised %d continued %d front_end_only %d braked %d geometric %d front_end_failures %d\n",
+                   "bspline: optimised %d continued %d front_end_only %d braked %d geometric %d front_end_failures %d "
+                   "interrupted %d\n",
                    stats_.optimised, stats_.continued, stats_.front_end_only, stats_.braked, stats_.geometric,
-                   stats_.front_end_failures);
+                   stats_.front_end_failures, stats_.interrupted);
     last_.samples.clear();
+    watch_.forget();
     stats_ = {};
   }
 
   Trajectory plan(const qnav::PlannerInput& in) override {
+    braking_ = false;
+    Trajectory t = plan_reference(in);
+    // A braking reference is the last resort already: it is flown to rest, never interrupted
+    // (replanning from part way through it leaves only worse options, e.g. the geometric
+    // fallback's reference from rest while the drone still moves).
+    if (replan_in_flight_ && in.map && t.samples.size() >= 2 && !braking_)
+      watch_.watch(t, *in.map);
+    else
+      watch_.forget();
+    return t;
+  }
+
+  // Step 5 of the paper's execution: the rest of the reference against every new frame.
+  bool still_clear(const Trajectory& flying, double elapsed, const qnav::OccupancyMap* map) override {
+    if (!replan_in_flight_ || !map || watch_.still_clear(flying, elapsed, *map)) return true;
+    ++stats_.interrupted;
+    debug("new obstacle on the reference " + std::to_string(elapsed) + " s into its flight: replanning");
+    // The drone is not where the reference's commit time would have put it: the next plan
+    // starts from the measured state, and nothing of this reference is continued.
+    last_.samples.clear();
+    watch_.forget();
+    return false;
+  }
+
+ private:
+  Trajectory plan_reference(const qnav::PlannerInput& in) {
     if (!in.map) return {};
     const qnav::OccupancyMap& map = *in.map;
     qnav::MapSafety safety = route_.safety;
@@ -262,6 +300,7 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
       if (clear(brake, fits)) {
         ++stats_.braked;
         debug("braking to a stop");
+        braking_ = true;
         return deliver(std::move(brake), in.goal, true, &yaw_start, true);
       }
     }
@@ -272,9 +311,9 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     return t;
   }
 
- private:
   struct Stats {
-    int optimised = 0, continued = 0, front_end_only = 0, braked = 0, geometric = 0, front_end_failures = 0;
+    int optimised = 0, continued = 0, front_end_only = 0, braked = 0, geometric = 0, front_end_failures = 0,
+        interrupted = 0;
   };
 
   static void debug(const std::string& what) {
@@ -435,7 +474,9 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
 
   double horizon_, commit_time_;
   double knot_interval_, esdf_margin_, tracking_tolerance_;
-  bool yaw_early_;
+  bool yaw_early_, replan_in_flight_;
+  bool braking_ = false;  // the last plan is fallback 2, braking to rest
+  qnav::ReferenceWatch watch_;
   double v_max_ = 2.0, a_max_ = 2.0, yaw_rate_max_ = M_PI / 2;
   qnav::RouteOptions route_;
   qnav::TimeParametrizationOptions timing_;

@@ -3,7 +3,10 @@
 // detected"). Each detection of the current frame is a candidate; the network (SiameseNet, on
 // the frozen embeddings of the memory graph and a few scalars) gives p(the goal instance is in
 // view within the success distance) per candidate, and the agent stops when the highest p
-// reaches `threshold`. A thin adapter over libqnav_siamese, which `qnav train-stop` trains.
+// reaches `threshold` (with `consecutive` > 1: at that many decisions in a row, on the same
+// object node: one false positive in a hundred decisions ends an episode, and a second view
+// 1.5 s later rarely repeats it). A thin adapter over libqnav_siamese, which `qnav train-stop`
+// trains.
 #include <algorithm>
 #include <filesystem>
 #include <sstream>
@@ -25,6 +28,7 @@ using qnav::siamese::SiameseNet;
 struct SiameseStopOptions {
   std::string checkpoint;   // "" = the committed checkpoint for ours_greedy's encoders
   double threshold = 0.5;   // stop when the highest candidate probability reaches this
+  int consecutive = 1;      // ... at this many decisions in a row on the same object node
 };
 
 class SiameseStop final : public qnav::StopCriterion {
@@ -37,13 +41,19 @@ class SiameseStop final : public qnav::StopCriterion {
                                  "+ WordNet encoders of ours_greedy)"),
         qnav::param<double>("threshold", d.threshold, "stop when the highest candidate probability reaches this")
             .range(0.0, 1.0),
+        qnav::param<int>("consecutive", d.consecutive,
+                         "stop only when the same object node reaches the threshold at this many decisions in a row")
+            .range(1, 100),
         qnav::plugin_param<qnav::FeatureMatcher>(
             "matcher", "orb", "counts correspondences between I_g and the view; used only by checkpoints trained with it"),
     };
   }
 
   SiameseStop(const qnav::Params& p, const qnav::PluginContext& ctx)
-      : key_(ctx.key_path), threshold_(p.get_double("threshold")), max_depth_(ctx.settings->camera.max_depth) {
+      : key_(ctx.key_path),
+        threshold_(p.get_double("threshold")),
+        max_depth_(ctx.settings->camera.max_depth),
+        consecutive_(p.get_int("consecutive")) {
     try {
       checkpoint_ = qnav::siamese::resolve_checkpoint(p.get<std::string>("checkpoint"));
       net_ = std::make_unique<SiameseNet>(SiameseNet::load(checkpoint_));
@@ -53,7 +63,11 @@ class SiameseStop final : public qnav::StopCriterion {
     if (net_->shape().inputs.matcher) matcher_ = ctx.create<qnav::FeatureMatcher>(p.get<qnav::StageConfig>("matcher"));
   }
 
-  void reset(const qnav::ImageRGB& goal_image) override { goal_ = goal_image; }
+  void reset(const qnav::ImageRGB& goal_image) override {
+    goal_ = goal_image;
+    streak_node_ = -1;
+    streak_ = 0;
+  }
 
   qnav::StopDecision decide(const qnav::StopInput& in) override {
     if (!in.memory || !in.perception)
@@ -70,6 +84,7 @@ class SiameseStop final : public qnav::StopCriterion {
     const qnav::siamese::FrameFeatures f =
         qnav::siamese::frame_features(*in.memory, *in.perception, *in.observation, use_matcher, matches, max_depth_);
     if (f.candidates.empty()) {
+      streak_ = 0;
       d.reason = "no detection";
       return d;
     }
@@ -83,7 +98,16 @@ class SiameseStop final : public qnav::StopCriterion {
        << s[qnav::siamese::kObjectSimilarity] << ", semantic " << s[qnav::siamese::kSemanticSimilarity] << ", at "
        << s[qnav::siamese::kBoxDistance] << " m)";
     d.confidence = p[best];
-    d.stop = p[best] >= threshold_;
+    // The streak counts decisions in a row whose best candidate passes, on one object node.
+    const int node = f.candidates[best].object_node;
+    if (p[best] >= threshold_) {
+      streak_ = node == streak_node_ ? streak_ + 1 : 1;
+      streak_node_ = node;
+    } else {
+      streak_ = 0;
+    }
+    if (consecutive_ > 1) os << ", " << streak_ << " of " << consecutive_ << " in a row";
+    d.stop = streak_ >= consecutive_;
     d.reason = (d.stop ? "goal object " : "best ") + os.str();
     return d;
   }
@@ -91,6 +115,8 @@ class SiameseStop final : public qnav::StopCriterion {
  private:
   std::string key_;
   double threshold_, max_depth_;
+  int consecutive_;
+  int streak_node_ = -1, streak_ = 0;
   std::filesystem::path checkpoint_;
   std::unique_ptr<SiameseNet> net_;
   std::unique_ptr<qnav::FeatureMatcher> matcher_;

@@ -10,8 +10,10 @@
 
 namespace qnav::test {
 
-// Flies every trajectory to its end instantly: one frame at the end, the path length the
-// trajectory's. Optionally collides on the n-th execution.
+// Flies every trajectory to its end instantly: `frames_per_flight` frames evenly along it (the
+// last at its end), each handed to the loop's handler unless `hand_frames` is false; a handler
+// answering false ends the flight at that frame (interrupted). The path length is the
+// trajectory's (the flown part's). Optionally collides on the n-th execution.
 class ScriptedEnvironment final : public Environment {
  public:
   Observation reset(const Episode& e) override {
@@ -22,16 +24,34 @@ class ScriptedEnvironment final : public Environment {
     o.depth = DepthImage(8, 8, 2.0f);
     return o;
   }
-  ExecutionResult execute(const Trajectory& t) override {
+  using Environment::execute;
+  ExecutionResult execute(const Trajectory& t, const FrameHandler& on_frame) override {
     ++executions;
     targets.push_back(t.samples.back().position);
     ExecutionResult r;
-    Observation o;
-    o.pose = Pose::from_position_yaw(t.samples.back().position, t.samples.back().yaw);
-    o.rgb = ImageRGB(8, 8, 100);
-    o.depth = DepthImage(8, 8, 2.0f);
-    r.frames.push_back(o);
-    r.path_length = t.length();
+    const Eigen::Vector3d a = t.samples.front().position, b = t.samples.back().position;
+    for (int i = 0; i < frames_per_flight; ++i) {
+      const double f = static_cast<double>(i + 1) / frames_per_flight;
+      Observation o;
+      o.pose = Pose::from_position_yaw(a + f * (b - a), t.samples.back().yaw);
+      o.rgb = ImageRGB(8, 8, 100);
+      o.depth = DepthImage(8, 8, 2.0f);
+      r.frames.push_back(o);
+      r.path_length = f * t.length();
+      r.duration = f * t.duration();
+      const bool last = i + 1 == frames_per_flight;
+      if (!on_frame || !hand_frames) continue;
+      FlightFrame ff;
+      ff.observation = &r.frames.back();
+      ff.index = i;
+      ff.elapsed = r.duration;
+      ff.path_length = r.path_length;
+      ff.last = last;
+      if (!on_frame(ff) && !last) {
+        r.interrupted = true;
+        break;
+      }
+    }
     r.velocity = Eigen::Vector3d(0.5 * executions, 0, 0);  // the state the next decision starts from
     r.collided = collide_on > 0 && executions == collide_on;
     return r;
@@ -41,6 +61,8 @@ class ScriptedEnvironment final : public Environment {
   int rgb_stride = -1;  // what the loop asked for (-1: never asked)
   int executions = 0;
   int collide_on = 0;  // 0: never
+  int frames_per_flight = 1;
+  bool hand_frames = true;
   std::vector<Eigen::Vector3d> targets;
 };
 
@@ -84,8 +106,15 @@ class LinePlanner final : public TrajectoryPlanner {
     t.samples[1].yaw = in.goal.yaw;
     return t;
   }
+  // Takes control back at the first frame `interrupt_after` seconds or more into a flight (< 0: never).
+  bool still_clear(const Trajectory&, double elapsed, const OccupancyMap*) override {
+    ++checks;
+    return interrupt_after < 0 || elapsed < interrupt_after - 1e-9;
+  }
   std::vector<Eigen::Vector3d> refuse;
   int calls = 0;
+  int checks = 0;
+  double interrupt_after = -1;
 };
 
 // Stops at decision `at` (-1: never); remembers whether it saw a memory graph.

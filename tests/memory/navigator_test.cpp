@@ -134,6 +134,45 @@ class TouringPolicy final : public SelectionPolicy {
   std::vector<Viewpoint> tour;
 };
 
+TEST(Navigator, ThePlannerChecksEveryFrameButTheLastAndMayTakeControlBack) {
+  Loop l;
+  l.gen->nodes = {Loop::node(4, 1)};
+  l.options.step_limit = 3;
+  l.env->frames_per_flight = 4;  // frames at 0.25, 0.5, 0.75 and 1 s of each 1 s flight
+  const NavigationOutcome flown = l.run();
+  EXPECT_EQ(flown.flight.interruptions, 0);
+  EXPECT_EQ(l.planner->checks, 3 * 3) << "every frame but the last of each of 3 flights";
+  EXPECT_EQ(flown.frames, 1 + 3 * 4);
+
+  Loop cut;
+  cut.gen->nodes = {Loop::node(4, 1)};
+  cut.options.step_limit = 3;
+  cut.env->frames_per_flight = 4;
+  cut.planner->interrupt_after = 0.5;  // a new obstacle seen in the second frame of every flight
+  const NavigationOutcome o = cut.run();
+  EXPECT_EQ(o.flight.interruptions, 3);
+  EXPECT_EQ(cut.planner->checks, 3 * 2);
+  EXPECT_EQ(o.frames, 1 + 3 * 2) << "a flight ends at the frame that interrupted it";
+  EXPECT_EQ(cut.planner->calls, 3) << "each interruption is followed by a new decision";
+  // Half of each flight: 2 m of the 4 to the node, then 1 of the remaining 2, then 0.5 of 1.
+  EXPECT_NEAR(flown.path_length, 4.0, 1e-9);
+  EXPECT_NEAR(o.path_length, 3.5, 1e-9);
+  EXPECT_NEAR(o.flight.flight_time, 3 * 0.5, 1e-9);
+}
+
+TEST(Navigator, FramesAnEnvironmentDidNotHandOnAreIntegratedAfterTheFlight) {
+  Loop l;
+  l.gen->nodes = {Loop::node(4, 1)};
+  l.options.step_limit = 2;
+  l.env->frames_per_flight = 3;
+  l.env->hand_frames = false;
+  l.planner->interrupt_after = 0.0;  // would interrupt at once, if asked
+  const NavigationOutcome o = l.run();
+  EXPECT_EQ(o.frames, 1 + 2 * 3);
+  EXPECT_EQ(l.planner->checks, 0);
+  EXPECT_EQ(o.flight.interruptions, 0);
+}
+
 TEST(Navigator, PoliciesSeeTheVelocityAndObserversTheirTour) {
   Loop l;
   l.gen->nodes = {Loop::node(1, 1.0), Loop::node(2, 0.5), Loop::node(3, 0.2)};

@@ -131,9 +131,9 @@ PluginRegistry& product_registry() {
   return reg;
 }
 
-std::unique_ptr<StopCriterion> make_stop(const std::string& checkpoint, double threshold = 0.5) {
+std::unique_ptr<StopCriterion> make_stop(const std::string& checkpoint, double threshold = 0.5, int consecutive = 1) {
   const Config c = Config::parse("s: {type: siamese, checkpoint: '" + checkpoint + "', threshold: " +
-                                     std::to_string(threshold) + "}\n",
+                                     std::to_string(threshold) + ", consecutive: " + std::to_string(consecutive) + "}\n",
                                  "inline.yaml");
   return product_registry().create<StopCriterion>(c.stage("s"), Settings{});
 }
@@ -333,6 +333,23 @@ TEST(SiameseStopPlugin, FiresForTheGoalObjectAndNotForADissimilarOne) {
   }
   EXPECT_EQ(fired_match, 10);
   EXPECT_EQ(fired_other, 0);
+
+  // consecutive: 2 stops at the second passing decision in a row on the same node, and a
+  // decision that does not pass starts the count again.
+  auto twice = make_stop(r.checkpoint.string(), 0.5, 2);
+  HandFrame match, other;
+  fill(match, true, rng);
+  fill(other, false, rng);
+  twice->reset(ImageRGB(kSize, kSize, 0));
+  const StopDecision first = twice->decide(match.input());
+  EXPECT_FALSE(first.stop) << first.reason;
+  EXPECT_NE(first.reason.find("1 of 2 in a row"), std::string::npos) << first.reason;
+  EXPECT_FALSE(twice->decide(other.input()).stop);
+  EXPECT_FALSE(twice->decide(match.input()).stop) << "the streak was broken";
+  const StopDecision second = twice->decide(match.input());
+  EXPECT_TRUE(second.stop) << second.reason;
+  twice->reset(ImageRGB(kSize, kSize, 0));
+  EXPECT_FALSE(twice->decide(match.input()).stop) << "reset() starts a new episode's count";
 }
 
 TEST(SiameseStopPlugin, ErrorsNameWhatIsMissing) {

@@ -182,6 +182,37 @@ TEST(BsplinePlanner, ContinuesAClearReferenceAndReplansWhenAnObstacleAppearsOnIt
   EXPECT_GT(off_axis, 0.5);  // the block spans y 1.5..2.5: the new reference leaves the straight line
 }
 
+TEST(BsplinePlanner, TakesControlBackWhenAnObstacleAppearsOnTheCommittedPartInFlight) {
+  for (const bool replan : {true, false}) {
+    TestGrid map;
+    test::free_room(map, V(10, 4, 2.5));
+    auto p = planner("bspline", YAML::Load(std::string("{horizon: 8.0, replan_in_flight: ") + (replan ? "true" : "false") + "}"));
+    PlannerInput in;
+    in.start = Pose::from_position_yaw(V(1, 2, 1.2), 0.0);
+    in.goal.position = V(9, 2, 1.2);
+    in.map = &map;
+    const Trajectory t = p->plan(in);
+    ASSERT_GT(t.commit_time, 0.0);
+    EXPECT_TRUE(p->still_clear(t, 0.1, &map));
+    // A post seen 0.1 s into the flight, across the committed part (before the commit point).
+    const double x = committed(t).position.x() - 0.1;
+    ASSERT_GT(x, 1.4);
+    map.set(V(x - 0.1, 1.8, 0), V(x + 0.1, 2.2, 2.5), VoxelState::occupied);
+    EXPECT_EQ(p->still_clear(t, 0.1, &map), !replan) << (replan ? "replan_in_flight" : "checked at the next decision only");
+    if (!replan) continue;
+    // The next decision starts from where the drone is (moving), not from the commit point.
+    const TrajectorySample& now = t.samples[2];
+    in.start = Pose::from_position_yaw(now.position, now.yaw);
+    in.start_velocity = now.velocity;
+    in.start_acceleration = now.acceleration;
+    const Trajectory next = p->plan(in);
+    ASSERT_GE(next.samples.size(), 2u);
+    EXPECT_NEAR((next.samples.front().position - now.position).norm(), 0.0, 1e-6);
+    for (const auto& s : next.samples)
+      ASSERT_TRUE(body_fits(map, s.position, MapSafety{0.2, false, now.position})) << "t=" << s.t << " " << s.position.transpose();
+  }
+}
+
 TEST(BsplinePlanner, FallsBackWhenTheFrontEndFails) {
   TestGrid map;
   test::wall_room(map, 1.0);

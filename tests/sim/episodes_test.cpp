@@ -249,6 +249,51 @@ TEST(Episodes, RgbStrideLeavesOutColourOnlyWhereAsked) {
   }
 }
 
+// A frame handler that takes control back mid-flight (the loop's in-flight replanning): the
+// flight ends at that frame with the very state and images of the uninterrupted flight there,
+// and that frame, now the decision frame, has colour even where the stride left it out.
+TEST(Episodes, AnInterruptedExecutionEndsAtThatFrameWithTheSameState) {
+  Generated& g = generated();
+  ASSERT_FALSE(g.episodes.empty());
+  sim::SimEnvironment& env = g.sim();
+  const Episode& ep = g.episodes.front();
+  Trajectory turn;
+  for (int k = 0; k <= 20; ++k) {
+    TrajectorySample s;
+    s.t = 0.1 * k;
+    s.position = ep.start.position;
+    s.yaw = ep.start.yaw() + (M_PI / 2) * k / 20.0;
+    s.yaw_rate = (M_PI / 2) / 2.0;
+    turn.samples.push_back(s);
+  }
+  env.set_rgb_stride(1);
+  env.reset(ep);
+  const ExecutionResult all = env.execute(turn);
+  ASSERT_GE(all.frames.size(), 10u);
+  env.set_rgb_stride(0);
+  env.reset(ep);
+  std::vector<int> indices;
+  const ExecutionResult cut = env.execute(turn, [&](const FlightFrame& f) {
+    indices.push_back(f.index);
+    EXPECT_FALSE(f.last);
+    EXPECT_NEAR(f.elapsed, 0.1 * (f.index + 1), 1e-6);
+    return f.index < 5;
+  });
+  env.set_rgb_stride(1);
+  EXPECT_TRUE(cut.interrupted);
+  EXPECT_FALSE(all.interrupted);
+  ASSERT_EQ(cut.frames.size(), 6u);
+  EXPECT_EQ(indices, (std::vector<int>{0, 1, 2, 3, 4, 5}));
+  for (size_t i = 0; i < cut.frames.size(); ++i) {
+    EXPECT_EQ(cut.frames[i].pose.position, all.frames[i].pose.position) << i;
+    EXPECT_EQ(cut.frames[i].depth.data, all.frames[i].depth.data) << i;
+  }
+  EXPECT_EQ(cut.frames.back().rgb.data, all.frames[5].rgb.data) << "the decision frame is rendered in colour";
+  EXPECT_TRUE(cut.frames[2].rgb.data.empty());
+  EXPECT_NEAR(cut.duration, 0.6, 1e-6);
+  EXPECT_GT(std::abs(cut.yaw_rate), 0.1) << "handed back mid-turn";
+}
+
 // Every simulator environment (apartment, scene_file) takes these declarations: the keys that
 // only say how fast frames are made stay out of a dataset's record, the others are in it.
 TEST(SimParameters, OnlyTheSpeedKeysStayOutOfTheDatasetRecord) {

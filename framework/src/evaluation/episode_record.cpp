@@ -68,6 +68,7 @@ std::string to_json_line(const EpisodeRecord& r) {
          {"max_reference_speed", r.max_reference_speed},
          {"max_reference_acceleration", r.max_reference_acceleration},
          {"min_clearance", r.min_clearance},
+         {"flight_interruptions", r.flight_interruptions},
          {"trajectory", traj}};
   return j.dump();
 }
@@ -110,6 +111,7 @@ EpisodeRecord record_from_json_line(const std::string& line) {
     r.max_reference_speed = j.value("max_reference_speed", 0.0);
     r.max_reference_acceleration = j.value("max_reference_acceleration", 0.0);
     r.min_clearance = j.value("min_clearance", -1.0);
+    r.flight_interruptions = j.value("flight_interruptions", 0);
     for (const auto& t : j.at("trajectory"))
       r.trajectory.emplace_back(t.at(0).get<double>(), t.at(1).get<double>(), t.at(2).get<double>());
     return r;

@@ -126,6 +126,7 @@ EpisodeRecord judge_episode(const Episode& episode, const NavigationOutcome& o, 
   r.max_reference_speed = o.flight.max_reference_speed;
   r.max_reference_acceleration = o.flight.max_reference_acceleration;
   r.min_clearance = min_clearance(truth, o.trajectory);
+  r.flight_interruptions = o.flight.interruptions;
   r.final_pose = o.final_observation.pose;
   r.stopped = o.termination == Termination::stopped;
   r.collided = o.termination == Termination::collision;

@@ -26,8 +26,9 @@ namespace {
 // Adds one execution to the episode's flight record.
 void record_flight(FlightRecord& f, const Trajectory& traj, const ExecutionResult& res) {
   const double t0 = traj.samples.front().t;
+  const double flown = res.interrupted ? res.duration : traj.commit_time;
   for (const TrajectorySample& s : traj.samples) {
-    if (traj.commit_time > 0 && s.t - t0 > traj.commit_time + 1e-9) break;  // never flown
+    if (flown > 0 && s.t - t0 > flown + 1e-9) break;  // never flown
     f.max_reference_speed = std::max(f.max_reference_speed, s.velocity.norm());
     f.max_reference_acceleration = std::max(f.max_reference_acceleration, s.acceleration.norm());
   }
@@ -38,6 +39,7 @@ void record_flight(FlightRecord& f, const Trajectory& traj, const ExecutionResul
     f.telemetry.push_back(t);
   }
   f.flight_time += res.duration;
+  f.interruptions += res.interrupted ? 1 : 0;
 }
 }  // namespace
 
@@ -164,17 +166,25 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       continue;
     }
     planning_failures = 0;
-    // Environment executes; each frame along the way is integrated.
-    const ExecutionResult res = p.environment->execute(traj);
+    // Environment executes; each frame is integrated as it is made, and the planner may take
+    // control back when the map puts a new obstacle on the rest of the reference.
     const double before = out.path_length;
-    for (size_t i = 0; i < res.frames.size(); ++i) {
-      // Distance along the flight at each frame, for observers' curves.
-      out.path_length = before + res.path_length * static_cast<double>(i + 1) / static_cast<double>(res.frames.size());
-      integrate(res.frames[i]);
+    size_t handed = 0;
+    auto take = [&](const Observation& o, int index, bool last) {
+      integrate(o);
       // The last frame is perceived at the next decision; others on the stride.
-      const bool last = i + 1 == res.frames.size();
-      if (has_memory && !last && stride > 0 && (i + 1) % stride == 0)
-        perception.observe(res.frames[i], step);
+      if (has_memory && !last && stride > 0 && (index + 1) % stride == 0) perception.observe(o, step);
+    };
+    const ExecutionResult res = p.environment->execute(traj, [&](const FlightFrame& f) {
+      out.path_length = before + f.path_length;  // distance along the flight, for observers' curves
+      take(*f.observation, f.index, f.last);
+      ++handed;
+      return f.last || p.trajectory_planner->still_clear(traj, f.elapsed, p.occupancy_map.get());
+    });
+    // An environment that returned frames without handing them on: they are integrated now.
+    for (size_t i = handed; i < res.frames.size(); ++i) {
+      out.path_length = before + res.path_length * static_cast<double>(i + 1) / static_cast<double>(res.frames.size());
+      take(res.frames[i], static_cast<int>(i), i + 1 == res.frames.size());
     }
     out.path_length = before + res.path_length;
     record_flight(out.flight, traj, res);
@@ -185,7 +195,8 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     if (res.collided) return finish(Termination::collision, "collision", step + 1);
     // An inspection viewpoint was reached: if the stop does not fire at the next decision,
     // this suspect counts one inspection more (Perception drops it after max_inspections).
-    if (flown_node.kind == ActionNode::Kind::shortcut) perception.inspected(flown_node.cluster);
+    // An interrupted flight did not reach its viewpoint.
+    if (flown_node.kind == ActionNode::Kind::shortcut && !res.interrupted) perception.inspected(flown_node.cluster);
     if (options.max_flight_time > 0 && out.flight.flight_time >= options.max_flight_time)
       return finish(Termination::step_limit, "flight-time budget reached", step + 1);
     if (options.max_path_length > 0 && out.path_length >= options.max_path_length)

@@ -39,9 +39,14 @@ TrajectorySample sample_at(const Trajectory& ref, double t) {
 }
 
 FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const FlightOptions& o,
-                 const ClearanceQuery& clearance) {
+                 const ClearanceQuery& clearance, const FrameHook& on_frame) {
   FlightResult r;
   QuadrotorState s = start;
+  // Every frame goes through here; false: the hook takes control back after this frame.
+  auto emit = [&](bool last) {
+    r.frames.push_back(s);
+    return !on_frame || on_frame(s, r.path_length, last) || last;
+  };
   const double t0 = ref.samples.empty() ? 0.0 : ref.samples.front().t;
   const double t_end = ref.samples.empty() ? 0.0 : ref.samples.back().t;
   const double frame_dt = 1.0 / o.frame_rate;
@@ -53,7 +58,7 @@ FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const Fligh
     r.collided = true;
     r.collision_point = s.position;
     r.final_state = s;
-    r.frames.push_back(s);
+    emit(true);
     return r;
   }
   const Eigen::Vector3d goal = ref.samples.empty() ? s.position : ref.samples.back().position;
@@ -66,7 +71,7 @@ FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const Fligh
     next_telemetry += o.telemetry_period;
     r.telemetry.push_back({time, s.velocity.norm(), s.acceleration.norm(), ref_s.velocity.norm(), ref_s.acceleration.norm()});
   };
-  while (time < o.max_duration) {
+  while (time < o.max_duration) {  // exits through `end` below
     const TrajectorySample ref_s = sample_at(ref, t0 + time);
     // PD tracking with feed-forward acceleration, then the limits of the vehicle.
     Eigen::Vector3d a = ref_s.acceleration + o.kp * (ref_s.position - s.position) + o.kd * (ref_s.velocity - s.velocity);
@@ -102,7 +107,7 @@ FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const Fligh
       r.path_length += done;
       r.collided = true;
       r.collision_point = s.position;
-      r.frames.push_back(s);
+      emit(true);
       break;
     }
     r.path_length += moved;
@@ -113,21 +118,30 @@ FlightResult fly(const QuadrotorState& start, const Trajectory& ref, const Fligh
       if (!(safe > 0)) {  // also NaN
         r.collided = true;
         r.collision_point = s.position;
-        r.frames.push_back(s);
+        emit(true);
         break;
       }
     }
-    if (time + 1e-9 >= next_frame) {
-      r.frames.push_back(s);
-      next_frame += frame_dt;
-    }
-    if (committed && time + 1e-9 >= ref.commit_time) break;
+    // Whether this step ends the flight is decided before its frame is handed on, so that the
+    // hook knows the last frame (the one the next decision is made on) as it is made.
     const bool after_end = t0 + time >= t_end;
     const bool settled = (s.position - goal).norm() < 0.03 && s.velocity.norm() < 0.05 &&
                          std::abs(wrap(ref_s.yaw - s.yaw)) < 0.02;
-    if (after_end && (settled || t0 + time >= t_end + o.settle_time)) break;
+    const bool end = (committed && time + 1e-9 >= ref.commit_time) ||
+                     (after_end && (settled || t0 + time >= t_end + o.settle_time)) || !(time < o.max_duration);
+    if (end) {
+      emit(true);
+      break;
+    }
+    if (time + 1e-9 >= next_frame) {
+      next_frame += frame_dt;
+      if (!emit(false)) {
+        r.interrupted = true;
+        break;
+      }
+    }
   }
-  if (r.frames.empty() || r.frames.back().t != s.t) r.frames.push_back(s);
+  if (r.frames.empty()) emit(true);  // max_duration <= 0: the start is the only frame
   r.final_state = s;
   return r;
 }

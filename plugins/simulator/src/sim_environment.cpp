@@ -254,7 +254,7 @@ Observation SimEnvironment::reset(const Episode& episode) {
   return observe(state_);
 }
 
-ExecutionResult SimEnvironment::execute(const Trajectory& trajectory) {
+ExecutionResult SimEnvironment::execute(const Trajectory& trajectory, const FrameHandler& on_frame) {
   for (size_t i = 0; i < trajectory.samples.size(); ++i) {
     const TrajectorySample& s = trajectory.samples[i];
     if (!s.position.allFinite() || !s.velocity.allFinite() || !s.acceleration.allFinite() || !std::isfinite(s.yaw) ||
@@ -266,15 +266,30 @@ ExecutionResult SimEnvironment::execute(const Trajectory& trajectory) {
                 " is not a finite number of seconds >= 0");
   ExecutionResult r;
   const Renderer& renderer = *current().renderer;
-  const FlightResult f = fly(state_, trajectory, options_.flight, [&](const Eigen::Vector3d& p, double cap) {
-    return static_cast<double>(renderer.distance(p.cast<float>(), static_cast<float>(cap)));
-  });
-  r.frames.reserve(f.frames.size());
-  for (size_t i = 0; i < f.frames.size(); ++i) {
-    const bool last = i + 1 == f.frames.size();
+  auto hook = [&](const QuadrotorState& state, double path_length, bool last) {
+    const size_t i = r.frames.size();
     const bool rgb = last || (rgb_stride_ > 0 && (i + 1) % static_cast<size_t>(rgb_stride_) == 0);
-    r.frames.push_back(observe(f.frames[i], rgb));
-  }
+    r.frames.push_back(observe(state, rgb));
+    if (!on_frame) return true;
+    FlightFrame f;
+    f.observation = &r.frames.back();
+    f.index = static_cast<int>(i);
+    f.elapsed = state.t - state_.t;
+    f.path_length = path_length;
+    f.last = last;
+    return on_frame(f);
+  };
+  const FlightResult f = fly(
+      state_, trajectory, options_.flight,
+      [&](const Eigen::Vector3d& p, double cap) {
+        return static_cast<double>(renderer.distance(p.cast<float>(), static_cast<float>(cap)));
+      },
+      hook);
+  // Interrupted on a depth-only frame: it becomes the decision frame, which is read in colour.
+  // Colour only (no depth), so the depth noise drawn for it stays the one the map integrated.
+  if (f.interrupted && !r.frames.empty() && r.frames.back().rgb.data.empty())
+    renderer.render(r.frames.back().pose, options_.camera, &r.frames.back().rgb, nullptr, nullptr);
+  r.interrupted = f.interrupted;
   r.collided = f.collided;
   r.path_length = f.path_length;
   r.duration = f.final_state.t - state_.t;

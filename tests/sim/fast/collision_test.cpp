@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "qnav/planning/time_parametrization.hpp"
 #include "qnav/sim/flight.hpp"
@@ -246,6 +247,61 @@ TEST(Flight, RecordsTheLargestSpeedAndAcceleration) {
   for (const auto& x : r.telemetry) tel_v = std::max(tel_v, x.speed);
   EXPECT_LE(tel_v, r.max_speed + 1e-12);
   EXPECT_NEAR(tel_v, r.max_speed, 0.05);
+}
+
+// The frame hook (the loop's in-flight check): a hook that flies on changes nothing, one that
+// takes control back ends the flight at exactly the uninterrupted flight's state at that frame.
+TEST(Flight, AHookThatFliesOnChangesNothing) {
+  const World w;
+  FlightOptions o;
+  const Trajectory ref = straight({0, -3, 1}, {4, -3, 1});
+  const FlightResult plain = fly(at({0, -3, 1}), ref, o, w.query());
+  int calls = 0, lasts = 0;
+  const FlightResult hooked = fly(at({0, -3, 1}), ref, o, w.query(), [&](const QuadrotorState&, double, bool last) {
+    ++calls;
+    lasts += last ? 1 : 0;
+    return true;
+  });
+  ASSERT_EQ(hooked.frames.size(), plain.frames.size());
+  EXPECT_EQ(calls, static_cast<int>(plain.frames.size()));
+  EXPECT_EQ(lasts, 1) << "exactly one frame is the last";
+  for (size_t i = 0; i < plain.frames.size(); ++i) EXPECT_EQ(hooked.frames[i].position, plain.frames[i].position) << i;
+  EXPECT_EQ(hooked.final_state.position, plain.final_state.position);
+  EXPECT_EQ(hooked.path_length, plain.path_length);
+  EXPECT_FALSE(hooked.interrupted);
+}
+
+TEST(Flight, AnInterruptionHandsBackTheStateAtThatFrame) {
+  const World w;
+  FlightOptions o;
+  const Trajectory ref = straight({0, -3, 1}, {4, -3, 1});
+  const FlightResult plain = fly(at({0, -3, 1}), ref, o, w.query());
+  ASSERT_GT(plain.frames.size(), 12u);
+  const size_t k = 7;  // take control back after the 8th frame, mid-flight at speed
+  std::vector<double> lengths;
+  std::vector<bool> lasts;
+  const FlightResult cut = fly(at({0, -3, 1}), ref, o, w.query(), [&](const QuadrotorState&, double length, bool last) {
+    lengths.push_back(length);
+    lasts.push_back(last);
+    return lengths.size() != k + 1;
+  });
+  EXPECT_TRUE(cut.interrupted);
+  ASSERT_EQ(cut.frames.size(), k + 1);
+  EXPECT_FALSE(lasts.back()) << "the interrupted frame was not the flight's planned last";
+  EXPECT_EQ(cut.final_state.position, plain.frames[k].position);
+  EXPECT_EQ(cut.final_state.velocity, plain.frames[k].velocity);
+  EXPECT_GT(cut.final_state.velocity.norm(), 0.5) << "handed back still moving";
+  EXPECT_DOUBLE_EQ(cut.path_length, lengths.back());
+  EXPECT_LT(cut.path_length, plain.path_length);
+  EXPECT_NEAR(cut.path_length, (plain.frames[k].position - Eigen::Vector3d(0, -3, 1)).norm(), 1e-3);
+  // Telemetry and maxima up to the frame only.
+  ASSERT_FALSE(cut.telemetry.empty());
+  EXPECT_LE(cut.telemetry.back().t, plain.frames[k].t + 1e-9);
+  EXPECT_LE(cut.max_speed, plain.max_speed);
+  // The last frame cannot be refused: a hook answering false to every frame still gets one flight.
+  const FlightResult none = fly(at({0, -3, 1}), ref, o, w.query(), [](const QuadrotorState&, double, bool) { return false; });
+  EXPECT_TRUE(none.interrupted);
+  EXPECT_EQ(none.frames.size(), 1u);
 }
 
 }  // namespace

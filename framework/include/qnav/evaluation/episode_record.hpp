@@ -48,6 +48,7 @@ struct EpisodeRecord {
   double flight_time = 0.0, max_speed = 0.0, max_acceleration = 0.0;
   double max_reference_speed = 0.0, max_reference_acceleration = 0.0;
   double min_clearance = -1.0;
+  int flight_interruptions = 0;  // flights cut short for a new obstacle on their rest (replanned)
 };
 
 // Paper, "Evaluation Metrics": SPL_i = S_i * L_i / max(P_i, L_i).

@@ -20,6 +20,8 @@ struct FlightRecord {
   double flight_time = 0.0;  // seconds
   double max_speed = 0.0, max_acceleration = 0.0;
   double max_reference_speed = 0.0, max_reference_acceleration = 0.0;
+  // Flights the planner cut short because the map put a new obstacle on the rest of them.
+  int interruptions = 0;
   std::vector<TelemetrySample> telemetry;  // t since the episode's start
 };
 

@@ -1,5 +1,6 @@
 #pragma once
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,23 @@ struct ExecutionResult {
   // estimator reports the same), and a decimated record of both for pictures.
   double max_speed = 0.0, max_acceleration = 0.0;
   std::vector<TelemetrySample> telemetry;  // t relative to the execution's start
+  // The loop's frame handler took control back before the reference's end (a new obstacle on
+  // the rest of it): the state above is the vehicle's at the last frame, possibly moving.
+  bool interrupted = false;
 };
+
+// One camera frame handed to the navigation loop while a trajectory is being flown.
+struct FlightFrame {
+  const Observation* observation = nullptr;
+  int index = 0;             // 0, 1, ... within this execution
+  double elapsed = 0.0;      // seconds since the execution started
+  double path_length = 0.0;  // metres flown since the execution started
+  bool last = false;         // the execution's final frame (the next decision's o_t)
+};
+// Called for every frame in time order while it is made. Returning false on a frame that is not
+// the last asks the vehicle to hand control back after it (FUEL's replanning when the map puts
+// an obstacle on the rest of the trajectory); environments that cannot stop mid-flight fly on.
+using FrameHandler = std::function<bool(const FlightFrame& frame)>;
 
 // What `qnav dataset` asks an environment for.
 struct DatasetRequest {
@@ -42,8 +59,10 @@ class Environment : public Plugin {
   ~Environment() override;
   // Places the quadrotor at the episode's start (loading its scene) and returns o_0.
   virtual Observation reset(const Episode& episode) = 0;
-  // Flies a position + yaw reference through the tracking model.
-  virtual ExecutionResult execute(const Trajectory& trajectory) = 0;
+  // Flies a position + yaw reference through the tracking model, handing each frame to
+  // `on_frame` (when set) as it is made; the result's frames are the same frames.
+  virtual ExecutionResult execute(const Trajectory& trajectory, const FrameHandler& on_frame) = 0;
+  ExecutionResult execute(const Trajectory& trajectory) { return execute(trajectory, FrameHandler{}); }
   // The goal image I_g of an episode from a dataset folder (PNG, RGB).
   virtual ImageRGB goal_image(const Episode& episode, const std::filesystem::path& dataset_dir);
   // The camera frame o = (rgb, depth, pose) at `pose` in the current episode's scene, without

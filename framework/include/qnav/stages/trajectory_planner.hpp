@@ -27,6 +27,14 @@ class TrajectoryPlanner : public Plugin {
   virtual void reset() {}
   // An empty trajectory means no safe plan was found.
   virtual Trajectory plan(const PlannerInput& input) = 0;
+  // While the vehicle flies `flying` (the last plan()'s result), after each of its frames has been
+  // integrated into `map` (`elapsed` seconds into the flight): false takes control back at once,
+  // for a new obstacle on the part still to be flown; the next plan() then starts from the
+  // vehicle's state at that frame, possibly moving. The default flies every reference to its end
+  // (or commit time), as a planner that cannot start from a moving state must.
+  virtual bool still_clear(const Trajectory& /*flying*/, double /*elapsed*/, const OccupancyMap* /*map*/) {
+    return true;
+  }
 };
 
 }  // namespace qnav

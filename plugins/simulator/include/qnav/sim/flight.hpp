@@ -39,15 +39,22 @@ struct FlightResult {
   Eigen::Vector3d collision_point = Eigen::Vector3d::Zero();
   double path_length = 0.0;
   QuadrotorState final_state;
+  bool interrupted = false;  // the frame handler took control back before the reference's end
 };
 
 // Distance from a point to the nearest surface, capped at `cap`.
 using ClearanceQuery = std::function<double(const Eigen::Vector3d& p, double cap)>;
 
+// Called for each frame as it is made, in time order, with the metres flown so far and whether
+// it is the flight's last frame. Returning false (on a frame that is not the last) ends the
+// flight there, the vehicle handing back its state at that frame, still moving: the state and
+// records up to it are exactly those of the uninterrupted flight.
+using FrameHook = std::function<bool(const QuadrotorState& state, double path_length, bool last)>;
+
 // Flies `reference` from `start`: all of it and settling at its end, or, when the reference's
 // commit_time is > 0, for commit_time seconds only, handing back a moving state.
 FlightResult fly(const QuadrotorState& start, const Trajectory& reference, const FlightOptions& options,
-                 const ClearanceQuery& clearance);
+                 const ClearanceQuery& clearance, const FrameHook& on_frame = {});
 
 // The reference sample at time t (linear interpolation; holds the ends).
 TrajectorySample sample_at(const Trajectory& reference, double t);

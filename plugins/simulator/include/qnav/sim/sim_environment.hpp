@@ -87,7 +87,10 @@ class SimEnvironment : public Environment {
   ~SimEnvironment() override;
 
   Observation reset(const Episode& episode) override;
-  ExecutionResult execute(const Trajectory& trajectory) override;
+  using Environment::execute;
+  // Renders each frame as the flight reaches it, so the handler's answer (stop here) takes
+  // effect at once; the state handed back is then exactly the flight's at that frame.
+  ExecutionResult execute(const Trajectory& trajectory, const FrameHandler& on_frame) override;
   const GroundTruth* ground_truth() const override { return &truth_; }
   Observation observe_at(const Pose& pose) override;
   std::vector<Episode> generate_episodes(const DatasetRequest& request) override;
