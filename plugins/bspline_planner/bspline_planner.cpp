@@ -76,8 +76,14 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
             .range(1, 100000000),
         qnav::param<std::string>("yaw", "early",
                                  "yaw profile to the node's yaw: early (turn at the rate limit from the start, then "
-                                 "hold: the camera faces the node's view soon) or spread (turn evenly over the flight)")
-            .one_of({"early", "spread"}),
+                                 "hold: the camera faces the node's view soon), spread (turn evenly over the flight) or "
+                                 "along (look where the drone will be 1 s ahead while that is yaw_along_speed x 1 s away or "
+                                 "more, and turn to the node's yaw as late as the rate limit allows: the map ahead is "
+                                 "seen before it is flown)")
+            .one_of({"early", "spread", "along"}),
+        qnav::param<double>("yaw_along_speed", 0.5, "(yaw: along) the horizontal speed from which the camera looks "
+                                                    "along the flight, m/s")
+            .range(0.0, 10),
         qnav::param<double>("tracking_tolerance", 0.2,
                             "continue the last reference when the drone is this close to it, m")
             .range(0.0, 10),
@@ -96,7 +102,8 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
         knot_interval_(p.get_double("knot_interval")),
         esdf_margin_(p.get_double("esdf_margin")),
         tracking_tolerance_(p.get_double("tracking_tolerance")),
-        yaw_early_(p.get<std::string>("yaw") == "early"),
+        yaw_mode_(p.get<std::string>("yaw")),
+        yaw_along_speed_(p.get_double("yaw_along_speed")),
         replan_in_flight_(p.get<bool>("replan_in_flight")) {
     const qnav::AgentSettings& agent = ctx.settings->agent;
     route_ = qnav::route_options(p, *ctx.settings);
@@ -449,11 +456,29 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     return t;
   }
 
+  // The reference's position at `tt` seconds from its start (linear between samples).
+  static Vec3 position_at(const Trajectory& t, double tt) {
+    const auto& s = t.samples;
+    const double at = s.front().t + tt;
+    const auto it = std::lower_bound(s.begin(), s.end(), at, [](const TrajectorySample& a, double x) { return a.t < x; });
+    if (it == s.begin()) return s.front().position;
+    if (it == s.end()) return s.back().position;
+    const TrajectorySample& b = *it;
+    const TrajectorySample& a = *(it - 1);
+    const double f = b.t > a.t ? (at - a.t) / (b.t - a.t) : 0.0;
+    return a.position + f * (b.position - a.position);
+  }
+
   void add_yaw(Trajectory& t, double yaw_start, double yaw_goal) const {
     const double T = t.duration();
     // early: the shortest turn the rate allows (plan_yaw stretches a duration of 0 to it);
-    // spread: over the whole flight, as the paper's "interpolating from the current yaw".
-    const qnav::YawProfile yaw = qnav::plan_yaw(yaw_start, yaw_goal, yaw_early_ ? 0.0 : T, yaw_rate_max_, kSampleDt);
+    // spread: over the whole flight, as the paper's "interpolating from the current yaw";
+    // along: the direction of travel, then the node's yaw at the end.
+    const qnav::YawProfile yaw =
+        yaw_mode_ == "along"
+            ? qnav::plan_yaw_along(yaw_start, yaw_goal, T, [&t](double tt) { return position_at(t, tt); }, yaw_rate_max_,
+                                   kSampleDt, yaw_along_speed_)
+            : qnav::plan_yaw(yaw_start, yaw_goal, yaw_mode_ == "early" ? 0.0 : T, yaw_rate_max_, kSampleDt);
     // Hold the end position while a turn longer than the flight finishes.
     for (double tt = T + kSampleDt; tt <= yaw.duration() + 1e-9; tt += kSampleDt) {
       TrajectorySample s = t.samples.back();
@@ -474,7 +499,9 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
 
   double horizon_, commit_time_;
   double knot_interval_, esdf_margin_, tracking_tolerance_;
-  bool yaw_early_, replan_in_flight_;
+  std::string yaw_mode_;
+  double yaw_along_speed_;
+  bool replan_in_flight_;
   bool braking_ = false;  // the last plan is fallback 2, braking to rest
   qnav::ReferenceWatch watch_;
   double v_max_ = 2.0, a_max_ = 2.0, yaw_rate_max_ = M_PI / 2;

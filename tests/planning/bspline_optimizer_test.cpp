@@ -403,6 +403,33 @@ TEST(BsplineOptimizerYaw, ExtendsDurationWhenTheTurnNeedsLonger) {
   EXPECT_NEAR(wrap_angle(3 * kPi / 2), -kPi / 2, 1e-12);
 }
 
+TEST(BsplineOptimizerYaw, AlongLooksWhereTheDroneFliesAndFacesTheTargetAtTheEnd) {
+  // 4 s flying along +y at 1 m/s, starting with the camera at yaw 0 and asked to end at pi.
+  // (The look-ahead shortens near the end: the last second looks less far, 0.5 m at 3.5 s.)
+  const double rate = kPi / 2;
+  const auto along_y = [](double t) { return Eigen::Vector3d(0, std::min(t, 4.0), 0); };
+  const YawProfile y = plan_yaw_along(0.0, kPi, 4.0, along_y, rate, 0.05, 0.5);
+  EXPECT_NEAR(y.yaw.front(), 0.0, 1e-12);
+  EXPECT_NEAR(std::abs(y.yaw.back()), kPi, 1e-12);
+  for (size_t k = 0; k + 1 < y.yaw.size(); ++k)
+    ASSERT_LE(std::abs(wrap_angle(y.yaw[k + 1] - y.yaw[k])) / y.interval, rate + 1e-9) << k;
+  // Turned to the direction of travel (+y) within a second, and still looking along it at 2 s.
+  EXPECT_NEAR(y.at(1.0), kPi / 2, 1e-9);
+  EXPECT_NEAR(y.at(2.0), kPi / 2, 1e-9);
+  // The last quarter turn to pi fits in the flight: it begins about 1 s before the end.
+  EXPECT_NEAR(y.at(2.9), kPi / 2, 1e-9);
+  EXPECT_NEAR(y.duration(), 4.0, 0.06);
+  // Slower than min_speed: straight to the target, as plan_yaw(duration 0) would.
+  const YawProfile slow = plan_yaw_along(0.0, kPi / 2, 2.0, [](double t) { return Eigen::Vector3d(0.1 * t, 0, 0); }, rate, 0.05, 0.5);
+  EXPECT_NEAR(slow.at(1.0), kPi / 2, 1e-9);
+  // A turn longer than the flight: the profile goes on past it (the drone hovers) until it is done.
+  const YawProfile hover = plan_yaw_along(0.0, kPi, 0.5, along_y, rate, 0.05, 0.5);
+  EXPECT_NEAR(hover.duration(), 2.0, 0.06);
+  EXPECT_NEAR(std::abs(hover.yaw.back()), kPi, 1e-12);
+  EXPECT_THROW(plan_yaw_along(0, 1, 1, along_y, rate, 0.05, -1.0), Error);
+  EXPECT_THROW(plan_yaw_along(0, 1, 1, along_y, rate, 0.05, 0.5, 0.0), Error);
+}
+
 TEST(BsplineOptimizerYaw, InvalidInputThrows) {
   EXPECT_THROW(plan_yaw(0, 1, 1, 0.0, 0.1), Error);
   EXPECT_THROW(plan_yaw(0, 1, 1, 1.0, 0.0), Error);

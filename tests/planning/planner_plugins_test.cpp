@@ -13,6 +13,7 @@
 #include "qnav/planning/map_safety.hpp"
 #include "qnav/plugin/registry.hpp"
 #include "qnav/stages/trajectory_planner.hpp"
+#include "qnav/trajectory/yaw_profile.hpp"
 
 namespace qnav {
 namespace {
@@ -108,6 +109,29 @@ TEST(BsplinePlanner, FliesThroughADoorwayWithoutStoppingBetweenDecisions) {
   EXPECT_TRUE(f.arrived);
   EXPECT_GE(f.plans, 3);  // 6+ m at 2 m/s with 1.5 s commits: several decisions, none from rest
   EXPECT_LT((f.final_position - goal.position).norm(), 0.05);
+}
+
+TEST(BsplinePlanner, YawAlongLooksWhereItFliesWithinTheRateLimit) {
+  TestGrid map;
+  test::wall_room(map, 1.0);
+  auto p = planner("bspline", YAML::Load("{yaw: along}"));
+  PlannerInput in;
+  in.start = Pose::from_position_yaw(V(1, 1, 1.2), -M_PI / 2);  // camera facing away from the flight
+  in.goal.position = V(7, 2, 1.2);
+  in.goal.yaw = M_PI;
+  in.map = &map;
+  const Trajectory t = p->plan(in);
+  expect_flyable(t, map, in.start.position, "yaw along");  // the yaw rate limit included
+  ASSERT_FALSE(HasFatalFailure());
+  // Once turned (100 deg: 1.1 s at 90 deg/s), the camera looks within 10 deg of the direction of
+  // travel wherever the drone is fast, until the last turn to the node's yaw (up to 2 s).
+  int fast = 0;
+  for (const auto& s : t.samples) {
+    if (s.t < 1.3 || s.t > t.duration() - 2.1 || std::hypot(s.velocity.x(), s.velocity.y()) < 1.0) continue;
+    ++fast;
+    EXPECT_LT(std::abs(wrap_angle(s.yaw - std::atan2(s.velocity.y(), s.velocity.x()))), 10 * M_PI / 180) << "t=" << s.t;
+  }
+  EXPECT_GT(fast, 0);
 }
 
 TEST(BsplinePlanner, FliesThroughAClutteredRoom) {

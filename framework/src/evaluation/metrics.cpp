@@ -45,6 +45,7 @@ SplitMetrics metrics_of(const std::vector<const EpisodeRecord*>& rs) {
     observations += r->observation_nodes;
     triggers += r->shortcut_triggers;
     m.mean_flight_time += r->flight_time;
+    m.mean_flight_interruptions += r->flight_interruptions;
     m.max_speed = std::max(m.max_speed, r->max_speed);
     m.max_acceleration = std::max(m.max_acceleration, r->max_acceleration);
     m.max_reference_speed = std::max(m.max_reference_speed, r->max_reference_speed);
@@ -73,6 +74,7 @@ SplitMetrics metrics_of(const std::vector<const EpisodeRecord*>& rs) {
   m.mean_observation_nodes = observations / m.n;
   m.mean_shortcut_triggers = triggers / m.n;
   m.mean_flight_time /= m.n;
+  m.mean_flight_interruptions /= m.n;
   return m;
 }
 
@@ -93,6 +95,7 @@ nlohmann::json to_json(const SplitMetrics& m) {
           {"mean_observation_nodes", m.mean_observation_nodes},
           {"mean_shortcut_triggers", m.mean_shortcut_triggers},
           {"mean_flight_time", m.mean_flight_time},
+          {"mean_flight_interruptions", m.mean_flight_interruptions},
           {"max_speed", m.max_speed},
           {"max_acceleration", m.max_acceleration},
           {"max_reference_speed", m.max_reference_speed},
@@ -183,6 +186,7 @@ SplitMetrics split_from_json(const nlohmann::json& j, const std::string& where) 
   m.mean_observation_nodes = optional("mean_observation_nodes", 0.0);
   m.mean_shortcut_triggers = optional("mean_shortcut_triggers", 0.0);
   m.mean_flight_time = optional("mean_flight_time", 0.0);
+  m.mean_flight_interruptions = optional("mean_flight_interruptions", 0.0);
   m.max_speed = optional("max_speed", 0.0);
   m.max_acceleration = optional("max_acceleration", 0.0);
   m.max_reference_speed = optional("max_reference_speed", 0.0);
@@ -258,11 +262,12 @@ std::string summary_markdown(const Summary& s, const std::string& title) {
   if (s.has_flight) {
     os << "\n## Flight\n\n"
        << "| split | mean flight time (s) | max speed (m/s) | max acceleration (m/s^2) | max reference speed | "
-          "max reference acceleration | min clearance (m) |\n"
-       << "|---|---|---|---|---|---|---|\n";
+          "max reference acceleration | min clearance (m) | replans in flight |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
     auto flight = [&](const char* name, const SplitMetrics& m) {
-      std::snprintf(buf, sizeof buf, "| %s | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name, m.mean_flight_time,
-                    m.max_speed, m.max_acceleration, m.max_reference_speed, m.max_reference_acceleration, m.min_clearance);
+      std::snprintf(buf, sizeof buf, "| %s | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n", name, m.mean_flight_time,
+                    m.max_speed, m.max_acceleration, m.max_reference_speed, m.max_reference_acceleration, m.min_clearance,
+                    m.mean_flight_interruptions);
       os << buf;
     };
     flight("easy", s.easy);
@@ -271,7 +276,8 @@ std::string summary_markdown(const Summary& s, const std::string& title) {
     flight("overall", s.overall);
     os << "\nFlown: the vehicle's own state (the tracking model). Reference: the planners' output up to\n"
           "each commit time. Clearance: the flown path's smallest distance to the true geometry (body\n"
-          "centre to surface; the body radius is agent.body_radius); ground truth, evaluator side.\n";
+          "centre to surface; the body radius is agent.body_radius); ground truth, evaluator side.\n"
+          "Replans in flight: flights the planner cut short for a new obstacle on their rest, per episode.\n";
   }
   return os.str();
 }

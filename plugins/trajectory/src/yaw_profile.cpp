@@ -62,4 +62,47 @@ YawProfile plan_yaw(double current_yaw, double target_yaw, double duration, doub
   return out;
 }
 
+YawProfile plan_yaw_along(double current_yaw, double target_yaw, double duration,
+                          const std::function<Eigen::Vector3d(double t)>& position, double max_yaw_rate,
+                          double interval, double min_speed, double lookahead) {
+  auto fail = [](const char* what, double v) {
+    std::ostringstream os;
+    os << "plan_yaw_along: " << what << ", got " << v;
+    throw Error(os.str());
+  };
+  if (!std::isfinite(current_yaw)) fail("current_yaw must be finite", current_yaw);
+  if (!std::isfinite(target_yaw)) fail("target_yaw must be finite", target_yaw);
+  if (!(duration >= 0.0) || !std::isfinite(duration)) fail("duration must be finite and >= 0", duration);
+  if (!(max_yaw_rate > 0.0) || !std::isfinite(max_yaw_rate)) fail("max_yaw_rate must be finite and > 0", max_yaw_rate);
+  if (!(interval > 0.0) || !std::isfinite(interval)) fail("interval must be finite and > 0", interval);
+  if (!(min_speed >= 0.0) || !std::isfinite(min_speed)) fail("min_speed must be finite and >= 0", min_speed);
+  if (!(lookahead > 0.0) || !std::isfinite(lookahead)) fail("lookahead must be finite and > 0", lookahead);
+
+  YawProfile out;
+  // Samples end exactly at `duration`, as plan_yaw's do; the hover after it keeps the interval.
+  const int steps = std::max(1, static_cast<int>(std::ceil(duration / interval - 1e-9)));
+  out.interval = duration > 0 ? duration / steps : interval;
+  const double step = max_yaw_rate * out.interval;
+  double yaw = wrap_angle(current_yaw);
+  out.yaw.push_back(yaw);
+  auto toward = [&](double desired) {
+    yaw = wrap_angle(yaw + std::clamp(wrap_angle(desired - yaw), -step, step));
+    out.yaw.push_back(yaw);
+  };
+  for (int k = 1; k <= steps && duration > 0; ++k) {
+    const double t = out.interval * k;
+    const Eigen::Vector3d ahead = position(std::min(duration, t + lookahead)) - position(t);
+    const double run = std::hypot(ahead.x(), ahead.y());
+    // The turn to the target must still fit: begin it when the time left is what it needs.
+    const double left = duration - t;
+    const bool along = std::isfinite(run) && run >= min_speed * lookahead && run > 1e-6 &&
+                       std::abs(wrap_angle(target_yaw - yaw)) / max_yaw_rate < left - out.interval;
+    toward(along ? std::atan2(ahead.y(), ahead.x()) : target_yaw);
+  }
+  // Hover at the end until the camera faces target_yaw.
+  for (int guard = 0; std::abs(wrap_angle(target_yaw - yaw)) > 1e-9 && guard < 100000; ++guard) toward(target_yaw);
+  out.yaw.back() = wrap_angle(target_yaw);
+  return out;
+}
+
 }  // namespace qnav

@@ -31,6 +31,7 @@ struct SplitMetrics {
   double mean_flight_time = 0.0, max_speed = 0.0, max_acceleration = 0.0;
   double max_reference_speed = 0.0, max_reference_acceleration = 0.0;
   double min_clearance = -1.0;
+  double mean_flight_interruptions = 0.0;  // flights cut short for a new obstacle, per episode
 };
 
 // A pipeline stage whose plugin reads simulator ground truth (PluginInfo::oracle).
