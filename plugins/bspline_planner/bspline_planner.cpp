@@ -16,7 +16,8 @@
 //     then the geometric path time-parametrised from rest (astar_follower's reference), are the
 //     fallbacks;
 //  7. the yaw interpolated from the current yaw to the node's yaw within the yaw-rate limit
-//     (the paper's choice; the camera does not look along the flight).
+//     (the paper's choice, the default), or with `yaw: along` the camera looking ahead along
+//     the flight and turning to the node's yaw as late as the rate allows.
 // The drone flies `commit_time` seconds of the result and the next decision continues from there;
 // after every frame of that flight the part still to be flown is checked against the updated map,
 // and a new obstacle on it takes control back at once (replan_in_flight, qnav::ReferenceWatch).
@@ -165,7 +166,7 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     return t;
   }
 
-  // Step 5 of the paper's execution: the rest of the reference against every new frame.
+  // The in-flight check: the rest of the reference against the map after every frame.
   bool still_clear(const Trajectory& flying, double elapsed, const qnav::OccupancyMap* map) override {
     if (!replan_in_flight_ || !map || watch_.still_clear(flying, elapsed, *map)) return true;
     ++stats_.interrupted;
