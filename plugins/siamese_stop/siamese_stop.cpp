@@ -67,6 +67,7 @@ class SiameseStop final : public qnav::StopCriterion {
     goal_ = goal_image;
     streak_node_ = -1;
     streak_ = 0;
+    streak_time_ = -1e300;
   }
 
   qnav::StopDecision decide(const qnav::StopInput& in) override {
@@ -85,6 +86,8 @@ class SiameseStop final : public qnav::StopCriterion {
         qnav::siamese::frame_features(*in.memory, *in.perception, *in.observation, use_matcher, matches, max_depth_);
     if (f.candidates.empty()) {
       streak_ = 0;
+      streak_time_ = in.observation->time;
+      streak_position_ = in.observation->pose.position;
       d.reason = "no detection";
       return d;
     }
@@ -98,16 +101,23 @@ class SiameseStop final : public qnav::StopCriterion {
        << s[qnav::siamese::kObjectSimilarity] << ", semantic " << s[qnav::siamese::kSemanticSimilarity] << ", at "
        << s[qnav::siamese::kBoxDistance] << " m)";
     d.confidence = p[best];
-    // The streak counts decisions in a row whose best candidate passes, on one object node.
+    // The streak counts views in a row whose best candidate passes, on one object node. A
+    // decision on the frame already counted (after a planning failure the loop decides again
+    // on the same o_t) neither adds to it nor breaks it: a second view must be another frame.
     const int node = f.candidates[best].object_node;
-    if (p[best] >= threshold_) {
-      streak_ = node == streak_node_ ? streak_ + 1 : 1;
-      streak_node_ = node;
-    } else {
-      streak_ = 0;
+    const bool new_view = in.observation->time != streak_time_ || in.observation->pose.position != streak_position_;
+    if (new_view) {
+      if (p[best] >= threshold_) {
+        streak_ = node == streak_node_ ? streak_ + 1 : 1;
+        streak_node_ = node;
+      } else {
+        streak_ = 0;
+      }
+      streak_time_ = in.observation->time;
+      streak_position_ = in.observation->pose.position;
     }
     if (consecutive_ > 1) os << ", " << streak_ << " of " << consecutive_ << " in a row";
-    d.stop = streak_ >= consecutive_;
+    d.stop = consecutive_ <= 1 ? p[best] >= threshold_ : streak_ >= consecutive_;
     d.reason = (d.stop ? "goal object " : "best ") + os.str();
     return d;
   }
@@ -117,6 +127,8 @@ class SiameseStop final : public qnav::StopCriterion {
   double threshold_, max_depth_;
   int consecutive_;
   int streak_node_ = -1, streak_ = 0;
+  double streak_time_ = -1e300;  // the view last counted
+  Eigen::Vector3d streak_position_ = Eigen::Vector3d::Constant(1e300);
   std::filesystem::path checkpoint_;
   std::unique_ptr<SiameseNet> net_;
   std::unique_ptr<qnav::FeatureMatcher> matcher_;

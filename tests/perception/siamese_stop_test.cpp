@@ -334,22 +334,30 @@ TEST(SiameseStopPlugin, FiresForTheGoalObjectAndNotForADissimilarOne) {
   EXPECT_EQ(fired_match, 10);
   EXPECT_EQ(fired_other, 0);
 
-  // consecutive: 2 stops at the second passing decision in a row on the same node, and a
-  // decision that does not pass starts the count again.
+  // consecutive: 2 stops at the second passing view in a row on the same node; a view that
+  // does not pass starts the count again, and a decision again on the same frame (the loop
+  // after a planning failure) is not a second view.
   auto twice = make_stop(r.checkpoint.string(), 0.5, 2);
   HandFrame match, other;
   fill(match, true, rng);
   fill(other, false, rng);
+  double clock = 0.0;
+  auto view = [&](HandFrame& h) {
+    clock += 1.5;
+    h.observation.time = clock;
+    return h.input();
+  };
   twice->reset(ImageRGB(kSize, kSize, 0));
-  const StopDecision first = twice->decide(match.input());
+  const StopDecision first = twice->decide(view(match));
   EXPECT_FALSE(first.stop) << first.reason;
   EXPECT_NE(first.reason.find("1 of 2 in a row"), std::string::npos) << first.reason;
-  EXPECT_FALSE(twice->decide(other.input()).stop);
-  EXPECT_FALSE(twice->decide(match.input()).stop) << "the streak was broken";
-  const StopDecision second = twice->decide(match.input());
+  EXPECT_FALSE(twice->decide(match.input()).stop) << "the same frame again is not a second view";
+  EXPECT_FALSE(twice->decide(view(other)).stop);
+  EXPECT_FALSE(twice->decide(view(match)).stop) << "the streak was broken";
+  const StopDecision second = twice->decide(view(match));
   EXPECT_TRUE(second.stop) << second.reason;
   twice->reset(ImageRGB(kSize, kSize, 0));
-  EXPECT_FALSE(twice->decide(match.input()).stop) << "reset() starts a new episode's count";
+  EXPECT_FALSE(twice->decide(view(match)).stop) << "reset() starts a new episode's count";
 }
 
 TEST(SiameseStopPlugin, ErrorsNameWhatIsMissing) {

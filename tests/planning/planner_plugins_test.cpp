@@ -218,14 +218,19 @@ TEST(BsplinePlanner, TakesControlBackWhenAnObstacleAppearsOnTheCommittedPartInFl
     const Trajectory t = p->plan(in);
     ASSERT_GT(t.commit_time, 0.0);
     EXPECT_TRUE(p->still_clear(t, 0.1, &map));
-    // A post seen 0.1 s into the flight, across the committed part (before the commit point).
-    const double x = committed(t).position.x() - 0.1;
-    ASSERT_GT(x, 1.4);
+    // A post seen just before the commit time, right past the commit point: the drone (0.05 s
+    // before the commit point, within tracking_tolerance of it) must not continue from there.
+    const TrajectorySample& c = committed(t);
+    size_t k = 0;
+    while (k + 1 < t.samples.size() && t.samples[k + 1].t <= c.t - 0.05 + 1e-9) ++k;
+    const TrajectorySample& now = t.samples[k];
+    ASSERT_LT((c.position - now.position).norm(), 0.2);
+    const double x = c.position.x() + 0.3;  // its box 0.2 m past the commit point: within the 0.25 m ball
     map.set(V(x - 0.1, 1.8, 0), V(x + 0.1, 2.2, 2.5), VoxelState::occupied);
-    EXPECT_EQ(p->still_clear(t, 0.1, &map), !replan) << (replan ? "replan_in_flight" : "checked at the next decision only");
+    EXPECT_EQ(p->still_clear(t, now.t - t.samples.front().t, &map), !replan)
+        << (replan ? "replan_in_flight" : "checked at the next decision only");
     if (!replan) continue;
     // The next decision starts from where the drone is (moving), not from the commit point.
-    const TrajectorySample& now = t.samples[2];
     in.start = Pose::from_position_yaw(now.position, now.yaw);
     in.start_velocity = now.velocity;
     in.start_acceleration = now.acceleration;

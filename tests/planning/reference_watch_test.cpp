@@ -47,7 +47,8 @@ TEST(ReferenceWatch, ANewObstacleOnTheRestInterruptsAndOneBehindDoesNot) {
   EXPECT_TRUE(w.still_clear(ref, 0.5, g));
   post(g, 5.0);
   EXPECT_FALSE(w.still_clear(ref, 0.5, g)) << "the post stands on the part still to be flown";
-  EXPECT_TRUE(w.still_clear(ref, time_at_x(ref, 5.4), g)) << "flown past it already";
+  EXPECT_TRUE(w.still_clear(ref, time_at_x(ref, 6.0), g)) << "flown past it already (more than the 0.2 s lag)";
+  EXPECT_FALSE(w.still_clear(ref, time_at_x(ref, 5.4), g)) << "just past: within the lag the drone may still be before it";
 }
 
 TEST(ReferenceWatch, OnlyThePartFlownBeforeTheNextDecisionIsWatched) {

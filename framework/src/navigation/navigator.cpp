@@ -177,9 +177,14 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     };
     const ExecutionResult res = p.environment->execute(traj, [&](const FlightFrame& f) {
       out.path_length = before + f.path_length;  // distance along the flight, for observers' curves
-      take(*f.observation, f.index, f.last);
+      integrate(*f.observation);
       ++handed;
-      return f.last || p.trajectory_planner->still_clear(traj, f.elapsed, p.occupancy_map.get());
+      // A frame that takes control back becomes the next decision's o_t and is perceived there,
+      // not also here on the stride.
+      const bool go_on = f.last || p.trajectory_planner->still_clear(traj, f.elapsed, p.occupancy_map.get());
+      if (go_on && has_memory && !f.last && stride > 0 && (f.index + 1) % stride == 0)
+        perception.observe(*f.observation, step);
+      return go_on;
     });
     // An environment that returned frames without handing them on: they are integrated now.
     for (size_t i = handed; i < res.frames.size(); ++i) {

@@ -24,10 +24,12 @@ void ReferenceWatch::watch(const Trajectory& reference, const OccupancyMap& map)
   for (size_t i = 0; i < samples_; ++i) {
     const TrajectorySample& s = reference.samples[i];
     const double t = s.t - t0_;
-    if (t > until + 1e-9) break;
-    const bool end = i + 1 == samples_ || reference.samples[i + 1].t - t0_ > until + 1e-9;
-    if (!tested_.empty() && !end && (s.position - tested_.back().position).squaredNorm() < spacing2) continue;
-    tested_.push_back({t, s.position, body_class(map, s.position, options_.radius) == BodyClass::blocked});
+    // The first sample at or past the commit time is the last one watched: the vehicle flies
+    // up to the commit time, between the sample before it and this one.
+    const bool end = i + 1 == samples_ || t >= until - 1e-9;
+    if (tested_.empty() || end || (s.position - tested_.back().position).squaredNorm() >= spacing2)
+      tested_.push_back({t, s.position, body_class(map, s.position, options_.radius) == BodyClass::blocked});
+    if (end) break;
   }
 }
 
@@ -36,8 +38,11 @@ bool ReferenceWatch::still_clear(const Trajectory& reference, double elapsed, co
   if (reference.samples.size() != samples_ || reference.samples.front().t != t0_)
     throw Error("reference watch: asked about a reference of " + std::to_string(reference.samples.size()) +
                 " samples while watching one of " + std::to_string(samples_));
+  // The vehicle lags its reference a little (tracking): samples up to kLag behind the reference's
+  // point at `elapsed` may still lie ahead of it, so they are tested too.
+  constexpr double kLag = 0.2;
   for (const Tested& s : tested_) {
-    if (s.t < elapsed - 1e-9 || s.blocked_at_start) continue;  // flown already, or the planner's own exception
+    if (s.t < elapsed - kLag || s.blocked_at_start) continue;  // flown already, or the planner's own exception
     if (body_class(map, s.position, options_.radius) == BodyClass::blocked) return false;
   }
   return true;

@@ -298,7 +298,8 @@ TEST(Flight, AnInterruptionHandsBackTheStateAtThatFrame) {
   ASSERT_FALSE(cut.telemetry.empty());
   EXPECT_LE(cut.telemetry.back().t, plain.frames[k].t + 1e-9);
   EXPECT_LE(cut.max_speed, plain.max_speed);
-  // The last frame cannot be refused: a hook answering false to every frame still gets one flight.
+  // A hook refusing every frame ends the flight at the first one (a flight's last frame ends it
+  // anyway, so only the frames before it can be refused).
   const FlightResult none = fly(at({0, -3, 1}), ref, o, w.query(), [](const QuadrotorState&, double, bool) { return false; });
   EXPECT_TRUE(none.interrupted);
   EXPECT_EQ(none.frames.size(), 1u);

@@ -25,11 +25,12 @@ class ReferenceWatch {
  public:
   explicit ReferenceWatch(ReferenceWatchOptions options = {});
   // A reference is handed to the vehicle on `map` as it is now: the samples that will be flown
-  // before the next decision (up to commit_time, or all for a rest-to-rest reference) are
-  // selected and the ones `map` already blocks are remembered.
+  // before the next decision (up to the first at or past commit_time, or all for a rest-to-rest
+  // reference) are selected and the ones `map` already blocks are remembered.
   void watch(const Trajectory& reference, const OccupancyMap& map);
   // After a frame `elapsed` seconds into the flight was integrated into `map`: false when a
-  // sample still to be flown, clear at watch(), is blocked now. True while nothing is watched.
+  // sample still to be flown (from 0.2 s before `elapsed` on: the vehicle lags its reference),
+  // clear at watch(), is blocked now. True while nothing is watched.
   // Throws qnav::Error for a reference other than the watched one.
   bool still_clear(const Trajectory& reference, double elapsed, const OccupancyMap& map) const;
   void forget() { tested_.clear(); }

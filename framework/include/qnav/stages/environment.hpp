@@ -33,11 +33,12 @@ struct ExecutionResult {
 
 // One camera frame handed to the navigation loop while a trajectory is being flown.
 struct FlightFrame {
-  const Observation* observation = nullptr;
+  const Observation* observation = nullptr;  // valid during the handler's call only
   int index = 0;             // 0, 1, ... within this execution
   double elapsed = 0.0;      // seconds since the execution started
   double path_length = 0.0;  // metres flown since the execution started
-  bool last = false;         // the execution's final frame (the next decision's o_t)
+  bool last = false;         // the execution's planned final frame (the next decision's o_t); an
+                             // interrupted execution ends on a frame handed on with last false
 };
 // Called for every frame in time order while it is made. Returning false on a frame that is not
 // the last asks the vehicle to hand control back after it (FUEL's replanning when the map puts
