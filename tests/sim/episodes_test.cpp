@@ -205,15 +205,8 @@ TEST(Episodes, SameRequestGivesTheSameEpisodes) {
   EXPECT_TRUE(differs);
 }
 
-// set_rgb_stride: frames a navigation loop does not look at may go without colour; every frame
-// keeps its depth and pose, the last frame of a flight always has RGB, and the frames that
-// have RGB are the very images of a full-colour run.
-TEST(Episodes, RgbStrideLeavesOutColourOnlyWhereAsked) {
-  Generated& g = generated();
-  ASSERT_FALSE(g.episodes.empty());
-  sim::SimEnvironment& env = g.sim();
-  const Episode& ep = g.episodes.front();
-  // Hover at the start and turn a quarter turn in 2 s: 20 frames at camera.rate_hz = 10.
+// Hover at the episode's start and turn a quarter turn in 2 s: 20 frames at camera.rate_hz = 10.
+Trajectory quarter_turn(const Episode& ep) {
   Trajectory turn;
   for (int k = 0; k <= 20; ++k) {
     TrajectorySample s;
@@ -223,6 +216,18 @@ TEST(Episodes, RgbStrideLeavesOutColourOnlyWhereAsked) {
     s.yaw_rate = (M_PI / 2) / 2.0;
     turn.samples.push_back(s);
   }
+  return turn;
+}
+
+// set_rgb_stride: frames a navigation loop does not look at may go without colour; every frame
+// keeps its depth and pose, the last frame of a flight always has RGB, and the frames that
+// have RGB are the very images of a full-colour run.
+TEST(Episodes, RgbStrideLeavesOutColourOnlyWhereAsked) {
+  Generated& g = generated();
+  ASSERT_FALSE(g.episodes.empty());
+  sim::SimEnvironment& env = g.sim();
+  const Episode& ep = g.episodes.front();
+  const Trajectory turn = quarter_turn(ep);
   auto fly = [&](int stride) {
     env.set_rgb_stride(stride);
     env.reset(ep);
@@ -257,15 +262,7 @@ TEST(Episodes, AnInterruptedExecutionEndsAtThatFrameWithTheSameState) {
   ASSERT_FALSE(g.episodes.empty());
   sim::SimEnvironment& env = g.sim();
   const Episode& ep = g.episodes.front();
-  Trajectory turn;
-  for (int k = 0; k <= 20; ++k) {
-    TrajectorySample s;
-    s.t = 0.1 * k;
-    s.position = ep.start.position;
-    s.yaw = ep.start.yaw() + (M_PI / 2) * k / 20.0;
-    s.yaw_rate = (M_PI / 2) / 2.0;
-    turn.samples.push_back(s);
-  }
+  const Trajectory turn = quarter_turn(ep);
   env.set_rgb_stride(1);
   env.reset(ep);
   const ExecutionResult all = env.execute(turn);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "qnav/error.hpp"
 
@@ -14,6 +15,21 @@ namespace qnav {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+// The arguments both profiles share; `who` names the function in the error.
+void check_yaw_arguments(const char* who, double current_yaw, double target_yaw, double duration, double max_yaw_rate,
+                         double interval) {
+  auto fail = [who](const char* what, double v) {
+    std::ostringstream os;
+    os << who << ": " << what << ", got " << v;
+    throw Error(os.str());
+  };
+  if (!std::isfinite(current_yaw)) fail("current_yaw must be finite", current_yaw);
+  if (!std::isfinite(target_yaw)) fail("target_yaw must be finite", target_yaw);
+  if (!(duration >= 0.0) || !std::isfinite(duration)) fail("duration must be finite and >= 0", duration);
+  if (!(max_yaw_rate > 0.0) || !std::isfinite(max_yaw_rate)) fail("max_yaw_rate must be finite and > 0", max_yaw_rate);
+  if (!(interval > 0.0) || !std::isfinite(interval)) fail("interval must be finite and > 0", interval);
+}
 }  // namespace
 
 double wrap_angle(double a) {
@@ -34,16 +50,7 @@ double YawProfile::at(double t) const {
 }
 
 YawProfile plan_yaw(double current_yaw, double target_yaw, double duration, double max_yaw_rate, double interval) {
-  auto fail = [](const char* what, double v) {
-    std::ostringstream os;
-    os << "plan_yaw: " << what << ", got " << v;
-    throw Error(os.str());
-  };
-  if (!std::isfinite(current_yaw)) fail("current_yaw must be finite", current_yaw);
-  if (!std::isfinite(target_yaw)) fail("target_yaw must be finite", target_yaw);
-  if (!(duration >= 0.0) || !std::isfinite(duration)) fail("duration must be finite and >= 0", duration);
-  if (!(max_yaw_rate > 0.0) || !std::isfinite(max_yaw_rate)) fail("max_yaw_rate must be finite and > 0", max_yaw_rate);
-  if (!(interval > 0.0) || !std::isfinite(interval)) fail("interval must be finite and > 0", interval);
+  check_yaw_arguments("plan_yaw", current_yaw, target_yaw, duration, max_yaw_rate, interval);
 
   const double turn = wrap_angle(target_yaw - current_yaw);
   const double T = std::max(duration, std::abs(turn) / max_yaw_rate);
@@ -65,18 +72,11 @@ YawProfile plan_yaw(double current_yaw, double target_yaw, double duration, doub
 YawProfile plan_yaw_along(double current_yaw, double target_yaw, double duration,
                           const std::function<Eigen::Vector3d(double t)>& position, double max_yaw_rate,
                           double interval, double min_speed, double lookahead) {
-  auto fail = [](const char* what, double v) {
-    std::ostringstream os;
-    os << "plan_yaw_along: " << what << ", got " << v;
-    throw Error(os.str());
-  };
-  if (!std::isfinite(current_yaw)) fail("current_yaw must be finite", current_yaw);
-  if (!std::isfinite(target_yaw)) fail("target_yaw must be finite", target_yaw);
-  if (!(duration >= 0.0) || !std::isfinite(duration)) fail("duration must be finite and >= 0", duration);
-  if (!(max_yaw_rate > 0.0) || !std::isfinite(max_yaw_rate)) fail("max_yaw_rate must be finite and > 0", max_yaw_rate);
-  if (!(interval > 0.0) || !std::isfinite(interval)) fail("interval must be finite and > 0", interval);
-  if (!(min_speed >= 0.0) || !std::isfinite(min_speed)) fail("min_speed must be finite and >= 0", min_speed);
-  if (!(lookahead > 0.0) || !std::isfinite(lookahead)) fail("lookahead must be finite and > 0", lookahead);
+  check_yaw_arguments("plan_yaw_along", current_yaw, target_yaw, duration, max_yaw_rate, interval);
+  if (!(min_speed >= 0.0) || !std::isfinite(min_speed))
+    throw Error("plan_yaw_along: min_speed must be finite and >= 0, got " + std::to_string(min_speed));
+  if (!(lookahead > 0.0) || !std::isfinite(lookahead))
+    throw Error("plan_yaw_along: lookahead must be finite and > 0, got " + std::to_string(lookahead));
 
   YawProfile out;
   // Samples end exactly at `duration`, as plan_yaw's do; the hover after it keeps the interval.
