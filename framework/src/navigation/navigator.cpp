@@ -170,26 +170,24 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     // control back when the map puts a new obstacle on the rest of the reference.
     const double before = out.path_length;
     size_t handed = 0;
-    auto take = [&](const Observation& o, int index, bool last) {
-      integrate(o);
-      // The last frame is perceived at the next decision; others on the stride.
-      if (has_memory && !last && stride > 0 && (index + 1) % stride == 0) perception.observe(o, step);
+    // Frames before the last are perceived on the stride; the last one (and a frame that takes
+    // control back, which becomes the next decision's o_t) at the next decision.
+    auto on_stride = [&](const Observation& o, int index) {
+      if (has_memory && stride > 0 && (index + 1) % stride == 0) perception.observe(o, step);
     };
     const ExecutionResult res = p.environment->execute(traj, [&](const FlightFrame& f) {
       out.path_length = before + f.path_length;  // distance along the flight, for observers' curves
       integrate(*f.observation);
       ++handed;
-      // A frame that takes control back becomes the next decision's o_t and is perceived there,
-      // not also here on the stride.
       const bool go_on = f.last || p.trajectory_planner->still_clear(traj, f.elapsed, p.occupancy_map.get());
-      if (go_on && has_memory && !f.last && stride > 0 && (f.index + 1) % stride == 0)
-        perception.observe(*f.observation, step);
+      if (go_on && !f.last) on_stride(*f.observation, f.index);
       return go_on;
     });
     // An environment that returned frames without handing them on: they are integrated now.
     for (size_t i = handed; i < res.frames.size(); ++i) {
       out.path_length = before + res.path_length * static_cast<double>(i + 1) / static_cast<double>(res.frames.size());
-      take(res.frames[i], static_cast<int>(i), i + 1 == res.frames.size());
+      integrate(res.frames[i]);
+      if (i + 1 < res.frames.size()) on_stride(res.frames[i], static_cast<int>(i));
     }
     out.path_length = before + res.path_length;
     record_flight(out.flight, traj, res);
