@@ -10,6 +10,8 @@
 // Siamese stop.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "qnav/config/settings.hpp"
@@ -33,8 +35,11 @@ class GoalObjectStop final : public qnav::StopCriterion {
             .range(-1.0, 1.0),
         param<double>("min_context_similarity", 0.77,
                       "context similarity to the goal object's surroundings in I_g needed to stop (-1: off; "
-                      "ignored for a node without context features)")
+                      "ignored without a goal context feature)")
             .range(-1.0, 1.0),
+        param<bool>("context_required", true,
+                    "a node never seen with enough of its surroundings (memory.context_min_strips) does not stop "
+                    "the drone; false: it does, as when there is no context feature (the earlier rule)"),
         param<double>("related_semantic_similarity", 1.0,
                       "a node of a related label (label-embedding similarity at least this, below "
                       "min_semantic_similarity) also stops the drone when it looks like the goal object at "
@@ -61,6 +66,7 @@ class GoalObjectStop final : public qnav::StopCriterion {
                           ? p.get_double("max_distance")
                           : std::max(0.1, ctx.settings->task.success_distance - p.get_double("margin"))),
         min_pixels_(p.get_int("min_pixels")),
+        context_required_(p.get<bool>("context_required")),
         key_(ctx.key_path) {}
 
   void reset(const qnav::ImageRGB&) override {}
@@ -72,6 +78,7 @@ class GoalObjectStop final : public qnav::StopCriterion {
     qnav::StopDecision d;
     if (!in.memory->goal().has_object) {
       d.reason = "no goal object was detected in the goal image";
+      if (debug_) std::fprintf(stderr, "goal_object: step %d: %s\n", in.step, d.reason.c_str());
       return d;
     }
     const qnav::FramePerception& f = *in.perception;
@@ -87,8 +94,11 @@ class GoalObjectStop final : public qnav::StopCriterion {
       os.precision(3);
       os << n.label << " #" << n.id << " visual " << visual << " semantic " << n.semantic_similarity
          << " context " << n.best_context_similarity << " at " << dist << " m, " << px << " px";
-      // -1: no sighting of this node had a context feature (no evidence either way).
-      const bool context = n.best_context_similarity <= -1.0 || n.best_context_similarity >= min_context_;
+      // -1: no sighting showed enough of the node's surroundings. Without a goal context there is
+      // no evidence either way; with one, the drone looks again from farther (context_required).
+      const bool unseen = n.best_context_similarity <= -1.0;
+      const bool context = unseen ? !(context_required_ && in.memory->has_context())
+                                  : n.best_context_similarity >= min_context_;
       const bool semantic = !in.memory->has_semantic(n) || n.semantic_similarity >= min_semantic_;
       // A related label: I_g's one detection of the goal may carry a confused label, while the
       // node's label is voted over several sightings; only a near-identical look in matching
@@ -96,6 +106,10 @@ class GoalObjectStop final : public qnav::StopCriterion {
       const bool related = in.memory->has_semantic(n) && n.semantic_similarity >= related_semantic_ &&
                            visual >= related_visual_ && n.best_context_similarity >= related_context_;
       const bool like = visual >= min_visual_ && (semantic || related) && context;
+      if (debug_)
+        std::fprintf(stderr, "goal_object: step %d at (%.2f, %.2f, %.2f): %s%s\n", in.step, in.observation->pose.position.x(),
+                     in.observation->pose.position.y(), in.observation->pose.position.z(), os.str().c_str(),
+                     like ? " [like]" : "");
       if (like && dist <= max_distance_ && px >= min_pixels_) {
         d.stop = true;
         d.confidence = s;
@@ -118,7 +132,9 @@ class GoalObjectStop final : public qnav::StopCriterion {
   }
   double min_visual_, min_semantic_, min_context_, related_semantic_, related_visual_, related_context_, max_distance_;
   int min_pixels_;
+  bool context_required_;
   std::string key_;
+  bool debug_ = std::getenv("QNAV_DEBUG_STOP") != nullptr;  // one line per detection and decision on stderr
 };
 
 }  // namespace

@@ -150,12 +150,19 @@ TEST(MemoryGraph, ContextSimilarityAveragesTheStripsPresentInBoth) {
   EXPECT_EQ(context_similarity(a, {0, 0, 0, 0, 0, 0, 1, 0}, 4), -1.0);
   EXPECT_EQ(context_similarity(a, {}, 4), -1.0);
   EXPECT_THROW(context_similarity(a, {1, 0, 0, 1, 1, 0}, 4), Error);
+  EXPECT_EQ(context_match(a, b, 4).strips, 2);
+  EXPECT_EQ(context_match(a, {0, 0, 0, 0, 0, 0, 1, 0}, 4).strips, 0);
+  EXPECT_EQ(context_strips_present(a, 4), 3);
+  EXPECT_EQ(context_strips_present({0, 0, 0, 0}, 4), 0);
 }
 
 // Each sighting's surroundings are compared with the goal object's in I_g and the node keeps
-// the best; a sighting without a context feature changes nothing.
+// the best; a sighting without a context feature changes nothing, and (context_min_strips 1
+// here) one with two strips counts.
 TEST(MemoryGraph, TheNodeKeepsTheBestContextSimilarityOverItsSightings) {
-  MemoryGraph m;
+  MemoryOptions o;
+  o.context_min_strips = 1;
+  MemoryGraph m(o);
   GoalDescription g = goal_object_description();
   g.object_context = {1, 0, 1, 0, 0, 1, 0, 1};
   m.set_goal(g);
@@ -173,6 +180,39 @@ TEST(MemoryGraph, TheNodeKeepsTheBestContextSimilarityOverItsSightings) {
   m.add_objects({e}, obs, 3);
   EXPECT_NEAR(m.objects()[0].best_context_similarity, 1.0, 1e-9) << "the best sighting is kept";
   ASSERT_EQ(m.objects().size(), 1u);
+}
+
+// A sighting counts only with context_min_strips strips in common with I_g's (3 by default):
+// a box that fills the frame has one strip left, and a plain floor strip matches any floor.
+// I_g's goal with fewer strips than that asks for all of its own.
+TEST(MemoryGraph, ASightingWithTooLittleOfTheSurroundingsDoesNotCount) {
+  MemoryGraph m;
+  GoalDescription g = goal_object_description();
+  g.object_context = {1, 0, 1, 0, 0, 1, 0, 1};
+  m.set_goal(g);
+  EXPECT_TRUE(m.has_context());
+  EXPECT_EQ(m.context_strips_required(), 3);
+  const int obs = m.add_observation({}, at(0, 0), 0);
+  ObjectEvidence e = evidence({1, 0, 0}, {1.5, 0.5, 0.5}, {1, 0}, 0.5f);
+  e.context = {1, 0, 1, 0, 0, 0, 0, 0};  // two strips, both like I_g's
+  m.add_objects({e}, obs, 0);
+  EXPECT_EQ(m.objects()[0].best_context_similarity, -1.0);
+  e.context = {1, 0, 0, 1, 0, 1, 0, 0};  // three strips: 1, 0, 1
+  m.add_objects({e}, obs, 1);
+  EXPECT_NEAR(m.objects()[0].best_context_similarity, 2.0 / 3.0, 1e-9);
+
+  g.object_context = {1, 0, 1, 0, 0, 0, 0, 0};  // I_g's goal fills its frame but for two strips
+  MemoryGraph two;
+  two.set_goal(g);
+  EXPECT_EQ(two.context_strips_required(), 2);
+  e.context = {1, 0, 1, 0, 0, 0, 0, 0};
+  two.add_objects({e}, two.add_observation({}, at(0, 0), 0), 0);
+  EXPECT_NEAR(two.objects()[0].best_context_similarity, 1.0, 1e-9);
+
+  MemoryGraph none;
+  none.set_goal(goal_object_description());
+  EXPECT_FALSE(none.has_context());
+  EXPECT_EQ(none.context_strips_required(), 0);
 }
 
 // The strips beside a box: left, right, above, below, `scale` box sides deep, clipped to the

@@ -278,8 +278,9 @@ StopDecision decide_one_detection(const std::string& options, std::vector<float>
 }
 
 // The goal's twin (the same look and kind) in other surroundings does not stop the drone; the
-// goal in I_g's surroundings does; -1 turns the test off, and a node without context features
-// is no evidence either way.
+// goal in I_g's surroundings does; -1 turns the test off. A node never seen with enough of its
+// surroundings (here one strip of I_g's four: a box filling the frame) does not stop it either,
+// unless context_required is off (the earlier rule: no evidence either way).
 TEST(GoalObjectStop, ATwinInOtherSurroundingsDoesNotStopIt) {
   auto decide = [](double min_context, std::vector<float> context) {
     return decide_one_detection(", min_context_similarity: " + std::to_string(min_context), {0, 1}, {1, 0},
@@ -291,7 +292,13 @@ TEST(GoalObjectStop, ATwinInOtherSurroundingsDoesNotStopIt) {
   EXPECT_FALSE(twin.stop);
   EXPECT_NE(twin.reason.find("context 0.25"), std::string::npos) << twin.reason;
   EXPECT_TRUE(decide(-1.0, other).stop);
-  EXPECT_TRUE(decide(0.77, {}).stop) << "no context feature: no evidence against it";
+  const std::vector<float> floor_only = {0, 0, 0, 0, 0, 0, 1, 0};  // the strip below, like I_g's
+  const StopDecision close = decide(0.77, floor_only);
+  EXPECT_FALSE(close.stop) << close.reason;
+  EXPECT_NE(close.reason.find("context -1"), std::string::npos) << close.reason;
+  EXPECT_FALSE(decide(0.77, {}).stop) << "no context feature while I_g has one";
+  EXPECT_TRUE(decide_one_detection(", context_required: false", {0, 1}, {1, 0}, {}).stop);
+  EXPECT_TRUE(decide_one_detection(", context_required: false", {0, 1}, {1, 0}, floor_only).stop);
 }
 
 // A node of a related label (cos 0.8 to the goal's, below min_semantic_similarity) stops the

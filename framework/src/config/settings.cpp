@@ -142,7 +142,12 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<double>("context_scale", MemoryOptions{}.context_scale,
                       "the context strips left of, right of, above and below each detection (its surroundings, "
                       "compared with the goal object's in I_g), in widths and heights of its box; 0: off")
-            .range(0.0, 4.0)}},
+            .range(0.0, 4.0),
+        param<int>("context_min_strips", MemoryOptions{}.context_min_strips,
+                   "a sighting's context similarity counts only when it shares this many strips with the goal "
+                   "object's in I_g (all of I_g's when it has fewer): a box filling the frame shows too little of "
+                   "its surroundings (1: the earlier rule)")
+            .range(1, 4)}},
       {"shortcut",
        {param<std::string>("trigger", "match",
                            "what makes an object a suspect: the goal matcher's count (match), the memory recognising a "
@@ -283,6 +288,7 @@ Settings Settings::from_config(const Config& config) {
   s.memory.goal_object_centred = mem.get<std::string>("goal_object") == "centred";
   s.memory.goal_centre_tolerance = mem.get_double("goal_centre_tolerance");
   s.memory.context_scale = mem.get_double("context_scale");
+  s.memory.context_min_strips = mem.get_int("context_min_strips");
   const Params sc = section("shortcut");
   const std::string trigger = sc.get<std::string>("trigger");
   s.shortcut.match_trigger = trigger != "recognition";

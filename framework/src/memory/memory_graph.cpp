@@ -25,8 +25,17 @@ double cosine_similarity(const std::vector<float>& a, const std::vector<float>& 
   return ab / std::sqrt(aa * bb);
 }
 
-double context_similarity(const std::vector<float>& a, const std::vector<float>& b, int blocks) {
-  if (a.empty() || b.empty() || blocks <= 0) return -1.0;
+int context_strips_present(const std::vector<float>& context, int blocks) {
+  if (context.empty() || blocks <= 0 || context.size() % blocks != 0) return 0;
+  const size_t k = context.size() / blocks;
+  int n = 0;
+  for (int s = 0; s < blocks; ++s)
+    n += std::any_of(context.begin() + s * k, context.begin() + (s + 1) * k, [](float v) { return v != 0.0f; });
+  return n;
+}
+
+ContextMatch context_match(const std::vector<float>& a, const std::vector<float>& b, int blocks) {
+  if (a.empty() || b.empty() || blocks <= 0) return {};
   if (a.size() != b.size() || a.size() % blocks != 0)
     throw Error("context_similarity: context feature lengths " + std::to_string(a.size()) + " and " +
                 std::to_string(b.size()) + " are not " + std::to_string(blocks) + " equal strips each");
@@ -44,7 +53,13 @@ double context_similarity(const std::vector<float>& a, const std::vector<float>&
     sum += ab / std::sqrt(aa * bb);
     ++n;
   }
-  return n > 0 ? sum / n : -1.0;
+  if (n == 0) return {};
+  return {sum / n, n};
+}
+
+int MemoryGraph::context_strips_required() const {
+  const int goal = context_strips_present(goal_.object_context, kContextStrips);
+  return goal == 0 ? 0 : std::max(1, std::min(options_.context_min_strips, goal));
 }
 
 MemoryGraph::MemoryGraph(MemoryOptions options) : options_(options) {}
@@ -168,9 +183,14 @@ std::vector<int> MemoryGraph::add_objects(const std::vector<ObjectEvidence>& evi
     if (!e.visual.empty())
       n.best_visual_similarity = std::max(n.sightings == 1 ? -1.0 : n.best_visual_similarity,
                                           cosine_similarity(e.visual, goal_.object_visual));
-    if (!e.context.empty())
-      n.best_context_similarity = std::max(
-          n.best_context_similarity, context_similarity(e.context, goal_.object_context, kContextStrips));
+    // A sighting that shows too little of the object's surroundings (a box filling the frame,
+    // its strips clipped by the image border) says nothing of them: a plain floor strip alone
+    // matches most floors.
+    if (!e.context.empty()) {
+      const ContextMatch m = context_match(e.context, goal_.object_context, kContextStrips);
+      if (m.strips >= context_strips_required())
+        n.best_context_similarity = std::max(n.best_context_similarity, m.similarity);
+    }
     // "If a corresponding node already exists, its features are updated using the detection
     // with the higher confidence score."
     const bool kept = n.sightings == 1 || e.detection.score > n.confidence;

@@ -25,8 +25,17 @@ inline constexpr int kContextStrips = 4;
 
 // Similarity of two context features (the concatenated features of `blocks` strips around a
 // detection, Perception's context_strips): the mean cosine over the strips present in both
-// (a strip clipped away by the image border is all zeros); -1 when no strip is in both.
-double context_similarity(const std::vector<float>& a, const std::vector<float>& b, int blocks);
+// (a strip clipped away by the image border is all zeros), and how many strips that is.
+struct ContextMatch {
+  double similarity = -1.0;  // -1 when no strip is in both
+  int strips = 0;
+};
+ContextMatch context_match(const std::vector<float>& a, const std::vector<float>& b, int blocks);
+inline double context_similarity(const std::vector<float>& a, const std::vector<float>& b, int blocks) {
+  return context_match(a, b, blocks).similarity;
+}
+// Strips of a context feature that are present (not all zeros).
+int context_strips_present(const std::vector<float>& context, int blocks);
 
 // One label the detector gave an object node, with the summed scores of the detections that
 // gave it (MemoryOptions::vote_labels).
@@ -59,9 +68,11 @@ struct ObjectNode {
   double best_visual_similarity = 0.0;
   double semantic_similarity = 0.0;  // cos(c^obj_t, c^obj_g)
   // The largest context similarity (the strips around the detection against those around the
-  // goal object in I_g) over the node's sightings; -1 when no sighting had a context feature
-  // (MemoryOptions::context_scale 0, or no object encoder). The sighting from a viewpoint like
-  // I_g's matches best, and an identical instance elsewhere has other surroundings.
+  // goal object in I_g) over the node's sightings that showed enough of the surroundings
+  // (MemoryGraph::context_strips_required strips in common with I_g's); -1 when none did, or
+  // when there are no context features (MemoryOptions::context_scale 0, no object encoder, no
+  // goal object). The sighting from a viewpoint like I_g's matches best, and an identical
+  // instance elsewhere has other surroundings.
   double best_context_similarity = -1.0;
 };
 
@@ -142,6 +153,13 @@ class MemoryGraph {
   // Both the node and the goal object have a label embedding that is not all zero (an encoder
   // returns zeros for a label it cannot embed).
   bool has_semantic(const ObjectNode& node) const;
+  // The goal object has a context feature (MemoryOptions::context_scale > 0 and an object
+  // encoder): a node's best_context_similarity of -1 then means it was never seen with enough
+  // of its surroundings, not that context is unavailable.
+  bool has_context() const { return context_strips_required() > 0; }
+  // Strips a sighting must share with I_g's goal object for its context similarity to count:
+  // MemoryOptions::context_min_strips, or all of I_g's when it has fewer; 0 without a goal context.
+  int context_strips_required() const;
   const MemoryOptions& options() const { return options_; }
 
   // The graph as JSON (nodes with features, edges, goal), for debugging and as the data the

@@ -59,6 +59,11 @@ struct MemoryOptions {
   // not; the object node keeps the best context similarity to the goal object's surroundings in
   // I_g over its sightings. 0 turns it off.
   double context_scale = 1.0;
+  // A sighting's context counts only when it shares at least this many strips with I_g's
+  // goal object (all of I_g's when it has fewer; a strip the image border clips away is not
+  // there): up close a large object fills the view, what is left of its surroundings is one
+  // strip of floor or wall, and a plain surface matches any plain surface. 1: the earlier rule.
+  int context_min_strips = 3;
 };
 
 // When the matcher fires, the suspected goal object is retrieved from the memory (Eq. 4's input).
