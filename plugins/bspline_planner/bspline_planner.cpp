@@ -480,19 +480,23 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
             ? qnav::plan_yaw_along(yaw_start, yaw_goal, T, [&t](double tt) { return position_at(t, tt); }, yaw_rate_max_,
                                    kSampleDt, yaw_along_speed_)
             : qnav::plan_yaw(yaw_start, yaw_goal, yaw_mode_ == "early" ? 0.0 : T, yaw_rate_max_, kSampleDt);
-    // Hold the end position while a turn longer than the flight finishes.
-    for (double tt = T + kSampleDt; tt <= yaw.duration() + 1e-9; tt += kSampleDt) {
+    // Hold the end position while a turn longer than the flight finishes, to the profile's end
+    // (the last step shorter when the turn does not end on the sample grid).
+    const double t0 = t.samples.front().t;
+    auto hold = [&t](double tt) {
       TrajectorySample s = t.samples.back();
       s.t = tt;
       s.velocity.setZero();
       s.acceleration.setZero();
       t.samples.push_back(s);
-    }
+    };
+    for (double tt = T + kSampleDt; tt <= yaw.duration() + 1e-9; tt += kSampleDt) hold(t0 + tt);
+    if (yaw.duration() > t.duration() + 1e-6) hold(t0 + yaw.duration());
     for (size_t i = 0; i < t.samples.size(); ++i) {
-      t.samples[i].yaw = yaw.at(t.samples[i].t);
+      t.samples[i].yaw = yaw.at(t.samples[i].t - t0);
       t.samples[i].yaw_rate =
           i == 0 ? 0.0
-                 : qnav::wrap_angle(yaw.at(t.samples[i].t) - yaw.at(t.samples[i - 1].t)) /
+                 : qnav::wrap_angle(yaw.at(t.samples[i].t - t0) - yaw.at(t.samples[i - 1].t - t0)) /
                        std::max(1e-9, t.samples[i].t - t.samples[i - 1].t);
     }
     if (t.samples.size() > 1) t.samples.front().yaw_rate = t.samples[1].yaw_rate;

@@ -168,6 +168,30 @@ TEST(BsplinePlanner, ANodeBesideTheStartGivesAShortFlyableReference) {
   }
 }
 
+// A turn that outlasts the flight is finished in place: the held samples reach the profile's
+// end, the node's yaw exactly, also when the turn (1 rad at 90 deg/s, 0.637 s) does not end on
+// the sample grid.
+TEST(BsplinePlanner, AHeldTurnEndsAtTheNodesYaw) {
+  TestGrid map;
+  test::wall_room(map, 1.0);
+  for (const char* mode : {"early", "spread", "along"}) {
+    auto p = planner("bspline", YAML::Load(std::string("{yaw: ") + mode + "}"));
+    PlannerInput in;
+    in.map = &map;
+    in.start = Pose::from_position_yaw(V(1, 1, 1.2), 0.0);
+    in.goal.position = V(1.001, 1, 1.2);
+    in.goal.yaw = 1.0;
+    const Trajectory t = p->plan(in);
+    ASSERT_GE(t.samples.size(), 2u) << mode;
+    EXPECT_NEAR(t.samples.back().yaw, 1.0, 1e-6) << mode;
+    EXPECT_GE(t.duration(), 1.0 / (M_PI / 2) - 1e-6) << mode;
+    for (size_t i = 1; i < t.samples.size(); ++i) {
+      EXPECT_GT(t.samples[i].t, t.samples[i - 1].t) << mode << " sample " << i;
+      EXPECT_LE(std::abs(t.samples[i].yaw_rate), M_PI / 2 + 1e-6) << mode << " sample " << i;
+    }
+  }
+}
+
 TEST(BsplinePlanner, ContinuesAClearReferenceAndReplansWhenAnObstacleAppearsOnIt) {
   TestGrid map;
   test::free_room(map, V(10, 4, 2.5));
