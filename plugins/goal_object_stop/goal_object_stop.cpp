@@ -53,6 +53,12 @@ class GoalObjectStop final : public qnav::StopCriterion {
             .range(0.0, 100),
         param<double>("margin", 0.2, "kept inside the success distance when max_distance is 0, m").range(0.0, 10),
         param<int>("min_pixels", 150, "mask (or box) pixels of the detection in the frame").range(1, 1000000),
+        param<bool>("last_resort", false,
+                    "when no action node is left, fly to the most goal-like object node and stop there "
+                    "(StopCriterion::last_resort): of the goal's kind, surroundings not ruled out first, then the "
+                    "highest visual similarity"),
+        param<double>("last_resort_min_visual", 0.6, "(last resort) visual similarity a node needs to be chosen")
+            .range(-1.0, 1.0),
     };
   }
   GoalObjectStop(const qnav::Params& p, const qnav::PluginContext& ctx)
@@ -67,6 +73,8 @@ class GoalObjectStop final : public qnav::StopCriterion {
                           : std::max(0.1, ctx.settings->task.success_distance - p.get_double("margin"))),
         min_pixels_(p.get_int("min_pixels")),
         context_required_(p.get<bool>("context_required")),
+        last_resort_(p.get<bool>("last_resort")),
+        last_resort_visual_(p.get_double("last_resort_min_visual")),
         key_(ctx.key_path) {}
 
   void reset(const qnav::ImageRGB&) override {}
@@ -123,6 +131,36 @@ class GoalObjectStop final : public qnav::StopCriterion {
     return d;
   }
 
+  // The search found nothing to stop at and has nothing left to explore. Of the nodes of the
+  // goal's kind, one whose surroundings matched I_g's (or were never seen) comes before one
+  // whose surroundings did not (a twin elsewhere); among those, the best look.
+  qnav::LastResort last_resort(const qnav::StopInput& in) override {
+    qnav::LastResort r;
+    if (!last_resort_ || !in.memory || !in.memory->goal().has_object) return r;
+    const qnav::MemoryGraph& m = *in.memory;
+    int best_tier = -1;
+    double best_visual = -2.0;
+    for (const qnav::ObjectNode& n : m.objects()) {
+      if (m.has_semantic(n) && n.semantic_similarity < min_semantic_) continue;
+      const double visual = m.recognition_visual(n);
+      if (visual < last_resort_visual_) continue;
+      const bool ruled_out = n.best_context_similarity > -1.0 && n.best_context_similarity < min_context_;
+      const int tier = ruled_out ? 0 : 1;
+      if (tier > best_tier || (tier == best_tier && visual > best_visual)) {
+        best_tier = tier, best_visual = visual, r.object_node = n.id;
+      }
+    }
+    if (r.object_node < 0) return r;
+    const qnav::ObjectNode& n = m.objects()[r.object_node];
+    std::ostringstream os;
+    os.precision(3);
+    os << n.label << " #" << n.id << " visual " << best_visual << " semantic " << n.semantic_similarity << " context "
+       << n.best_context_similarity << (best_tier == 0 ? " (surroundings unlike I_g's)" : "");
+    r.reason = os.str();
+    if (debug_) std::fprintf(stderr, "goal_object: step %d: last resort %s\n", in.step, r.reason.c_str());
+    return r;
+  }
+
  private:
   static int pixels(const qnav::Detection& det) {
     if (det.mask.empty()) return static_cast<int>(det.area());
@@ -133,6 +171,8 @@ class GoalObjectStop final : public qnav::StopCriterion {
   double min_visual_, min_semantic_, min_context_, related_semantic_, related_visual_, related_context_, max_distance_;
   int min_pixels_;
   bool context_required_;
+  bool last_resort_;
+  double last_resort_visual_;
   std::string key_;
   bool debug_ = std::getenv("QNAV_DEBUG_STOP") != nullptr;  // one line per detection and decision on stderr
 };

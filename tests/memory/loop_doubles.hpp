@@ -81,6 +81,34 @@ class FixedNodes final : public NodeGenerator {
   std::vector<SuspectedObject> last_suspects;
 };
 
+// Exploration nodes for the first `explore_calls` decisions, then none; at every decision one
+// shortcut node per suspected object at `inspect_at` (cluster: the object node).
+class ExploreThenInspect final : public NodeGenerator {
+ public:
+  std::vector<ActionNode> generate(const NodeGenerationInput& in) override {
+    std::vector<ActionNode> out;
+    if (calls++ < explore_calls) {
+      ActionNode n;
+      n.viewpoint.position = Eigen::Vector3d(calls, 0, 1);
+      n.viewpoint.score = 1.0;
+      out.push_back(n);
+    }
+    if (in.objects)
+      for (const SuspectedObject& s : *in.objects) {
+        ActionNode n;
+        n.kind = ActionNode::Kind::shortcut;
+        n.cluster = s.object_node;
+        n.viewpoint.position = inspect_at;
+        n.viewpoint.score = 0.5;
+        out.push_back(n);
+      }
+    return out;
+  }
+  int explore_calls = 2;
+  int calls = 0;
+  Eigen::Vector3d inspect_at{0.0, 3.0, 1.0};
+};
+
 class HighestScore final : public SelectionPolicy {
  public:
   int select(const SelectionInput& in) override {
@@ -128,9 +156,16 @@ class StopAt final : public StopCriterion {
     d.reason = "scripted";
     return d;
   }
+  LastResort last_resort(const StopInput& in) override {
+    ++last_resort_calls;
+    saw_memory = saw_memory || in.memory != nullptr;
+    return resort;
+  }
   int at = -1;
   int decisions = 0;
   bool saw_memory = false;
+  LastResort resort;  // what last_resort() answers (default: none)
+  int last_resort_calls = 0;
 };
 
 // Reports the same detections on every image (the goal image included).

@@ -245,4 +245,57 @@ TEST(Navigator, PerceptionFeedsTheMemoryAndShortcutSuspects) {
   EXPECT_NEAR(l.gen->last_suspects[0].similarity, 1.0, 1e-9);
 }
 
+// Nothing left to explore and no stop: the stop's last resort is flown to (its inspection
+// nodes only, at the next decisions) and the loop stops when the flight ends on one. Without a
+// last resort the episode ends with no action nodes; when its node cannot be reached, on the
+// planning failures.
+TEST(Navigator, WithNothingLeftTheLastResortIsFlownToAndStoppedAt) {
+  auto loop = [](int resort, bool reachable) {
+    auto l = std::make_unique<Loop>();
+    auto gen = std::make_unique<ExploreThenInspect>();
+    l->p.node_generators.clear();
+    l->p.node_generators.emplace_back("explore", std::move(gen));
+    auto det = std::make_unique<FixedDetector>();
+    Detection d;
+    d.x0 = 2, d.y0 = 2, d.x1 = 6, d.y1 = 6;
+    d.label = "chair";
+    d.score = 0.9f;
+    det->detections = {d};
+    l->p.detector = std::move(det);
+    l->p.observation_encoder = std::make_unique<ConstantObservationEncoder>();
+    l->p.object_encoder = std::make_unique<ConstantObjectEncoder>();
+    l->p.settings.memory.min_object_pixels = 10;
+    l->p.settings.shortcut.recognition_trigger = false;  // only the last resort makes a suspect
+    l->p.settings.shortcut.match_trigger = false;
+    l->stop->resort.object_node = resort;
+    l->stop->resort.reason = "chair #0";
+    if (!reachable) l->planner->refuse = {Eigen::Vector3d(0, 3, 1)};
+    return l;
+  };
+  {
+    auto l = loop(0, true);
+    const NavigationOutcome o = l->run();
+    EXPECT_EQ(o.termination, Termination::stopped);
+    EXPECT_EQ(o.reason, "last resort: chair #0");
+    EXPECT_EQ(l->stop->last_resort_calls, 1);
+    EXPECT_TRUE(l->stop->saw_memory);
+    ASSERT_EQ(l->env->executions, 3);  // two exploration nodes, then the inspection node
+    EXPECT_NEAR((l->env->targets[2] - Eigen::Vector3d(0, 3, 1)).norm(), 0.0, 1e-9);  // the inspection node
+  }
+  {
+    auto l = loop(-1, true);
+    const NavigationOutcome o = l->run();
+    EXPECT_EQ(o.termination, Termination::no_action_nodes);
+    EXPECT_EQ(o.reason, "no action nodes left");
+    EXPECT_EQ(l->stop->last_resort_calls, 1);
+    EXPECT_EQ(l->env->executions, 2);
+  }
+  {
+    auto l = loop(0, false);  // its node is offered, the planner finds no way there
+    const NavigationOutcome o = l->run();
+    EXPECT_EQ(o.termination, Termination::planning_failed);
+    EXPECT_EQ(l->env->executions, 2);
+  }
+}
+
 }  // namespace

@@ -316,4 +316,51 @@ TEST(GoalObjectStop, ARelatedLabelNeedsTheLookAndTheSurroundings) {
   EXPECT_FALSE(decide(", related_semantic_similarity: 0.85", {0, 1}, same)) << "label similarity 0.8 < 0.85";
 }
 
+// The last resort (nothing left to explore): of the nodes of the goal's kind that look like it
+// at last_resort_min_visual, one whose surroundings were not ruled out comes first, then the
+// best look; off by default, and nothing without a goal object in I_g.
+TEST(GoalObjectStop, TheLastResortIsTheMostGoalLikeNodeOfTheGoalsKind) {
+  auto resort = [](const std::string& options, bool goal_object) {
+    Inline c("pipeline:\n  stop_criterion: {type: goal_object" + options + "}\n");
+    auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
+    MemoryGraph m;
+    m.set_goal({{}, goal_object, Detection{}, {0, 1}, {1, 0}, {1, 0, 1, 0, 1, 0, 1, 0}});
+    Observation obs;
+    obs.pose = Pose::from_position_yaw({0, 0, 1}, 0);
+    const int o = m.add_observation({}, obs.pose, 0);
+    auto add = [](double x, std::vector<float> visual, std::vector<float> semantic, std::vector<float> context) {
+      ObjectEvidence e;
+      e.box = Eigen::AlignedBox3d(Eigen::Vector3d(x, -0.2, 0.5), Eigen::Vector3d(x + 0.4, 0.2, 1.0));
+      e.visual = std::move(visual);
+      e.semantic = std::move(semantic);
+      e.context = std::move(context);
+      e.detection.score = 0.9f;
+      e.detection.x1 = e.detection.y1 = 100;
+      return e;
+    };
+    const std::vector<float> like = {1, 0, 1, 0, 1, 0, 1, 0}, unlike = {0, 1, 0, 1, 0, 1, 1, 0};
+    FramePerception f;
+    f.object_nodes = m.add_objects({add(1, {0, 1}, {0, 1}, like),                // 0: another kind
+                                    add(4, {0.6f, 0.8f}, {1, 0}, unlike),        // 1: visual 0.8, a twin's surroundings
+                                    add(7, {0.7141428f, 0.7f}, {1, 0}, like),    // 2: visual 0.7, I_g's surroundings
+                                    add(10, {0.866f, 0.5f}, {1, 0}, like)},      // 3: visual 0.5
+                                   o, 0);
+    EXPECT_EQ(f.object_nodes.size(), 4u);
+    StopInput in;
+    in.observation = &obs;
+    in.memory = &m;
+    in.perception = &f;
+    return stop->last_resort(in);
+  };
+  EXPECT_EQ(resort("", true).object_node, -1) << "off by default";
+  const LastResort r = resort(", last_resort: true", true);
+  EXPECT_EQ(r.object_node, 2) << r.reason;
+  EXPECT_NE(r.reason.find("visual 0.7"), std::string::npos) << r.reason;
+  const LastResort twin = resort(", last_resort: true, last_resort_min_visual: 0.75", true);
+  EXPECT_EQ(twin.object_node, 1) << twin.reason;
+  EXPECT_NE(twin.reason.find("unlike"), std::string::npos) << twin.reason;
+  EXPECT_EQ(resort(", last_resort: true, last_resort_min_visual: 0.9", true).object_node, -1);
+  EXPECT_EQ(resort(", last_resort: true", false).object_node, -1) << "no goal object in I_g";
+}
+
 }  // namespace

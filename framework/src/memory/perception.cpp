@@ -219,6 +219,16 @@ void Perception::update_shortcuts(const Observation& obs, FramePerception& frame
   if (static_cast<int>(suspects_.size()) > shortcut_.max_suspects) suspects_.resize(shortcut_.max_suspects);
 }
 
+void Perception::insist(int object) {
+  if (object < 0 || object >= static_cast<int>(memory_.objects().size())) return;
+  if (object < static_cast<int>(inspections_.size())) inspections_[object] = 0;
+  const ObjectNode& n = memory_.objects()[object];
+  auto it = std::find_if(suspects_.begin(), suspects_.end(), [&](const SuspectedObject& s) { return s.object_node == object; });
+  if (it != suspects_.end()) suspects_.erase(it);
+  // First: generators that keep only the leading suspects still see it.
+  suspects_.insert(suspects_.begin(), {n.box, memory_.recognition_similarity(n), object});
+}
+
 void Perception::inspected(int object) {
   if (object < 0) return;
   if (static_cast<int>(inspections_.size()) <= object) inspections_.resize(object + 1, 0);

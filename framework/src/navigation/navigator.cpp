@@ -23,6 +23,9 @@ std::uint64_t episode_seed(std::uint64_t seed, const std::string& id) {
 NavigationObserver::~NavigationObserver() = default;
 
 namespace {
+// How near the last resort's inspection viewpoint a flight must end for the loop to stop there, m.
+constexpr double kLastResortTolerance = 0.3;
+
 // Adds one execution to the episode's flight record.
 void record_flight(FlightRecord& f, const Trajectory& traj, const ExecutionResult& res) {
   const double t0 = traj.samples.front().t;
@@ -100,15 +103,23 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
   int planning_failures = 0;
   FramePerception frame;
 
+  // The last resort (StopCriterion::last_resort): once no action node is left, the object
+  // node the stop would choose; the loop then offers only its inspection nodes and stops when
+  // it has reached one.
+  LastResort last_resort;
+  bool last_resort_reached = false;
+
   for (int step = 0; step < options.step_limit; ++step) {
     // Detector + encoders -> memory update; matcher -> shortcut suspects.
     frame = perception.observe(obs, step);
     perception.update_shortcuts(obs, frame);
+    if (last_resort.object_node >= 0) perception.insist(last_resort.object_node);
     out.shortcut_triggers += frame.shortcut_triggered ? 1 : 0;
     if (observer && has_memory) observer->on_memory(step, memory);
     // Stop criterion(goal, observation, memory) -> stop, or the next decision.
     const StopDecision stop = decide_stop(frame, step);
     if (stop.stop) return finish(Termination::stopped, stop.reason, step);
+    if (last_resort_reached) return finish(Termination::stopped, "last resort: " + last_resort.reason, step);
     // Node generators -> action nodes.
     NodeGenerationInput gin;
     gin.map = p.occupancy_map.get();
@@ -118,11 +129,39 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     gin.objects = has_memory ? &perception.suspects() : nullptr;
     gin.memory = has_memory ? &memory : nullptr;
     std::vector<ActionNode> nodes;
-    for (auto& [name, gen] : p.node_generators) {
-      auto more = gen->generate(gin);
-      nodes.insert(nodes.end(), more.begin(), more.end());
+    auto generate = [&] {
+      nodes.clear();
+      for (auto& [name, gen] : p.node_generators) {
+        auto more = gen->generate(gin);
+        nodes.insert(nodes.end(), more.begin(), more.end());
+      }
+      // In the last resort only the chosen object's inspection nodes are offered.
+      if (last_resort.object_node >= 0)
+        nodes.erase(std::remove_if(nodes.begin(), nodes.end(),
+                                   [&](const ActionNode& n) {
+                                     return n.kind != ActionNode::Kind::shortcut || n.cluster != last_resort.object_node;
+                                   }),
+                    nodes.end());
+    };
+    generate();
+    if (nodes.empty() && last_resort.object_node < 0 && has_memory && p.stop_criterion) {
+      StopInput in;
+      in.observation = &obs;
+      in.memory = &memory;
+      in.perception = &frame;
+      in.step = step;
+      last_resort = p.stop_criterion->last_resort(in);
+      if (last_resort.object_node >= 0) {
+        perception.insist(last_resort.object_node);
+        generate();
+      }
     }
-    if (nodes.empty()) return finish(Termination::no_action_nodes, "no action nodes left", step);
+    if (nodes.empty())
+      return finish(Termination::no_action_nodes,
+                    last_resort.object_node >= 0 ? "no action nodes left (no inspection node for the last resort, " +
+                                                       last_resort.reason + ")"
+                                                 : "no action nodes left",
+                    step);
     // Policy -> one action node; planner -> trajectory. A node the planner cannot reach is
     // dropped and the policy chooses again among the rest (a few times per decision).
     const std::vector<ActionNode> generated = observer ? nodes : std::vector<ActionNode>{};
@@ -200,6 +239,12 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     // this suspect counts one inspection more (Perception drops it after max_inspections).
     // An interrupted flight did not reach its viewpoint.
     if (flown_node.kind == ActionNode::Kind::shortcut && !res.interrupted) perception.inspected(flown_node.cluster);
+    // The last resort's viewpoint is reached when the flight ends on it (a planner may fly a
+    // prefix of the way per decision).
+    if (last_resort.object_node >= 0 && flown_node.kind == ActionNode::Kind::shortcut &&
+        flown_node.cluster == last_resort.object_node && !res.interrupted &&
+        (obs.pose.position - flown_node.viewpoint.position).norm() <= kLastResortTolerance)
+      last_resort_reached = true;
     if (options.max_flight_time > 0 && out.flight.flight_time >= options.max_flight_time)
       return finish(Termination::step_limit, "flight-time budget reached", step + 1);
     if (options.max_path_length > 0 && out.path_length >= options.max_path_length)

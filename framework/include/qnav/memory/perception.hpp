@@ -48,6 +48,9 @@ class Perception {
   void update_shortcuts(const Observation& observation, FramePerception& frame);
   // A shortcut node generated for object node `object` was flown to and the stop did not fire.
   void inspected(int object);
+  // Object node `object` is a suspect from now on, however often it was inspected and however
+  // the shortcut trigger ranks it (the loop's last resort, StopCriterion::last_resort).
+  void insist(int object);
   const std::vector<SuspectedObject>& suspects() const { return suspects_; }
 
  private:

@@ -24,6 +24,15 @@ struct StopInput {
   int step = 0;                                 // decision index
 };
 
+// The object node a criterion would stop at if the search ended now: when the generators have
+// no action node left (the space is explored, every suspect inspected), the loop flies to an
+// inspection viewpoint of it and stops there. Ending without a stop cannot succeed, a stop at
+// the most goal-like object may. Not in the paper, whose episodes end on the step limit.
+struct LastResort {
+  int object_node = -1;  // -1: none (the episode ends with no action nodes left)
+  std::string reason;    // why this node, for the episode record
+};
+
 // Decides when the goal instance is in view and the agent should stop
 // (paper: a Siamese classifier following Modular ImageNav).
 class StopCriterion : public Plugin {
@@ -34,6 +43,8 @@ class StopCriterion : public Plugin {
   virtual void reset(const ImageRGB& goal_image) = 0;
   // Called after every decision with the latest observation.
   virtual StopDecision decide(const StopInput& input) = 0;
+  // Asked once per episode, when no action node is left; reads `input.memory`. Default: none.
+  virtual LastResort last_resort(const StopInput& /*input*/) { return {}; }
   // For callers with an observation only (tools, tests): no memory, step 0.
   StopDecision decide(const Observation& observation) {
     StopInput in;
