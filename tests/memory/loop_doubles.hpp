@@ -131,6 +131,8 @@ class LinePlanner final : public TrajectoryPlanner {
     t.samples[0].position = in.start.position;
     t.samples[1].t = 1.0;
     t.samples[1].position = in.goal.position;
+    const Eigen::Vector3d way = in.goal.position - in.start.position;
+    if (max_leg > 0 && way.norm() > max_leg) t.samples[1].position = in.start.position + way.normalized() * max_leg;
     t.samples[1].yaw = in.goal.yaw;
     return t;
   }
@@ -140,6 +142,7 @@ class LinePlanner final : public TrajectoryPlanner {
     return interrupt_after < 0 || elapsed < interrupt_after - 1e-9;
   }
   std::vector<Eigen::Vector3d> refuse;
+  double max_leg = -1;  // > 0: each trajectory flies at most this far towards the goal, m
   int calls = 0;
   int checks = 0;
   double interrupt_after = -1;
@@ -173,10 +176,12 @@ class FixedDetector final : public Detector {
  public:
   std::vector<Detection> detect(const DetectorInput& in) override {
     if (in.goal_image) ++goal_calls;
-    return detections;
+    return only_first < 0 || calls++ < only_first ? detections : std::vector<Detection>{};
   }
   std::vector<Detection> detections;
   int goal_calls = 0;
+  int only_first = -1;  // >= 0: the detections only on the first this many images (I_g is the first)
+  int calls = 0;
 };
 
 // Encodes every frame / object as the same unit vector.

@@ -23,8 +23,8 @@ std::uint64_t episode_seed(std::uint64_t seed, const std::string& id) {
 NavigationObserver::~NavigationObserver() = default;
 
 namespace {
-// How near the last resort's inspection viewpoint a flight must end for the loop to stop there, m.
-constexpr double kLastResortTolerance = 0.3;
+// How near an inspection viewpoint a flight must end to have reached it, m.
+constexpr double kViewpointReached = 0.3;
 
 // Adds one execution to the episode's flight record.
 void record_flight(FlightRecord& f, const Trajectory& traj, const ExecutionResult& res) {
@@ -235,15 +235,15 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     yaw_rate = res.yaw_rate;
     if (!res.frames.empty()) obs = res.frames.back();
     if (res.collided) return finish(Termination::collision, "collision", step + 1);
-    // An inspection viewpoint was reached: if the stop does not fire at the next decision,
-    // this suspect counts one inspection more (Perception drops it after max_inspections).
-    // An interrupted flight did not reach its viewpoint.
-    if (flown_node.kind == ActionNode::Kind::shortcut && !res.interrupted) perception.inspected(flown_node.cluster);
-    // The last resort's viewpoint is reached when the flight ends on it (a planner may fly a
-    // prefix of the way per decision).
-    if (last_resort.object_node >= 0 && flown_node.kind == ActionNode::Kind::shortcut &&
-        flown_node.cluster == last_resort.object_node && !res.interrupted &&
-        (obs.pose.position - flown_node.viewpoint.position).norm() <= kLastResortTolerance)
+    // An inspection viewpoint was reached when an uninterrupted flight ended on it; a planner
+    // that flies a prefix of the way per decision (bspline: up to its commit time) reaches it
+    // only on the last leg. Then, if the stop does not fire at the next decision, the suspect
+    // counts one inspection more (Perception drops it after max_inspections); before stop 24
+    // every leg counted, and bspline dropped a suspect 3 s into the flight towards it.
+    const bool reached = flown_node.kind == ActionNode::Kind::shortcut && !res.interrupted &&
+                         (obs.pose.position - flown_node.viewpoint.position).norm() <= kViewpointReached;
+    if (reached) perception.inspected(flown_node.cluster);
+    if (reached && flown_node.cluster == last_resort.object_node && last_resort.object_node >= 0)
       last_resort_reached = true;
     if (options.max_flight_time > 0 && out.flight.flight_time >= options.max_flight_time)
       return finish(Termination::step_limit, "flight-time budget reached", step + 1);
