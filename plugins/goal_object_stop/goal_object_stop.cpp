@@ -59,6 +59,9 @@ class GoalObjectStop final : public qnav::StopCriterion {
                     "highest visual similarity"),
         param<double>("last_resort_min_visual", 0.6, "(last resort) visual similarity a node needs to be chosen")
             .range(-1.0, 1.0),
+        param<bool>("last_resort_view", false,
+                    "(last resort) when I_g showed no goal object: fly to the observation node whose view is most "
+                    "like I_g (cos r^obs, g^obs) and stop there"),
     };
   }
   GoalObjectStop(const qnav::Params& p, const qnav::PluginContext& ctx)
@@ -75,6 +78,7 @@ class GoalObjectStop final : public qnav::StopCriterion {
         context_required_(p.get<bool>("context_required")),
         last_resort_(p.get<bool>("last_resort")),
         last_resort_visual_(p.get_double("last_resort_min_visual")),
+        last_resort_view_(p.get<bool>("last_resort_view")),
         key_(ctx.key_path) {}
 
   void reset(const qnav::ImageRGB&) override {}
@@ -136,8 +140,23 @@ class GoalObjectStop final : public qnav::StopCriterion {
   // whose surroundings did not (a twin elsewhere); among those, the best look.
   qnav::LastResort last_resort(const qnav::StopInput& in) override {
     qnav::LastResort r;
-    if (!last_resort_ || !in.memory || !in.memory->goal().has_object) return r;
+    if (!last_resort_ || !in.memory) return r;
     const qnav::MemoryGraph& m = *in.memory;
+    if (!m.goal().has_object) {
+      // Nothing to look for but the view itself: where the drone saw something most like I_g.
+      if (!last_resort_view_ || m.goal().visual.empty()) return r;
+      double best = -2.0;
+      for (const qnav::ObservationNode& o : m.observations())
+        if (o.goal_similarity > best) best = o.goal_similarity, r.observation_node = o.id;
+      if (r.observation_node < 0) return r;
+      std::ostringstream os;
+      os.precision(3);
+      os << "the view most like I_g (observation node #" << r.observation_node << ", similarity " << best
+         << "; no goal object in I_g)";
+      r.reason = os.str();
+      if (debug_) std::fprintf(stderr, "goal_object: step %d: last resort %s\n", in.step, r.reason.c_str());
+      return r;
+    }
     int best_tier = -1;
     double best_visual = -2.0;
     for (const qnav::ObjectNode& n : m.objects()) {
@@ -173,6 +192,7 @@ class GoalObjectStop final : public qnav::StopCriterion {
   bool context_required_;
   bool last_resort_;
   double last_resort_visual_;
+  bool last_resort_view_;
   std::string key_;
   bool debug_ = std::getenv("QNAV_DEBUG_STOP") != nullptr;  // one line per detection and decision on stderr
 };

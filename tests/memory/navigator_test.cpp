@@ -291,6 +291,16 @@ TEST(Navigator, WithNothingLeftTheLastResortIsFlownToAndStoppedAt) {
     EXPECT_EQ(l->env->executions, 2);
   }
   {
+    auto l = loop(-1, true);  // a view as the last resort: observation node 0, at the start
+    l->stop->resort.observation_node = 0;
+    l->stop->resort.reason = "view #0";
+    const NavigationOutcome o = l->run();
+    EXPECT_EQ(o.termination, Termination::stopped);
+    EXPECT_EQ(o.reason, "last resort: view #0");
+    ASSERT_EQ(l->env->executions, 3);
+    EXPECT_NEAR((l->env->targets[2] - Eigen::Vector3d(0, 0, 1)).norm(), 0.0, 1e-9);
+  }
+  {
     auto l = loop(0, false);  // its node is offered, the planner finds no way there
     const NavigationOutcome o = l->run();
     EXPECT_EQ(o.termination, Termination::planning_failed);

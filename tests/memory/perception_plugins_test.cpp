@@ -361,6 +361,29 @@ TEST(GoalObjectStop, TheLastResortIsTheMostGoalLikeNodeOfTheGoalsKind) {
   EXPECT_NE(twin.reason.find("unlike"), std::string::npos) << twin.reason;
   EXPECT_EQ(resort(", last_resort: true, last_resort_min_visual: 0.9", true).object_node, -1);
   EXPECT_EQ(resort(", last_resort: true", false).object_node, -1) << "no goal object in I_g";
+  EXPECT_EQ(resort(", last_resort: true", false).observation_node, -1) << "last_resort_view is off";
+}
+
+// Without a goal object in I_g, last_resort_view names the view most like I_g.
+TEST(GoalObjectStop, WithoutAGoalObjectTheLastResortIsTheViewMostLikeTheGoalImage) {
+  Inline c("pipeline:\n  stop_criterion: {type: goal_object, last_resort: true, last_resort_view: true}\n");
+  auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
+  MemoryGraph m;
+  m.set_goal({{1, 0}, false, Detection{}, {}, {}, {}});
+  m.add_observation({0, 1}, Pose::from_position_yaw({0, 0, 1}, 0), 0);
+  const int like = m.add_observation({0.9f, 0.1f}, Pose::from_position_yaw({5, 0, 1}, 1.0), 1);
+  m.add_observation({0.5f, 0.5f}, Pose::from_position_yaw({10, 0, 1}, 0), 2);
+  Observation obs;
+  obs.pose = Pose::from_position_yaw({10, 0, 1}, 0);
+  FramePerception f;
+  StopInput in;
+  in.observation = &obs;
+  in.memory = &m;
+  in.perception = &f;
+  const LastResort r = stop->last_resort(in);
+  EXPECT_EQ(r.object_node, -1);
+  EXPECT_EQ(r.observation_node, like) << r.reason;
+  EXPECT_NE(r.reason.find("no goal object"), std::string::npos) << r.reason;
 }
 
 }  // namespace

@@ -131,6 +131,16 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     std::vector<ActionNode> nodes;
     auto generate = [&] {
       nodes.clear();
+      // A last resort at a view: its pose is the one node.
+      if (last_resort.object_node < 0 && last_resort.observation_node >= 0) {
+        const ObservationNode& v = memory.observations()[last_resort.observation_node];
+        ActionNode n;
+        n.viewpoint.position = v.position;
+        n.viewpoint.yaw = v.yaw;
+        n.observation_node = v.id;
+        nodes.push_back(n);
+        return;
+      }
       for (auto& [name, gen] : p.node_generators) {
         auto more = gen->generate(gin);
         nodes.insert(nodes.end(), more.begin(), more.end());
@@ -144,21 +154,22 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
                     nodes.end());
     };
     generate();
-    if (nodes.empty() && last_resort.object_node < 0 && has_memory && p.stop_criterion) {
+    if (nodes.empty() && !last_resort.any() && has_memory && p.stop_criterion) {
       StopInput in;
       in.observation = &obs;
       in.memory = &memory;
       in.perception = &frame;
       in.step = step;
       last_resort = p.stop_criterion->last_resort(in);
-      if (last_resort.object_node >= 0) {
-        perception.insist(last_resort.object_node);
-        generate();
-      }
+      if (last_resort.object_node >= 0) perception.insist(last_resort.object_node);
+      if (last_resort.observation_node >= static_cast<int>(memory.observations().size()))
+        throw Error("stop_criterion: last resort at observation node " + std::to_string(last_resort.observation_node) +
+                    ", which the memory graph does not have");
+      if (last_resort.any()) generate();
     }
     if (nodes.empty())
       return finish(Termination::no_action_nodes,
-                    last_resort.object_node >= 0 ? "no action nodes left (no inspection node for the last resort, " +
+                    last_resort.any() ? "no action nodes left (no inspection node for the last resort, " +
                                                        last_resort.reason + ")"
                                                  : "no action nodes left",
                     step);
@@ -244,6 +255,10 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
                          (obs.pose.position - flown_node.viewpoint.position).norm() <= kViewpointReached;
     if (reached) perception.inspected(flown_node.cluster);
     if (reached && flown_node.cluster == last_resort.object_node && last_resort.object_node >= 0)
+      last_resort_reached = true;
+    if (last_resort.object_node < 0 && last_resort.observation_node >= 0 &&
+        flown_node.observation_node == last_resort.observation_node && !res.interrupted &&
+        (obs.pose.position - flown_node.viewpoint.position).norm() <= kViewpointReached)
       last_resort_reached = true;
     if (options.max_flight_time > 0 && out.flight.flight_time >= options.max_flight_time)
       return finish(Termination::step_limit, "flight-time budget reached", step + 1);

@@ -28,9 +28,13 @@ struct StopInput {
 // no action node left (the space is explored, every suspect inspected), the loop flies to an
 // inspection viewpoint of it and stops there. Ending without a stop cannot succeed, a stop at
 // the most goal-like object may. Not in the paper, whose episodes end on the step limit.
+// A criterion may name an observation node instead (a view like I_g's, when I_g showed no goal
+// object): the loop flies to its pose and stops there.
 struct LastResort {
-  int object_node = -1;  // -1: none (the episode ends with no action nodes left)
-  std::string reason;    // why this node, for the episode record
+  int object_node = -1;       // -1: none
+  int observation_node = -1;  // used when object_node is -1; both -1: the episode ends with no action nodes left
+  std::string reason;         // why this node, for the episode record
+  bool any() const { return object_node >= 0 || observation_node >= 0; }
 };
 
 // Decides when the goal instance is in view and the agent should stop
