@@ -308,36 +308,45 @@ TEST(Navigator, WithNothingLeftTheLastResortIsFlownToAndStoppedAt) {
   }
 }
 
-// A suspect counts an inspection only when a flight ends on its inspection viewpoint: a planner
-// that flies part of the way per decision (1 m legs to a node 3 m away) keeps it on the way,
-// and the two inspections (max_inspections) are the two flights that end there.
-TEST(Navigator, ASuspectIsInspectedWhenAFlightEndsOnItsViewpoint) {
-  Loop l;
-  auto gen = std::make_unique<ExploreThenInspect>();
-  gen->explore_calls = 0;
-  l.p.node_generators.clear();
-  l.p.node_generators.emplace_back("inspect", std::move(gen));
-  auto det = std::make_unique<FixedDetector>();
-  Detection d;
-  d.x0 = 2, d.y0 = 2, d.x1 = 6, d.y1 = 6;
-  d.label = "chair";
-  d.score = 0.9f;
-  det->detections = {d};
-  det->only_first = 2;  // I_g and o_0: one object node
-  l.p.detector = std::move(det);
-  l.p.observation_encoder = std::make_unique<ConstantObservationEncoder>();
-  l.p.object_encoder = std::make_unique<ConstantObjectEncoder>();
-  auto matcher = std::make_unique<FixedMatcher>();
-  matcher->count = 100;
-  l.p.feature_matcher = std::move(matcher);
-  l.p.settings.memory.min_object_pixels = 10;
-  l.p.settings.shortcut.max_inspections = 2;
-  l.planner->max_leg = 1.0;
-  const NavigationOutcome o = l.run();
-  EXPECT_EQ(o.termination, Termination::no_action_nodes);
-  ASSERT_EQ(l.env->executions, 4);  // three legs to the viewpoint, one more flight there
-  EXPECT_NEAR((l.env->targets[2] - Eigen::Vector3d(0, 3, 1)).norm(), 0.0, 1e-9);
-  EXPECT_NEAR((l.env->targets[3] - Eigen::Vector3d(0, 3, 1)).norm(), 0.0, 1e-9);
+// A suspect counts an inspection only when a flight ends on its inspection viewpoint or within
+// task.success_distance of its box: a planner that flies part of the way per decision (1 m legs
+// to a node 3 m away, the box about 3 m from each) keeps it on the way, and the two inspections
+// (max_inspections) are the two flights that end there. With the whole room within reach,
+// every leg counts.
+TEST(Navigator, ASuspectIsInspectedWhenAFlightEndsWhereTheStopCouldFire) {
+  auto run = [](double reach) {
+    Loop l;
+    auto gen = std::make_unique<ExploreThenInspect>();
+    gen->explore_calls = 0;
+    l.p.node_generators.clear();
+    l.p.node_generators.emplace_back("inspect", std::move(gen));
+    auto det = std::make_unique<FixedDetector>();
+    Detection d;
+    d.x0 = 2, d.y0 = 2, d.x1 = 6, d.y1 = 6;
+    d.label = "chair";
+    d.score = 0.9f;
+    det->detections = {d};
+    det->only_first = 2;  // I_g and o_0: one object node
+    l.p.detector = std::move(det);
+    l.p.observation_encoder = std::make_unique<ConstantObservationEncoder>();
+    l.p.object_encoder = std::make_unique<ConstantObjectEncoder>();
+    auto matcher = std::make_unique<FixedMatcher>();
+    matcher->count = 100;
+    l.p.feature_matcher = std::move(matcher);
+    l.p.settings.memory.min_object_pixels = 10;
+    l.p.settings.shortcut.max_inspections = 2;
+    l.p.settings.task.success_distance = reach;
+    l.planner->max_leg = 1.0;
+    const NavigationOutcome o = l.run();
+    EXPECT_EQ(o.termination, Termination::no_action_nodes);
+    EXPECT_EQ(o.object_nodes, 1);
+    return l.env->targets;
+  };
+  const auto legs = run(1.5);
+  ASSERT_EQ(legs.size(), 4u);  // three legs to the viewpoint, one more flight there
+  EXPECT_NEAR((legs[2] - Eigen::Vector3d(0, 3, 1)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((legs[3] - Eigen::Vector3d(0, 3, 1)).norm(), 0.0, 1e-9);
+  EXPECT_EQ(run(100.0).size(), 2u);
 }
 
 }  // namespace

@@ -246,13 +246,18 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     yaw_rate = res.yaw_rate;
     if (!res.frames.empty()) obs = res.frames.back();
     if (res.collided) return finish(Termination::collision, "collision", step + 1);
-    // An inspection viewpoint was reached when an uninterrupted flight ended on it; a planner
-    // that flies a prefix of the way per decision (bspline: up to its commit time) reaches it
-    // only on the last leg. Then, if the stop does not fire at the next decision, the suspect
-    // counts one inspection more (Perception drops it after max_inspections); before stop 24
-    // every leg counted, and bspline dropped a suspect 3 s into the flight towards it.
-    const bool reached = flown_node.kind == ActionNode::Kind::shortcut && !res.interrupted &&
-                         (obs.pose.position - flown_node.viewpoint.position).norm() <= kViewpointReached;
+    // A suspect was inspected when an uninterrupted flight towards its inspection viewpoint
+    // ended on the viewpoint or within task.success_distance of the object's box: the drone
+    // was where the stop could fire. A planner that flies a prefix of the way per decision
+    // (bspline: up to its commit time) gets there on a later leg; before stop 24 every leg
+    // counted, and bspline dropped a suspect about 3 s into the approach. Then, if the stop does
+    // not fire at the next decision, the suspect counts one inspection more (Perception drops it
+    // after max_inspections).
+    const bool reached =
+        flown_node.kind == ActionNode::Kind::shortcut && !res.interrupted &&
+        ((obs.pose.position - flown_node.viewpoint.position).norm() <= kViewpointReached ||
+         (flown_node.cluster >= 0 && flown_node.cluster < static_cast<int>(memory.objects().size()) &&
+          memory.objects()[flown_node.cluster].box.exteriorDistance(obs.pose.position) <= p.settings.task.success_distance));
     if (reached) perception.inspected(flown_node.cluster);
     if (reached && flown_node.cluster == last_resort.object_node && last_resort.object_node >= 0)
       last_resort_reached = true;
