@@ -32,4 +32,7 @@ pipeline:
     shortcut: {type: object_viewpoints}
   selection_policy: {type: memory_greedy}
   trajectory_planner: {type: bspline}
-  stop_criterion: {type: goal_object}
+  # The last resort (docs/perception.md): with no action node left, fly to the most goal-like
+  # object node, or without a goal object in I_g to the view most like I_g, and stop there.
+  # Chosen on the first 30 train episodes (0.70 -> 0.73); fuel and ours inherit it.
+  stop_criterion: {type: goal_object, last_resort: true, last_resort_view: true}
