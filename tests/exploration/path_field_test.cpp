@@ -49,6 +49,43 @@ TEST(SafePathField, GoesAroundWallsThroughTheGap) {
   EXPECT_NEAR(f.astar_length(map, start, goal, 200000), d, 1e-3);
 }
 
+// A start a little below the flight band (min_z 0.5) grows the field from the nearest cell
+// in the band; a start far outside it reaches nothing.
+TEST(SafePathField, AStartJustBelowTheBandReachesTheRoom) {
+  TestGrid map;
+  room_with_wall(map);
+  SafePathField f(options());
+  const V goal(2.05, 1.05, 1.05);
+  f.update(map, V(1.05, 1.05, 0.35), {goal});
+  ASSERT_TRUE(std::isfinite(f.distance(goal)));
+  EXPECT_NEAR(f.distance(goal), std::hypot(1.0, 0.5), 0.25);
+  SafePathField far(options());
+  far.update(map, V(1.05, 1.05, -1.0), {goal});
+  EXPECT_FALSE(std::isfinite(far.distance(goal)));
+}
+
+// A drone already inside the body margin (0.1 m from the wall, radius 0.3) leaves through the
+// blocked cells near it at escape_cost; without the escape nothing is reachable from there. A
+// start in a clear cell is not affected.
+TEST(SafePathField, AStartTooNearAWallEscapesAtACost) {
+  TestGrid map;
+  room_with_wall(map);
+  const V start(2.85, 1.05, 1.05), goal(1.05, 1.05, 1.05);
+  SafePathField f(options());
+  f.update(map, start, {goal});
+  ASSERT_TRUE(std::isfinite(f.distance(goal)));
+  EXPECT_GT(f.distance(goal), 1.8 + 0.1);  // the first cells cost more
+  EXPECT_LT(f.distance(goal), 1.8 + 4 * 0.4);
+  SafePathOptions o = options();
+  o.escape_radius = 0;
+  SafePathField none(o);
+  none.update(map, start, {goal});
+  EXPECT_FALSE(std::isfinite(none.distance(goal)));
+  SafePathField clear(options());
+  clear.update(map, V(2.05, 1.05, 1.05), {goal});
+  EXPECT_NEAR(clear.distance(goal), 1.0, 1e-3);
+}
+
 TEST(SafePathField, KeepsTheBodyMarginAndRespectsUnknownSpace) {
   TestGrid map;
   room_with_wall(map);

@@ -145,7 +145,10 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
     run_ = 1;
   }
   const Eigen::Vector3i s = cell_of(start).cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
-  if (!inside(cell_of(start))) return;
+  // A drone just outside the lattice (below min_z after a low inspection, tracking error) grows
+  // the field from the nearest cell: otherwise every node is unreachable and the episode ends
+  // with no action nodes while the drone could climb back into the band.
+  if (!inside(cell_of(start)) && (center(s) - start).norm() > options_.free_start_radius + options_.cell) return;
   // Targets still to settle (cells not passable can never settle; they are not waited for).
   size_t pending = 0;
   for (const auto& t : targets) {
@@ -188,6 +191,12 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
       options_.unknown_blocked ? std::numeric_limits<float>::infinity() : static_cast<float>(options_.unknown_cost);
   const int reach = static_cast<int>(std::ceil(options_.free_start_radius / options_.cell)) + 1;
   const auto near_start = [&](const Eigen::Vector3i& c) { return ((c - s).array().abs() <= reach).all(); };
+  const bool escaping = options_.escape_radius > 0 && cell_class(map, s) == CellClass::blocked;
+  const auto escape = [&](const Eigen::Vector3i& c) {
+    const Eigen::Vector3d p = center(c);
+    return (p - start).norm() <= options_.escape_radius && p.z() >= options_.min_z && p.z() <= options_.max_z &&
+           map.state(p) == VoxelState::free;
+  };
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<Item>());
     const Item top = heap_.back();
@@ -210,9 +219,11 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
       if (!fresh && dist_[ni] <= top.key) continue;
       CellClass known = class_[ni];
       if (known == CellClass::untested) known = cell_class(map, Eigen::Vector3i(x, y, z) + steps[k].d);
-      if (known == CellClass::blocked) continue;
       float f = 1.0f;
-      if (known != CellClass::clear) {
+      if (known == CellClass::blocked) {
+        if (!escaping || !escape(Eigen::Vector3i(x, y, z) + steps[k].d)) continue;
+        f = static_cast<float>(options_.escape_cost);
+      } else if (known != CellClass::clear) {
         // cost_factor's rule for a cell touching unknown space; its distance test to the start
         // only where the cell can be within free_start_radius (a whole-cell bound per axis).
         const Eigen::Vector3i nc = Eigen::Vector3i(x, y, z) + steps[k].d;

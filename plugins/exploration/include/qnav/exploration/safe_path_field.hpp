@@ -24,6 +24,12 @@ struct SafePathOptions {
   bool unknown_blocked = true;  // false: cells touching unknown space cost unknown_cost per metre
   double unknown_cost = 4.0;
   double free_start_radius = 0.3;  // unknown counts as free this close to the start (the body is there)
+  // A start whose own cell is blocked (the drone is already too near something: under a table
+  // after a low inspection, tracking error) may leave through blocked cells whose centre is
+  // free space, this close to it and at escape_cost per metre; the planner decides how it flies
+  // out. Without it every node is unreachable and the episode ends with no action nodes.
+  double escape_radius = 1.0;
+  double escape_cost = 4.0;
   double max_distance = 40.0;   // the field stops growing here, m
   Eigen::Vector2d extent{30.0, 30.0};  // x, y size of the cached lattice, centred on the first start
 };
