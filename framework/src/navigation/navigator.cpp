@@ -253,17 +253,17 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     // counted, and bspline dropped a suspect about 3 s into the approach. Then, if the stop does
     // not fire at the next decision, the suspect counts one inspection more (Perception drops it
     // after max_inspections).
+    const bool on_viewpoint =
+        !res.interrupted && (obs.pose.position - flown_node.viewpoint.position).norm() <= kViewpointReached;
     const bool reached =
         flown_node.kind == ActionNode::Kind::shortcut && !res.interrupted &&
-        ((obs.pose.position - flown_node.viewpoint.position).norm() <= kViewpointReached ||
+        (on_viewpoint ||
          (flown_node.cluster >= 0 && flown_node.cluster < static_cast<int>(memory.objects().size()) &&
           memory.objects()[flown_node.cluster].box.exteriorDistance(obs.pose.position) <= p.settings.task.success_distance));
     if (reached) perception.inspected(flown_node.cluster);
-    if (reached && flown_node.cluster == last_resort.object_node && last_resort.object_node >= 0)
-      last_resort_reached = true;
-    if (last_resort.object_node < 0 && last_resort.observation_node >= 0 &&
-        flown_node.observation_node == last_resort.observation_node && !res.interrupted &&
-        (obs.pose.position - flown_node.viewpoint.position).norm() <= kViewpointReached)
+    if (last_resort.object_node >= 0 ? reached && flown_node.cluster == last_resort.object_node
+                                     : last_resort.observation_node >= 0 && on_viewpoint &&
+                                           flown_node.observation_node == last_resort.observation_node)
       last_resort_reached = true;
     if (options.max_flight_time > 0 && out.flight.flight_time >= options.max_flight_time)
       return finish(Termination::step_limit, "flight-time budget reached", step + 1);
