@@ -55,6 +55,30 @@ struct DecisionLog final : NavigationObserver {
   std::vector<size_t> memory_objects;
 };
 
+// Perception stages on the loop: a detector that reports one chair (16 pixels at 2 m in the
+// doubles' 8x8 depth; on the first `only_first` images only, -1: all), constant encoders and,
+// with `match_count` >= 0, a matcher that finds that many matches.
+FixedDetector* add_chair_perception(Loop& l, int only_first = -1, int match_count = -1) {
+  auto det = std::make_unique<FixedDetector>();
+  Detection d;
+  d.x0 = 2, d.y0 = 2, d.x1 = 6, d.y1 = 6;
+  d.label = "chair";
+  d.score = 0.9f;
+  det->detections = {d};
+  det->only_first = only_first;
+  FixedDetector* detector = det.get();
+  l.p.detector = std::move(det);
+  l.p.observation_encoder = std::make_unique<ConstantObservationEncoder>();
+  l.p.object_encoder = std::make_unique<ConstantObjectEncoder>();
+  if (match_count >= 0) {
+    auto matcher = std::make_unique<FixedMatcher>();
+    matcher->count = match_count;
+    l.p.feature_matcher = std::move(matcher);
+  }
+  l.p.settings.memory.min_object_pixels = 10;
+  return detector;
+}
+
 TEST(Navigator, StopAtStepZeroFliesNothing) {
   Loop l;
   l.stop->at = 0;
@@ -216,20 +240,7 @@ TEST(Navigator, PerceptionFeedsTheMemoryAndShortcutSuspects) {
   Loop l;
   l.gen->nodes = {Loop::node(0, 1.0)};  // turn in place: every frame sees the object at one place
   l.stop->at = 2;
-  auto det = std::make_unique<FixedDetector>();
-  Detection d;
-  d.x0 = 2, d.y0 = 2, d.x1 = 6, d.y1 = 6;  // 16 pixels at 2 m in the doubles' 8x8 depth
-  d.label = "chair";
-  d.score = 0.9f;
-  det->detections = {d};
-  FixedDetector* detector = det.get();
-  l.p.detector = std::move(det);
-  l.p.observation_encoder = std::make_unique<ConstantObservationEncoder>();
-  l.p.object_encoder = std::make_unique<ConstantObjectEncoder>();
-  auto matcher = std::make_unique<FixedMatcher>();
-  matcher->count = 100;
-  l.p.feature_matcher = std::move(matcher);
-  l.p.settings.memory.min_object_pixels = 10;
+  FixedDetector* detector = add_chair_perception(l, -1, 100);
   DecisionLog log;
   const NavigationOutcome o = l.run(&log);
   EXPECT_EQ(o.termination, Termination::stopped);
@@ -255,16 +266,7 @@ TEST(Navigator, WithNothingLeftTheLastResortIsFlownToAndStoppedAt) {
     auto gen = std::make_unique<ExploreThenInspect>();
     l->p.node_generators.clear();
     l->p.node_generators.emplace_back("explore", std::move(gen));
-    auto det = std::make_unique<FixedDetector>();
-    Detection d;
-    d.x0 = 2, d.y0 = 2, d.x1 = 6, d.y1 = 6;
-    d.label = "chair";
-    d.score = 0.9f;
-    det->detections = {d};
-    l->p.detector = std::move(det);
-    l->p.observation_encoder = std::make_unique<ConstantObservationEncoder>();
-    l->p.object_encoder = std::make_unique<ConstantObjectEncoder>();
-    l->p.settings.memory.min_object_pixels = 10;
+    add_chair_perception(*l);
     l->p.settings.shortcut.recognition_trigger = false;  // only the last resort makes a suspect
     l->p.settings.shortcut.match_trigger = false;
     l->stop->resort.object_node = resort;
@@ -320,20 +322,7 @@ TEST(Navigator, ASuspectIsInspectedWhenAFlightEndsWhereTheStopCouldFire) {
     gen->explore_calls = 0;
     l.p.node_generators.clear();
     l.p.node_generators.emplace_back("inspect", std::move(gen));
-    auto det = std::make_unique<FixedDetector>();
-    Detection d;
-    d.x0 = 2, d.y0 = 2, d.x1 = 6, d.y1 = 6;
-    d.label = "chair";
-    d.score = 0.9f;
-    det->detections = {d};
-    det->only_first = 2;  // I_g and o_0: one object node
-    l.p.detector = std::move(det);
-    l.p.observation_encoder = std::make_unique<ConstantObservationEncoder>();
-    l.p.object_encoder = std::make_unique<ConstantObjectEncoder>();
-    auto matcher = std::make_unique<FixedMatcher>();
-    matcher->count = 100;
-    l.p.feature_matcher = std::move(matcher);
-    l.p.settings.memory.min_object_pixels = 10;
+    add_chair_perception(l, 2, 100);  // I_g and o_0: one object node
     l.p.settings.shortcut.max_inspections = 2;
     l.p.settings.task.success_distance = reach;
     l.planner->max_leg = 1.0;

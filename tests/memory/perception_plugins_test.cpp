@@ -248,25 +248,36 @@ TEST(GoalObjectStop, StopsOnlyNearAGoalLikeDetection) {
   }
 }
 
-// The goal_object stop (with `options` appended to its YAML) on one detection 1 m ahead whose
-// object node has `visual`, `semantic` and `context` features; the goal object's are {0, 1},
-// {1, 0} and {1, 0, 1, 0, 1, 0, 1, 0}.
-StopDecision decide_one_detection(const std::string& options, std::vector<float> visual, std::vector<float> semantic,
-                                  std::vector<float> context) {
+// A goal_object stop with `options` appended to its YAML.
+std::unique_ptr<StopCriterion> goal_object_stop(const std::string& options) {
   Inline c("pipeline:\n  stop_criterion: {type: goal_object" + options + "}\n");
-  auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
-  MemoryGraph m;
-  m.set_goal({{}, true, Detection{}, {0, 1}, {1, 0}, {1, 0, 1, 0, 1, 0, 1, 0}});
-  Observation obs;
-  obs.pose = Pose::from_position_yaw({0, 0, 1}, 0);
-  const int o = m.add_observation({}, obs.pose, 0);
+  return registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
+}
+
+// An object 0.4 m across at x..x+0.4 ahead of a drone at the origin, 10000 box pixels.
+ObjectEvidence evidence_at(double x, std::vector<float> visual, std::vector<float> semantic, std::vector<float> context) {
   ObjectEvidence e;
-  e.box = Eigen::AlignedBox3d(Eigen::Vector3d(0.8, -0.2, 0.5), Eigen::Vector3d(1.2, 0.2, 1.0));
+  e.box = Eigen::AlignedBox3d(Eigen::Vector3d(x, -0.2, 0.5), Eigen::Vector3d(x + 0.4, 0.2, 1.0));
   e.visual = std::move(visual);
   e.semantic = std::move(semantic);
   e.context = std::move(context);
   e.detection.score = 0.9f;
   e.detection.x1 = e.detection.y1 = 100;
+  return e;
+}
+
+// The goal_object stop (with `options` appended to its YAML) on one detection 1 m ahead whose
+// object node has `visual`, `semantic` and `context` features; the goal object's are {0, 1},
+// {1, 0} and {1, 0, 1, 0, 1, 0, 1, 0}.
+StopDecision decide_one_detection(const std::string& options, std::vector<float> visual, std::vector<float> semantic,
+                                  std::vector<float> context) {
+  auto stop = goal_object_stop(options);
+  MemoryGraph m;
+  m.set_goal({{}, true, Detection{}, {0, 1}, {1, 0}, {1, 0, 1, 0, 1, 0, 1, 0}});
+  Observation obs;
+  obs.pose = Pose::from_position_yaw({0, 0, 1}, 0);
+  const int o = m.add_observation({}, obs.pose, 0);
+  const ObjectEvidence e = evidence_at(0.8, std::move(visual), std::move(semantic), std::move(context));
   FramePerception f;
   f.object_nodes = m.add_objects({e}, o, 0);
   f.detections.push_back(e.detection);
@@ -321,23 +332,13 @@ TEST(GoalObjectStop, ARelatedLabelNeedsTheLookAndTheSurroundings) {
 // best look; off by default, and nothing without a goal object in I_g.
 TEST(GoalObjectStop, TheLastResortIsTheMostGoalLikeNodeOfTheGoalsKind) {
   auto resort = [](const std::string& options, bool goal_object) {
-    Inline c("pipeline:\n  stop_criterion: {type: goal_object" + options + "}\n");
-    auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
+    auto stop = goal_object_stop(options);
     MemoryGraph m;
     m.set_goal({{}, goal_object, Detection{}, {0, 1}, {1, 0}, {1, 0, 1, 0, 1, 0, 1, 0}});
     Observation obs;
     obs.pose = Pose::from_position_yaw({0, 0, 1}, 0);
     const int o = m.add_observation({}, obs.pose, 0);
-    auto add = [](double x, std::vector<float> visual, std::vector<float> semantic, std::vector<float> context) {
-      ObjectEvidence e;
-      e.box = Eigen::AlignedBox3d(Eigen::Vector3d(x, -0.2, 0.5), Eigen::Vector3d(x + 0.4, 0.2, 1.0));
-      e.visual = std::move(visual);
-      e.semantic = std::move(semantic);
-      e.context = std::move(context);
-      e.detection.score = 0.9f;
-      e.detection.x1 = e.detection.y1 = 100;
-      return e;
-    };
+    const auto add = evidence_at;
     const std::vector<float> like = {1, 0, 1, 0, 1, 0, 1, 0}, unlike = {0, 1, 0, 1, 0, 1, 1, 0};
     FramePerception f;
     f.object_nodes = m.add_objects({add(1, {0, 1}, {0, 1}, like),                // 0: another kind
@@ -366,8 +367,7 @@ TEST(GoalObjectStop, TheLastResortIsTheMostGoalLikeNodeOfTheGoalsKind) {
 
 // Without a goal object in I_g, last_resort_view names the view most like I_g.
 TEST(GoalObjectStop, WithoutAGoalObjectTheLastResortIsTheViewMostLikeTheGoalImage) {
-  Inline c("pipeline:\n  stop_criterion: {type: goal_object, last_resort: true, last_resort_view: true}\n");
-  auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
+  auto stop = goal_object_stop(", last_resort: true, last_resort_view: true");
   MemoryGraph m;
   m.set_goal({{1, 0}, false, Detection{}, {}, {}, {}});
   m.add_observation({0, 1}, Pose::from_position_yaw({0, 0, 1}, 0), 0);
