@@ -104,8 +104,8 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
   FramePerception frame;
 
   // The last resort (StopCriterion::last_resort): once no action node is left, the object
-  // node the stop would choose; the loop then offers only its inspection nodes and stops when
-  // it has reached one.
+  // node the stop would choose (the loop then offers only its inspection nodes and stops when a
+  // flight has reached one) or a view (its pose is the one node, stopped at on arrival).
   LastResort last_resort;
   bool last_resort_reached = false;
 
@@ -162,8 +162,10 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       in.step = step;
       last_resort = p.stop_criterion->last_resort(in);
       if (last_resort.object_node >= 0) perception.insist(last_resort.object_node);
-      if (last_resort.observation_node >= static_cast<int>(memory.observations().size()))
-        throw Error("stop_criterion: last resort at observation node " + std::to_string(last_resort.observation_node) +
+      if (last_resort.object_node >= static_cast<int>(memory.objects().size()) ||
+          last_resort.observation_node >= static_cast<int>(memory.observations().size()))
+        throw Error("stop_criterion: last resort at object node " + std::to_string(last_resort.object_node) +
+                    " / observation node " + std::to_string(last_resort.observation_node) +
                     ", which the memory graph does not have");
       if (last_resort.any()) generate();
     }
