@@ -111,7 +111,7 @@ class GoalObjectStop final : public qnav::StopCriterion {
       const bool unseen = n.best_context_similarity <= -1.0;
       const bool context = unseen ? !(context_required_ && in.memory->has_context())
                                   : n.best_context_similarity >= min_context_;
-      const bool semantic = !in.memory->has_semantic(n) || n.semantic_similarity >= min_semantic_;
+      const bool semantic = of_goal_kind(*in.memory, n);
       // A related label: I_g's one detection of the goal may carry a confused label, while the
       // node's label is voted over several sightings; only a near-identical look in matching
       // surroundings stands in for the label.
@@ -153,14 +153,12 @@ class GoalObjectStop final : public qnav::StopCriterion {
       os.precision(3);
       os << "the view most like I_g (observation node #" << r.observation_node << ", similarity " << best
          << "; no goal object in I_g)";
-      r.reason = os.str();
-      if (debug_) std::fprintf(stderr, "goal_object: step %d: last resort %s\n", in.step, r.reason.c_str());
-      return r;
+      return described(r, os.str(), in.step);
     }
     int best_tier = -1;
     double best_visual = -2.0;
     for (const qnav::ObjectNode& n : m.objects()) {
-      if (m.has_semantic(n) && n.semantic_similarity < min_semantic_) continue;
+      if (!of_goal_kind(m, n)) continue;
       const double visual = m.recognition_visual(n);
       if (visual < last_resort_visual_) continue;
       const bool ruled_out = n.best_context_similarity > -1.0 && n.best_context_similarity < min_context_;
@@ -175,12 +173,19 @@ class GoalObjectStop final : public qnav::StopCriterion {
     os.precision(3);
     os << n.label << " #" << n.id << " visual " << best_visual << " semantic " << n.semantic_similarity << " context "
        << n.best_context_similarity << (best_tier == 0 ? " (surroundings unlike I_g's)" : "");
-    r.reason = os.str();
-    if (debug_) std::fprintf(stderr, "goal_object: step %d: last resort %s\n", in.step, r.reason.c_str());
-    return r;
+    return described(r, os.str(), in.step);
   }
 
  private:
+  // The semantic test: of the goal object's kind, or no label embeddings to tell.
+  bool of_goal_kind(const qnav::MemoryGraph& m, const qnav::ObjectNode& n) const {
+    return !m.has_semantic(n) || n.semantic_similarity >= min_semantic_;
+  }
+  qnav::LastResort described(qnav::LastResort r, std::string reason, int step) const {
+    r.reason = std::move(reason);
+    if (debug_) std::fprintf(stderr, "goal_object: step %d: last resort %s\n", step, r.reason.c_str());
+    return r;
+  }
   static int pixels(const qnav::Detection& det) {
     if (det.mask.empty()) return static_cast<int>(det.area());
     int n = 0;
