@@ -206,6 +206,52 @@ TEST(MemoryGreedy, ObjectsLikeTheGoalPullTheChoice) {
   EXPECT_EQ(policy->select(in), 1);  // the goal-like object's observation node wins
 }
 
+TEST(MemoryGreedy, KeepsTheLastChoiceUntilReachedOrClearlyBeaten) {
+  Inline c("pipeline:\n  selection_policy: {type: memory_greedy}\n");
+  auto policy = registry().create<SelectionPolicy>(c.stage("pipeline.selection_policy"), c.settings);
+  std::vector<ActionNode> nodes(3);
+  nodes[0].viewpoint.position = {5, 0, 1}, nodes[0].viewpoint.score = 10;
+  nodes[1].viewpoint.position = {-5, 0, 1}, nodes[1].viewpoint.score = 9;
+  nodes[2].viewpoint.position = {0, 9, 1}, nodes[2].viewpoint.score = 0;  // sets the spread: 10
+  SelectionInput in;
+  in.nodes = &nodes;
+  in.pose = Pose::from_position_yaw({0, 0, 1}, 0);
+  EXPECT_EQ(policy->select(in), 0);
+  // A leg later the frontier moved a little: the other node leads by less than half a spread.
+  nodes[0].viewpoint.position = {5.3, 0.2, 1}, nodes[0].viewpoint.score = 8;
+  nodes[1].viewpoint.score = 10;
+  in.pose = Pose::from_position_yaw({1.5, 0, 1}, 0);
+  EXPECT_EQ(policy->select(in), 0);
+  // By more than half a spread: the other node.
+  nodes[0].viewpoint.score = 4;
+  EXPECT_EQ(policy->select(in), 1);
+  nodes[0].viewpoint.score = 8;
+  nodes[1].viewpoint.score = 7;
+  EXPECT_EQ(policy->select(in), 1);  // and that one is kept now
+  nodes[1].viewpoint.score = 10;
+  // The kept node is no longer offered near where it was: the choice is free again.
+  nodes[1].viewpoint.position = {-2, 4, 1};
+  nodes[0].viewpoint.score = 10.2;
+  EXPECT_EQ(policy->select(in), 0);
+  nodes[0].viewpoint.score = 9;  // kept from here on ...
+  EXPECT_EQ(policy->select(in), 0);
+  in.pose = Pose::from_position_yaw({5.1, 0.3, 1}, 0);  // ... until it is reached
+  EXPECT_EQ(policy->select(in), 1);
+  // A shortcut node replaces the kept exploration node at once.
+  in.pose = Pose::from_position_yaw({0, 0, 1}, 0);
+  EXPECT_EQ(policy->select(in), 1);  // node 1 kept
+  nodes[2].kind = ActionNode::Kind::shortcut, nodes[2].cluster = 4;
+  EXPECT_EQ(policy->select(in), 2);
+  // Without commitment the higher score wins every time.
+  Inline free("pipeline:\n  selection_policy: {type: memory_greedy, commit: false}\n");
+  auto greedy = registry().create<SelectionPolicy>(free.stage("pipeline.selection_policy"), free.settings);
+  nodes[2].kind = ActionNode::Kind::exploration;
+  nodes[0].viewpoint.score = 10.2;
+  EXPECT_EQ(greedy->select(in), 0);
+  nodes[1].viewpoint.score = 10.5;
+  EXPECT_EQ(greedy->select(in), 1);
+}
+
 TEST(GoalObjectStop, StopsOnlyNearAGoalLikeDetection) {
   Inline c("pipeline:\n  stop_criterion: {type: goal_object}\n");
   auto stop = registry().create<StopCriterion>(c.stage("pipeline.stop_criterion"), c.settings);
