@@ -88,6 +88,10 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
         qnav::param<double>("tracking_tolerance", 0.2,
                             "continue the last reference when the drone is this close to it, m")
             .range(0.0, 10),
+        qnav::param<double>("emergency_braking", 1.5,
+                            "when braking at agent.a_max to a stop is not clear, brake at this multiple of a_max "
+                            "(a vehicle's thrust margin above its planning limit; 1: no emergency braking)")
+            .range(1.0, 10.0),
         qnav::param<bool>("replan_in_flight", true,
                           "check the part of the reference still to be flown after every frame and take control "
                           "back at once when the map puts a new obstacle on it (FUEL's replanning); false: a "
@@ -105,6 +109,7 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
         tracking_tolerance_(p.get_double("tracking_tolerance")),
         yaw_mode_(p.get<std::string>("yaw")),
         yaw_along_speed_(p.get_double("yaw_along_speed")),
+        emergency_braking_(p.get_double("emergency_braking")),
         replan_in_flight_(p.get<bool>("replan_in_flight")) {
     const qnav::AgentSettings& agent = ctx.settings->agent;
     route_ = qnav::route_options(p, *ctx.settings);
@@ -303,17 +308,38 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     // Fallback 2, a moving drone: brake along the current velocity at a_max to a stop (where
     // that is clear), then decide again from rest. Starting a reference from rest while moving
     // would make the tracker brake at its own limits in whatever direction the error points.
+    // A new obstacle seen late (a door frame coming into view at 2 m/s) may leave no clear
+    // stop at a_max: then at the vehicle's margin above it, before the geometric path from
+    // rest, which the tracker cannot follow from speed (stop 25's one collision).
     if (start.velocity.norm() > 0.1) {
-      Trajectory brake = braking(start);
+      Trajectory brake = braking(start, a_max_);
       if (clear(brake, fits)) {
         ++stats_.braked;
         debug("braking to a stop");
         braking_ = true;
         return deliver(std::move(brake), in.goal, true, &yaw_start, true);
       }
+      if (emergency_braking_ > 1.0) {
+        brake = evasive_braking(start, emergency_braking_ * a_max_, fits);
+        if (brake.samples.size() >= 2) {
+          ++stats_.braked;
+          debug("evasive braking to a stop");
+          braking_ = true;
+          return deliver(std::move(brake), in.goal, true, &yaw_start, true);
+        }
+      }
     }
     // Fallback 3: the geometric path from rest (astar_follower's reference), flown to its end.
     ++stats_.geometric;
+    if (std::getenv("QNAV_DEBUG_PLANNER")) {
+      const bool start_fits = fits(start.position);
+      double free_run = 0.0;
+      if (start.velocity.norm() > 1e-3)
+        for (; free_run < 3.0 && fits(start.position + start.velocity.normalized() * free_run); free_run += 0.05) {}
+      debug("geometric fallback at speed " + std::to_string(start.velocity.norm()) + " (start fits: " +
+            std::to_string(start_fits) + ", clear run along the velocity " + std::to_string(free_run) + " m, start clearance " +
+            std::to_string(start_clearance) + ")");
+    }
     Trajectory t = qnav::time_parametrize(local, in.start.yaw(), in.goal.yaw, timing_);
     last_.samples.clear();
     return t;
@@ -411,22 +437,71 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
 
   // Constant deceleration a_max against the start velocity until at rest (the start
   // acceleration is not continued: braking is the emergency).
-  Trajectory braking(const qnav::BoundaryState& start) const {
+  // Straight along the current velocity at `deceleration` to rest.
+  static Trajectory braking(const qnav::BoundaryState& start, double deceleration) {
     Trajectory t;
     const double v0 = start.velocity.norm();
     const Vec3 dir = start.velocity / v0;
-    const double T = v0 / a_max_;
+    const double T = v0 / deceleration;
     const int n = std::max(2, static_cast<int>(std::ceil(T / kSampleDt)));
     for (int k = 0; k <= n; ++k) {
       TrajectorySample x;
       x.t = T * k / n;
-      const double v = v0 - a_max_ * x.t;
-      x.position = start.position + dir * (v0 * x.t - 0.5 * a_max_ * x.t * x.t);
+      const double v = v0 - deceleration * x.t;
+      x.position = start.position + dir * (v0 * x.t - 0.5 * deceleration * x.t * x.t);
       x.velocity = dir * v;
-      x.acceleration = k < n ? Vec3(-dir * a_max_) : Vec3::Zero();
+      x.acceleration = k < n ? Vec3(-dir * deceleration) : Vec3::Zero();
       t.samples.push_back(x);
     }
     return t;
+  }
+
+  // A stop at `deceleration` that steers while it brakes: a constant acceleration of that size
+  // in one of a set of directions (each with a component against the velocity) until the
+  // speed is smallest, then straight braking; the clear one whose samples keep the largest
+  // ESDF distance, or no samples when none is clear. The straight stop is among them.
+  template <class Fits>
+  Trajectory evasive_braking(const qnav::BoundaryState& start, double deceleration, const Fits& fits) const {
+    const Vec3 v0 = start.velocity;
+    std::vector<Vec3> directions{-v0.normalized()};
+    for (int e = -1; e <= 1; ++e)
+      for (int k = 0; k < 16; ++k) {
+        const double az = 2 * M_PI * k / 16, el = e * M_PI / 6;
+        directions.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      }
+    Trajectory best;
+    double best_clearance = -1e9;
+    for (const Vec3& d : directions) {
+      const Vec3 a = d * deceleration;
+      if (a.dot(v0) >= -1e-9) continue;  // must slow the drone down
+      const double t1 = -v0.dot(a) / a.squaredNorm();  // the speed is smallest here
+      Trajectory t;
+      const int n1 = std::max(2, static_cast<int>(std::ceil(t1 / kSampleDt)));
+      for (int k = 0; k <= n1; ++k) {
+        TrajectorySample x;
+        x.t = t1 * k / n1;
+        x.position = start.position + v0 * x.t + 0.5 * a * x.t * x.t;
+        x.velocity = v0 + a * x.t;
+        x.acceleration = a;
+        t.samples.push_back(x);
+      }
+      const TrajectorySample turn = t.samples.back();
+      if (turn.velocity.norm() > 1e-6) {
+        qnav::BoundaryState rest{turn.position, turn.velocity, Vec3::Zero()};
+        Trajectory stop = braking(rest, deceleration);
+        for (size_t k = 1; k < stop.samples.size(); ++k) {
+          stop.samples[k].t += turn.t;
+          t.samples.push_back(stop.samples[k]);
+        }
+      } else {
+        t.samples.back().acceleration.setZero();
+      }
+      if (!clear(t, fits)) continue;
+      double c = 1e9;
+      for (const auto& x : t.samples) c = std::min(c, esdf_.distance(x.position));
+      if (c > best_clearance) best_clearance = c, best = std::move(t);
+    }
+    return best;
   }
 
   // Every 5 cm of the reference keeps the body clear of occupied (and unknown) voxels.
@@ -506,6 +581,7 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
   double knot_interval_, esdf_margin_, tracking_tolerance_;
   std::string yaw_mode_;
   double yaw_along_speed_;
+  double emergency_braking_;  // a multiple of a_max_ for the second braking try
   bool replan_in_flight_;
   bool braking_ = false;  // the last plan is fallback 2, braking to rest
   qnav::ReferenceWatch watch_;

@@ -266,6 +266,39 @@ TEST(BsplinePlanner, TakesControlBackWhenAnObstacleAppearsOnTheCommittedPartInFl
   }
 }
 
+TEST(BsplinePlanner, BrakesHarderWhenAWallAppearsTooNearToStopAtAMax) {
+  // At 2 m/s a wall whose face is 1 m ahead: a stop at a_max (2 m/s^2) takes 1 m, and the body
+  // needs 0.3 m more (radius, margin, half a voxel); nothing within a_max avoids it (the opening
+  // is far to the side). A stop at 1.5 a_max takes 0.67 m.
+  TestGrid map;
+  test::free_room(map, V(10, 4, 2.5));
+  map.set(V(4.0, 0, 0), V(4.2, 3.2, 2.5), VoxelState::occupied);
+  PlannerInput in;
+  in.start = Pose::from_position_yaw(V(3, 1, 1.2), 0.0);
+  in.start_velocity = V(2, 0, 0);
+  in.goal.position = V(6, 1, 1.2);
+  in.map = &map;
+  const Settings s;
+  const Trajectory t = planner("bspline")->plan(in);
+  ASSERT_GE(t.samples.size(), 2u);
+  EXPECT_NEAR((t.samples.front().velocity - in.start_velocity).norm(), 0.0, 1e-9);  // from the state it is in
+  EXPECT_NEAR(t.samples.back().velocity.norm(), 0.0, 1e-9);                          // to rest
+  EXPECT_LE(t.commit_time, 0.0);                                                     // flown to its end
+  double a = 0;
+  for (const auto& x : t.samples) {
+    ASSERT_TRUE(body_fits(map, x.position, MapSafety{s.agent.body_radius, false, in.start.position}))
+        << "t=" << x.t << " " << x.position.transpose();
+    a = std::max(a, x.acceleration.norm());
+  }
+  EXPECT_GT(a, s.agent.a_max + 0.5);       // harder than a_max ...
+  EXPECT_LE(a, 1.5 * s.agent.a_max + 1e-9);  // ... within emergency_braking x a_max
+  // Without emergency braking the last fallback is the geometric path from rest: the drone,
+  // still at 2 m/s, is not where that reference says it is.
+  const Trajectory g = planner("bspline", YAML::Load("{emergency_braking: 1.0}"))->plan(in);
+  ASSERT_GE(g.samples.size(), 2u);
+  EXPECT_NEAR(g.samples.front().velocity.norm(), 0.0, 1e-9);
+}
+
 TEST(BsplinePlanner, FallsBackWhenTheFrontEndFails) {
   TestGrid map;
   test::wall_room(map, 1.0);
