@@ -183,6 +183,36 @@ TEST(FrontierViewpoints, AViewAlreadyTakenIsNotOfferedAgain) {
       EXPECT_GT(std::abs(std::remainder(n.viewpoint.yaw - turned.yaw, 2 * M_PI)), viewpoint_options().looked_yaw);
 }
 
+TEST(FrontierViewpoints, FrontierCellsThatStayAfterBeingInViewGoDormant) {
+  // The camera at the middle of the seen half looks east at the frontier three times and the
+  // map does not change (what lies beyond cannot be seen: a gap, a grazing surface, the inside
+  // of furniture). From then on its cells draw no viewpoints; with dormant_views 0 they do.
+  TestGrid map;
+  half_seen_room(map);
+  const Pose looking = Pose::from_position_yaw(V(2.05, 2.05, 1.25), 0.0);
+  auto exploration_nodes = [](const std::vector<ActionNode>& nodes) {
+    return std::count_if(nodes.begin(), nodes.end(), [](const ActionNode& n) { return n.cluster >= 0; });
+  };
+  for (const int views : {3, 0}) {
+    FrontierViewpointOptions o = viewpoint_options();
+    o.dormant_views = views;
+    FrontierViewpoints gen(o);
+    for (int k = 0; k < 2; ++k) EXPECT_GT(exploration_nodes(gen.generate(map, looking)), 0) << "view " << k;
+    EXPECT_EQ(gen.dormant_count(), 0u);
+    const auto third = gen.generate(map, looking);
+    EXPECT_EQ(exploration_nodes(third) == 0, views == 3) << "dormant_views " << views;
+    EXPECT_EQ(gen.dormant_count() > 0, views == 3);
+  }
+  // Cells out of the frustum are not counted: looking west, the east frontier stays awake.
+  FrontierViewpoints gen(viewpoint_options());
+  const Pose away = Pose::from_position_yaw(V(2.05, 2.05, 1.25), M_PI);
+  for (int k = 0; k < 4; ++k) gen.generate(map, away);
+  const auto nodes = gen.generate(map, away);
+  EXPECT_TRUE(std::any_of(nodes.begin(), nodes.end(), [](const ActionNode& n) {
+    return n.cluster >= 0 && std::cos(n.viewpoint.yaw) > 0.5;  // a view east
+  }));
+}
+
 TEST(FrontierCentroids, GiveOneReachableNodePerCluster) {
   TestGrid map;
   half_seen_room(map);
