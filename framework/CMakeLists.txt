@@ -14,6 +14,7 @@ add_library(qnav SHARED
   src/dataset_check.cpp
   src/progress.cpp
   src/navigation/navigator.cpp
+  src/navigation/node_commitment.cpp
   src/memory/memory_graph.cpp
   src/memory/object_box.cpp
   src/memory/perception.cpp

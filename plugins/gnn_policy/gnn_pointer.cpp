@@ -2,6 +2,10 @@
 // Policy"): the memory-graph encoder (Eq. 6-9) and the pointer-network decoder give
 // π(v_i | o_t) over the offered action nodes, and the drone flies to the most probable one
 // (or one drawn from π). A thin adapter over libqnav_gnn, which `qnav train` trains.
+// In argmax mode the node chosen last is kept until it is reached or clearly beaten
+// (qnav/navigation/node_commitment.hpp, on π's values): the paper's policy flies each chosen
+// node to its end, and with bspline, which re-plans every 1.5 s of flight, a fresh argmax at
+// every re-plan swaps between near-equal nodes. `commit: false` is the earlier rule.
 #include <algorithm>
 #include <functional>
 #include <memory>
@@ -12,6 +16,7 @@
 #include "qnav/gnn_policy/checkpoint_path.hpp"
 #include "qnav/gnn_policy/policy_graph.hpp"
 #include "qnav/gnn_policy/policy_net.hpp"
+#include "qnav/navigation/node_commitment.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/selection_policy.hpp"
 
@@ -29,7 +34,7 @@ class GnnPointer final : public qnav::SelectionPolicy {
  public:
   static qnav::ParamList parameters() {
     const GnnPointerOptions d;
-    return {
+    qnav::ParamList list{
         qnav::param<std::string>("checkpoint", d.checkpoint,
                                  "checkpoint from 'qnav train' (a path, or a file name in checkpoints/gnn_pointer/; "
                                  "empty: ours.pt, the full method's)"),
@@ -37,11 +42,16 @@ class GnnPointer final : public qnav::SelectionPolicy {
             .one_of({"argmax", "sample"}),
         qnav::param<int>("seed", d.seed, "mode sample: seed, mixed with each episode's start pose").range(0, 1 << 30),
     };
+    // mode argmax only; the policy itself knows no shortcut priority.
+    const qnav::ParamList commit = qnav::NodeCommitment::parameters();
+    list.insert(list.end(), commit.begin(), commit.end());
+    return list;
   }
 
   GnnPointer(const qnav::Params& p, const qnav::PluginContext& ctx)
       : key_(ctx.key_path), sample_(p.get<std::string>("mode") == "sample"), seed_(p.get_int("seed")),
-        step_limit_(ctx.settings->task.step_limit) {
+        step_limit_(ctx.settings->task.step_limit),
+        commitment_(qnav::NodeCommitment::options(p, false)) {
     try {
       checkpoint_ = qnav::gnn::resolve_checkpoint(p.get<std::string>("checkpoint")).string();
       net_ = std::make_unique<PolicyNet>(PolicyNet::load(checkpoint_));
@@ -64,7 +74,12 @@ class GnnPointer final : public qnav::SelectionPolicy {
     }
     const auto out = net_->evaluate(graph);
     const auto& p = out.probabilities;
-    if (!sample_) return static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
+    if (!sample_) {
+      const int best = static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
+      const std::vector<double> value(p.begin(), p.end());
+      const auto [lo, hi] = std::minmax_element(value.begin(), value.end());
+      return commitment_.choose(in, value, std::max(*hi - *lo, 1e-9), best);
+    }
     // One generator per episode, seeded by the start pose, so sampled runs repeat whatever
     // order worker processes take the episodes in.
     if (in.step == 0 && last_step_ != 0) {
@@ -75,7 +90,10 @@ class GnnPointer final : public qnav::SelectionPolicy {
     std::discrete_distribution<int> pick(p.begin(), p.end());
     return pick(rng_);
   }
-  void reset() override { last_step_ = -1; }
+  void reset() override {
+    last_step_ = -1;
+    commitment_.reset();
+  }
 
  private:
   std::string key_, checkpoint_;
@@ -84,6 +102,7 @@ class GnnPointer final : public qnav::SelectionPolicy {
   int last_step_ = -1;
   std::mt19937_64 rng_;
   std::unique_ptr<PolicyNet> net_;
+  qnav::NodeCommitment commitment_;
 };
 
 }  // namespace

@@ -1,6 +1,11 @@
 // selection_policy "greedy_score": the action node with the highest score S(V_i) (Eq. 3 / 4).
 // The heuristic stand-in for the learned pointer-network policy, so exploration can be
-// evaluated on its own.
+// evaluated on its own. The node chosen last is kept until it is reached or clearly beaten
+// (qnav/navigation/node_commitment.hpp; `commit: false` is the pure greedy rule).
+#include <algorithm>
+#include <vector>
+
+#include "qnav/navigation/node_commitment.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/selection_policy.hpp"
 
@@ -9,15 +14,26 @@ namespace {
 class GreedyScore final : public qnav::SelectionPolicy {
  public:
   static qnav::ParamList parameters() {
-    return {qnav::param<bool>("prefer_shortcut", true, "a shortcut node beats any exploration node")};
+    qnav::ParamList list{qnav::param<bool>("prefer_shortcut", true, "a shortcut node beats any exploration node")};
+    const qnav::ParamList commit = qnav::NodeCommitment::parameters();
+    list.insert(list.end(), commit.begin(), commit.end());
+    return list;
   }
-  GreedyScore(const qnav::Params& p, const qnav::PluginContext&) : prefer_shortcut_(p.get<bool>("prefer_shortcut")) {}
+  GreedyScore(const qnav::Params& p, const qnav::PluginContext&)
+      : prefer_shortcut_(p.get<bool>("prefer_shortcut")),
+        commitment_(qnav::NodeCommitment::options(p, prefer_shortcut_)) {}
+  void reset() override { commitment_.reset(); }
   int select(const qnav::SelectionInput& in) override {
+    const auto& nodes = *in.nodes;
+    if (nodes.empty()) return -1;
+    std::vector<double> value(nodes.size());
     int best = -1;
-    for (int i = 0; i < static_cast<int>(in.nodes->size()); ++i) {
-      if (best < 0 || better((*in.nodes)[i], (*in.nodes)[best])) best = i;
+    for (int i = 0; i < static_cast<int>(nodes.size()); ++i) {
+      value[i] = nodes[i].viewpoint.score;
+      if (best < 0 || better(nodes[i], nodes[best])) best = i;
     }
-    return best;
+    const auto [lo, hi] = std::minmax_element(value.begin(), value.end());
+    return commitment_.choose(in, value, std::max(*hi - *lo, 1e-9), best);
   }
 
  private:
@@ -26,6 +42,7 @@ class GreedyScore final : public qnav::SelectionPolicy {
     return a.viewpoint.score > b.viewpoint.score;
   }
   bool prefer_shortcut_;
+  qnav::NodeCommitment commitment_;
 };
 
 }  // namespace

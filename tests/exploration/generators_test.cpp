@@ -178,39 +178,55 @@ TEST(FrontierViewpoints, AViewAlreadyTakenIsNotOfferedAgain) {
   const Viewpoint turned = turn->viewpoint;
   gen.generate(map, Pose::from_position_yaw(start.position, turned.yaw));
   const auto back = gen.generate(map, start);
-  for (const auto& n : back)
-    if (n.cluster < 0 && n.path_length == 0.0)
+  for (const auto& n : back) {
+    if (n.cluster < 0 && n.path_length == 0.0) {
       EXPECT_GT(std::abs(std::remainder(n.viewpoint.yaw - turned.yaw, 2 * M_PI)), viewpoint_options().looked_yaw);
+    }
+  }
 }
 
 TEST(FrontierViewpoints, FrontierCellsThatStayAfterBeingInViewGoDormant) {
-  // The camera at the middle of the seen half looks east at the frontier three times and the
-  // map does not change (what lies beyond cannot be seen: a gap, a grazing surface, the inside
-  // of furniture). From then on its cells draw no viewpoints; with dormant_views 0 they do.
+  // The camera 1 m before the frontier looks east at it three times and the map does not change
+  // (what lies beyond cannot be seen: a gap, a grazing surface, the inside of furniture). From
+  // then on the cells it saw count no IG and need no cover; with dormant_views 0 they do.
   TestGrid map;
   half_seen_room(map);
-  const Pose looking = Pose::from_position_yaw(V(2.05, 2.05, 1.25), 0.0);
-  auto exploration_nodes = [](const std::vector<ActionNode>& nodes) {
-    return std::count_if(nodes.begin(), nodes.end(), [](const ActionNode& n) { return n.cluster >= 0; });
+  const Pose looking = Pose::from_position_yaw(V(3.05, 2.05, 1.25), 0.0);
+  auto exploration_ig = [](const std::vector<ActionNode>& nodes) {
+    double ig = 0;
+    for (const auto& n : nodes)
+      if (n.cluster >= 0) ig += n.information;
+    return ig;
   };
   for (const int views : {3, 0}) {
     FrontierViewpointOptions o = viewpoint_options();
+    o.gain_scale = GainScale::frontier_cells;
     o.dormant_views = views;
     FrontierViewpoints gen(o);
-    for (int k = 0; k < 2; ++k) EXPECT_GT(exploration_nodes(gen.generate(map, looking)), 0) << "view " << k;
+    gen.generate(map, looking);
+    const double before = exploration_ig(gen.generate(map, looking));
+    EXPECT_GT(before, 0);
     EXPECT_EQ(gen.dormant_count(), 0u);
-    const auto third = gen.generate(map, looking);
-    EXPECT_EQ(exploration_nodes(third) == 0, views == 3) << "dormant_views " << views;
-    EXPECT_EQ(gen.dormant_count() > 0, views == 3);
+    const double after = exploration_ig(gen.generate(map, looking));
+    if (views == 3) {
+      EXPECT_GT(gen.dormant_count(), 0u);
+      EXPECT_LT(after, before);
+    } else {
+      EXPECT_EQ(gen.dormant_count(), 0u);
+      EXPECT_EQ(after, before);
+    }
   }
-  // Cells out of the frustum are not counted: looking west, the east frontier stays awake.
-  FrontierViewpoints gen(viewpoint_options());
-  const Pose away = Pose::from_position_yaw(V(2.05, 2.05, 1.25), M_PI);
-  for (int k = 0; k < 4; ++k) gen.generate(map, away);
-  const auto nodes = gen.generate(map, away);
-  EXPECT_TRUE(std::any_of(nodes.begin(), nodes.end(), [](const ActionNode& n) {
-    return n.cluster >= 0 && std::cos(n.viewpoint.yaw) > 0.5;  // a view east
-  }));
+  // Cells out of the frustum, or farther than dormant_range, are not counted.
+  for (const Pose& away : {Pose::from_position_yaw(V(3.05, 2.05, 1.25), M_PI), Pose::from_position_yaw(V(1.05, 2.05, 1.25), 0.0)}) {
+    FrontierViewpointOptions o = viewpoint_options();
+    o.dormant_range = 2.0;
+    FrontierViewpoints gen(o);
+    for (int k = 0; k < 4; ++k) gen.generate(map, away);
+    const auto nodes = gen.generate(map, away);
+    EXPECT_TRUE(std::any_of(nodes.begin(), nodes.end(), [](const ActionNode& n) {
+      return n.cluster >= 0 && std::cos(n.viewpoint.yaw) > 0.5 && n.viewpoint.position.x() > 2.5;  // a view east, near the frontier
+    })) << away.position.transpose();
+  }
 }
 
 TEST(FrontierCentroids, GiveOneReachableNodePerCluster) {
@@ -332,6 +348,29 @@ TEST(FuelTourPolicy, ToursTheClustersPrefersShortcutsAndReportsItsPlan) {
   in.map = nullptr;
   in.step = 2;
   EXPECT_EQ(policy->select(in), 2);
+}
+
+TEST(GreedyScorePolicy, KeepsItsChoiceWhileTheScoresFlipAndIsGreedyWithoutCommit) {
+  const Settings settings;
+  std::vector<ActionNode> nodes(3);
+  nodes[0].viewpoint.position = V(6, 2, 1.2), nodes[0].viewpoint.score = 10;
+  nodes[1].viewpoint.position = V(1, 2, 1.2), nodes[1].viewpoint.score = 9;
+  nodes[2].viewpoint.position = V(4, 0.5, 1.2), nodes[2].viewpoint.score = 0;
+  for (const bool commit : {true, false}) {
+    StageConfig sc = StageConfig::of_type("greedy_score");
+    sc.key_path = "pipeline.selection_policy";
+    sc.node["commit"] = commit;
+    auto policy = registry().create<SelectionPolicy>(sc, settings);
+    SelectionInput in;
+    in.nodes = &nodes;
+    in.pose = Pose::from_position_yaw(V(3.5, 2, 1.2), 0);
+    nodes[0].viewpoint.score = 10, nodes[1].viewpoint.score = 9;
+    EXPECT_EQ(policy->select(in), 0);
+    // A leg later the two near-equal nodes swap: greedy flips, the committed policy flies on.
+    in.pose = Pose::from_position_yaw(V(4.5, 2, 1.2), 0);
+    nodes[0].viewpoint.score = 9, nodes[1].viewpoint.score = 10;
+    EXPECT_EQ(policy->select(in), commit ? 0 : 1) << "commit " << commit;
+  }
 }
 
 TEST(NearestPolicy, ChoosesTheShortestSafePathAndPrefersShortcuts) {
