@@ -50,7 +50,8 @@ std::map<std::uint64_t, std::vector<char>> FrontierViewpoints::update_dormant(co
         const Eigen::Vector3i key = voxel_key(q, options_.clustering.sample_cell);
         if (seen.count({key.x(), key.y(), key.z()})) continue;
         const Eigen::Vector3d d = q - here;
-        if (d.norm() <= options_.frustum.range && options_.frustum.contains(d, c, s) && line_of_sight(map, here, q, false))
+        if (d.norm() <= std::min(options_.dormant_range, options_.frustum.range) && options_.frustum.contains(d, c, s) &&
+            line_of_sight(map, here, q, false))
           seen.insert({key.x(), key.y(), key.z()});
       }
     for (const auto& [x, y, z] : seen) ++views_[Eigen::Vector3i(x, y, z)];

@@ -65,6 +65,9 @@ struct FrontierViewpointOptions {
   // at the cluster_sample lattice. 0: never dormant (the earlier rule; stop 24's runs spent
   // up to 300 s of flight re-visiting one corner whose cluster changed by a few cells per look).
   int dormant_views = 3;
+  // A view counts only this near (m): a cell near the sensor's range keeps its unknown
+  // neighbours beyond the range however often it is in view.
+  double dormant_range = 2.0;
   bool connect_observation_nodes = true;
   SafePathOptions path;           // also gives the flight band (min_z, max_z)
   ViewpointWeights weights;
