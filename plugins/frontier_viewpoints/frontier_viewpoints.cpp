@@ -45,7 +45,7 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
                              "is not offered again, m; 0: offer it whenever its IG counts")
                    .range(0.0, 10),
                param<double>("looked_yaw_deg", 7.5, "yaw tolerance of looked_radius, degrees").range(0.0, 180),
-               param<int>("dormant_views", 3,
+               param<int>("dormant_views", 0,
                           "a frontier cell in view at this many decisions that stays a frontier is dormant: no IG, "
                           "no viewpoints (0: never)")
                    .range(0, 1000),

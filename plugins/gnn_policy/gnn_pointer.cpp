@@ -43,7 +43,7 @@ class GnnPointer final : public qnav::SelectionPolicy {
         qnav::param<int>("seed", d.seed, "mode sample: seed, mixed with each episode's start pose").range(0, 1 << 30),
     };
     // mode argmax only; the policy itself knows no shortcut priority.
-    const qnav::ParamList commit = qnav::NodeCommitment::parameters();
+    const qnav::ParamList commit = qnav::NodeCommitment::parameters(true);
     list.insert(list.end(), commit.begin(), commit.end());
     return list;
   }

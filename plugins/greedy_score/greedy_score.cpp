@@ -1,7 +1,8 @@
 // selection_policy "greedy_score": the action node with the highest score S(V_i) (Eq. 3 / 4).
 // The heuristic stand-in for the learned pointer-network policy, so exploration can be
-// evaluated on its own. The node chosen last is kept until it is reached or clearly beaten
-// (qnav/navigation/node_commitment.hpp; `commit: false` is the pure greedy rule).
+// evaluated on its own. With `commit: true` the node chosen last is kept until it is reached
+// or clearly beaten (qnav/navigation/node_commitment.hpp). Off by default: on the exploration
+// benchmark it changed AUC by -0.007 (astar_follower) and -0.008 (bspline), within the noise.
 #include <algorithm>
 #include <vector>
 
@@ -15,7 +16,7 @@ class GreedyScore final : public qnav::SelectionPolicy {
  public:
   static qnav::ParamList parameters() {
     qnav::ParamList list{qnav::param<bool>("prefer_shortcut", true, "a shortcut node beats any exploration node")};
-    const qnav::ParamList commit = qnav::NodeCommitment::parameters();
+    const qnav::ParamList commit = qnav::NodeCommitment::parameters(false);
     list.insert(list.end(), commit.begin(), commit.end());
     return list;
   }

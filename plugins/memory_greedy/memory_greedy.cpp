@@ -34,7 +34,7 @@ class MemoryGreedy final : public qnav::SelectionPolicy {
                param<double>("min_similarity", 0.3, "object nodes less similar to the goal object than this give no bonus")
                    .range(-1.0, 0.99),
     };
-    const qnav::ParamList commit = qnav::NodeCommitment::parameters();
+    const qnav::ParamList commit = qnav::NodeCommitment::parameters(true);
     list.insert(list.end(), commit.begin(), commit.end());
     return list;
   }

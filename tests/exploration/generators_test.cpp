@@ -350,7 +350,7 @@ TEST(FuelTourPolicy, ToursTheClustersPrefersShortcutsAndReportsItsPlan) {
   EXPECT_EQ(policy->select(in), 2);
 }
 
-TEST(GreedyScorePolicy, KeepsItsChoiceWhileTheScoresFlipAndIsGreedyWithoutCommit) {
+TEST(GreedyScorePolicy, WithCommitKeepsItsChoiceWhileTheScoresFlip) {
   const Settings settings;
   std::vector<ActionNode> nodes(3);
   nodes[0].viewpoint.position = V(6, 2, 1.2), nodes[0].viewpoint.score = 10;

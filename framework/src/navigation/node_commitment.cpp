@@ -2,9 +2,9 @@
 
 namespace qnav {
 
-ParamList NodeCommitment::parameters() {
+ParamList NodeCommitment::parameters(bool commit_default) {
   return {
-      param<bool>("commit", true, "keep flying to the node chosen last while it is offered and not reached"),
+      param<bool>("commit", commit_default, "keep flying to the node chosen last while it is offered and not reached"),
       param<double>("commit_radius", 1.0, "an offered node of the same kind this near the last choice's viewpoint continues it, m")
           .range(0.0, 100),
       param<double>("reached_distance", 0.5, "the last choice is reached within this distance, m").range(0.0, 100),

@@ -27,9 +27,9 @@ struct CommitmentOptions {
 
 class NodeCommitment {
  public:
-  // The parameters `commit`, `commit_radius`, `reached_distance`, `switch_margin` and
-  // `max_commit_decisions`, for a policy's parameters().
-  static ParamList parameters();
+  // The parameters `commit` (default `commit_default`), `commit_radius`, `reached_distance`,
+  // `switch_margin` and `max_commit_decisions`, for a policy's parameters().
+  static ParamList parameters(bool commit_default);
   static CommitmentOptions options(const Params& p, bool prefer_shortcut);
 
   explicit NodeCommitment(const CommitmentOptions& options) : options_(options) {}

@@ -64,7 +64,7 @@ struct FrontierViewpointOptions {
   // cell is dormant: it no longer counts towards IG nor draws viewpoints. Cells are tracked
   // at the cluster_sample lattice. 0: never dormant (the earlier rule; stop 24's runs spent
   // up to 300 s of flight re-visiting one corner whose cluster changed by a few cells per look).
-  int dormant_views = 3;
+  int dormant_views = 0;
   // A view counts only this near (m): a cell near the sensor's range keeps its unknown
   // neighbours beyond the range however often it is in view.
   double dormant_range = 2.0;
