@@ -11,5 +11,8 @@ task:
   step_limit: 5000
   max_flight_time: 240
 pipeline:
+  # The same policy for the three planners: greedy_score keeping its last choice until it is
+  # reached or clearly beaten (commit; docs/trajectory_planning.md, "Re-measured, stop 25").
+  selection_policy: {type: greedy_score, commit: true}
   trajectory_planner: {type: bspline}
   stop_criterion: {type: oracle_success, oracle: true}
