@@ -89,8 +89,8 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
                             "continue the last reference when the drone is this close to it, m")
             .range(0.0, 10),
         qnav::param<double>("emergency_braking", 1.5,
-                            "when braking at agent.a_max to a stop is not clear, brake at this multiple of a_max "
-                            "(a vehicle's thrust margin above its planning limit; 1: no emergency braking)")
+                            "when no stop (straight or steering) at agent.a_max is clear, a steering stop at this "
+                            "multiple of a_max (a vehicle's thrust margin above its planning limit; 1: never beyond a_max)")
             .range(1.0, 10.0),
         qnav::param<bool>("replan_in_flight", true,
                           "check the part of the reference still to be flown after every frame and take control "
@@ -309,8 +309,9 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     // that is clear), then decide again from rest. Starting a reference from rest while moving
     // would make the tracker brake at its own limits in whatever direction the error points.
     // A new obstacle seen late (a door frame coming into view at 2 m/s) may leave no clear
-    // stop at a_max: then at the vehicle's margin above it, before the geometric path from
-    // rest, which the tracker cannot follow from speed (stop 25's one collision).
+    // straight stop at a_max: then a stop that steers while it brakes, within a_max, then at
+    // the vehicle's margin above it, before the geometric path from rest, which the tracker
+    // cannot follow from speed (stop 25's one collision).
     if (start.velocity.norm() > 0.1) {
       Trajectory brake = braking(start, a_max_);
       if (clear(brake, fits)) {
@@ -319,14 +320,15 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
         braking_ = true;
         return deliver(std::move(brake), in.goal, true, &yaw_start, true);
       }
-      if (emergency_braking_ > 1.0) {
-        brake = evasive_braking(start, emergency_braking_ * a_max_, fits);
-        if (brake.samples.size() >= 2) {
-          ++stats_.braked;
-          debug("evasive braking to a stop");
-          braking_ = true;
-          return deliver(std::move(brake), in.goal, true, &yaw_start, true);
-        }
+      // Steering while braking, within a_max first; beyond it only when nothing within is clear.
+      for (const double deceleration : {a_max_, emergency_braking_ * a_max_}) {
+        if (deceleration > a_max_ && emergency_braking_ <= 1.0) break;
+        brake = evasive_braking(start, deceleration, fits);
+        if (brake.samples.size() < 2) continue;
+        ++stats_.braked;
+        debug(deceleration > a_max_ ? "evasive braking beyond a_max" : "evasive braking");
+        braking_ = true;
+        return deliver(std::move(brake), in.goal, true, &yaw_start, true);
       }
     }
     // Fallback 3: the geometric path from rest (astar_follower's reference), flown to its end.

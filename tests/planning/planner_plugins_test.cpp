@@ -299,6 +299,37 @@ TEST(BsplinePlanner, BrakesHarderWhenAWallAppearsTooNearToStopAtAMax) {
   EXPECT_NEAR(g.samples.front().velocity.norm(), 0.0, 1e-9);
 }
 
+TEST(BsplinePlanner, SteersWhileBrakingWithinAMaxBeforeBrakingHarder) {
+  // At 2 m/s along y = 0.7, a wall ahead from y = 0.9 (its face 1 m ahead) leaves 0.2 m beside
+  // the body where 0.25 m is needed: the straight stop at a_max ends at the wall's face. A stop
+  // that drifts 0.1 m to the side while it brakes is clear within a_max (a straight one at
+  // 1.5 a_max would be too, but is not needed). The pocket beside the wall is closed 0.5 m
+  // behind it; the way on is round the wall's far end.
+  TestGrid map;
+  test::free_room(map, V(10, 4, 2.5));
+  map.set(V(4.0, 0.9, 0), V(4.2, 3.4, 2.5), VoxelState::occupied);
+  map.set(V(4.7, 0, 0), V(4.9, 0.9, 2.5), VoxelState::occupied);
+  PlannerInput in;
+  in.start = Pose::from_position_yaw(V(3, 0.7, 1.2), 0.0);
+  in.start_velocity = V(2, 0, 0);
+  in.goal.position = V(6, 2, 1.2);
+  in.map = &map;
+  const Settings s;
+  const Trajectory t = planner("bspline")->plan(in);
+  ASSERT_GE(t.samples.size(), 2u);
+  EXPECT_NEAR((t.samples.front().velocity - in.start_velocity).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(t.samples.back().velocity.norm(), 0.0, 1e-9);
+  double a = 0, drift = 0;
+  for (const auto& x : t.samples) {
+    ASSERT_TRUE(body_fits(map, x.position, MapSafety{s.agent.body_radius, false, in.start.position}))
+        << "t=" << x.t << " " << x.position.transpose();
+    a = std::max(a, x.acceleration.norm());
+    drift = std::max(drift, std::abs(x.position.y() - 0.7));
+  }
+  EXPECT_LE(a, s.agent.a_max + 1e-9);
+  EXPECT_GT(drift, 0.05);
+}
+
 TEST(BsplinePlanner, FallsBackWhenTheFrontEndFails) {
   TestGrid map;
   test::wall_room(map, 1.0);
