@@ -88,9 +88,10 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
         qnav::param<double>("tracking_tolerance", 0.2,
                             "continue the last reference when the drone is this close to it, m")
             .range(0.0, 10),
-        qnav::param<double>("emergency_braking", 1.5,
+        qnav::param<double>("emergency_braking", 1.0,
                             "when no stop (straight or steering) at agent.a_max is clear, a steering stop at this "
-                            "multiple of a_max (a vehicle's thrust margin above its planning limit; 1: never beyond a_max)")
+                            "multiple of a_max (a vehicle's thrust margin above its planning limit, e.g. 1.5; 1: never "
+                            "beyond a_max, every reference within the limits)")
             .range(1.0, 10.0),
         qnav::param<bool>("replan_in_flight", true,
                           "check the part of the reference still to be flown after every frame and take control "

@@ -279,7 +279,7 @@ TEST(BsplinePlanner, BrakesHarderWhenAWallAppearsTooNearToStopAtAMax) {
   in.goal.position = V(6, 1, 1.2);
   in.map = &map;
   const Settings s;
-  const Trajectory t = planner("bspline")->plan(in);
+  const Trajectory t = planner("bspline", YAML::Load("{emergency_braking: 1.5}"))->plan(in);
   ASSERT_GE(t.samples.size(), 2u);
   EXPECT_NEAR((t.samples.front().velocity - in.start_velocity).norm(), 0.0, 1e-9);  // from the state it is in
   EXPECT_NEAR(t.samples.back().velocity.norm(), 0.0, 1e-9);                          // to rest
@@ -292,9 +292,9 @@ TEST(BsplinePlanner, BrakesHarderWhenAWallAppearsTooNearToStopAtAMax) {
   }
   EXPECT_GT(a, s.agent.a_max + 0.5);       // harder than a_max ...
   EXPECT_LE(a, 1.5 * s.agent.a_max + 1e-9);  // ... within emergency_braking x a_max
-  // Without emergency braking the last fallback is the geometric path from rest: the drone,
-  // still at 2 m/s, is not where that reference says it is.
-  const Trajectory g = planner("bspline", YAML::Load("{emergency_braking: 1.0}"))->plan(in);
+  // Without it (the default, every reference within a_max) the last fallback is the geometric
+  // path from rest: the drone, still at 2 m/s, is not where that reference says it is.
+  const Trajectory g = planner("bspline")->plan(in);
   ASSERT_GE(g.samples.size(), 2u);
   EXPECT_NEAR(g.samples.front().velocity.norm(), 0.0, 1e-9);
 }
