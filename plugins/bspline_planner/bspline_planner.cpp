@@ -322,8 +322,9 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
         return deliver(std::move(brake), in.goal, true, &yaw_start, true);
       }
       // Steering while braking, within a_max first; beyond it only when nothing within is clear.
-      for (const double deceleration : {a_max_, emergency_braking_ * a_max_}) {
-        if (deceleration > a_max_ && emergency_braking_ <= 1.0) break;
+      std::vector<double> decelerations{a_max_};
+      if (emergency_braking_ > 1.0) decelerations.push_back(emergency_braking_ * a_max_);
+      for (const double deceleration : decelerations) {
         brake = evasive_braking(start, deceleration, fits);
         if (brake.samples.size() < 2) continue;
         ++stats_.braked;
@@ -438,9 +439,8 @@ class BsplinePlanner final : public qnav::TrajectoryPlanner {
     return true;
   }
 
-  // Constant deceleration a_max against the start velocity until at rest (the start
-  // acceleration is not continued: braking is the emergency).
-  // Straight along the current velocity at `deceleration` to rest.
+  // Constant `deceleration` against the start velocity until at rest (the start acceleration
+  // is not continued: braking is the emergency).
   static Trajectory braking(const qnav::BoundaryState& start, double deceleration) {
     Trajectory t;
     const double v0 = start.velocity.norm();

@@ -45,14 +45,6 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
                              "is not offered again, m; 0: offer it whenever its IG counts")
                    .range(0.0, 10),
                param<double>("looked_yaw_deg", 7.5, "yaw tolerance of looked_radius, degrees").range(0.0, 180),
-               param<int>("dormant_views", 0,
-                          "a frontier cell in view at this many decisions that stays a frontier is dormant: no IG, "
-                          "no viewpoints (0: never)")
-                   .range(0, 1000),
-               param<double>("dormant_range", 2.0,
-                             "(dormant_views) a view counts only this near the cell, m: near the sensor's range "
-                             "the unknown beside a cell stays out of reach")
-                   .range(0.1, 100),
                param<bool>("connect_observation_nodes", true,
                            "connect each node to its nearest observation node (safe A* edge weight)"),
            };
@@ -91,8 +83,6 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
     o.turn_in_place = p.get<bool>("turn_in_place");
     o.looked_radius = p.get_double("looked_radius");
     o.looked_yaw = p.get_double("looked_yaw_deg") * M_PI / 180.0;
-    o.dormant_views = p.get_int("dormant_views");
-    o.dormant_range = p.get_double("dormant_range");
     o.connect_observation_nodes = p.get<bool>("connect_observation_nodes");
     o.weights = viewpoint_weights(s);
     return o;

@@ -34,18 +34,16 @@ class GnnPointer final : public qnav::SelectionPolicy {
  public:
   static qnav::ParamList parameters() {
     const GnnPointerOptions d;
-    qnav::ParamList list{
-        qnav::param<std::string>("checkpoint", d.checkpoint,
-                                 "checkpoint from 'qnav train' (a path, or a file name in checkpoints/gnn_pointer/; "
-                                 "empty: ours.pt, the full method's)"),
-        qnav::param<std::string>("mode", d.mode, "argmax: the most probable node; sample: a node drawn from pi")
-            .one_of({"argmax", "sample"}),
-        qnav::param<int>("seed", d.seed, "mode sample: seed, mixed with each episode's start pose").range(0, 1 << 30),
-    };
-    // mode argmax only; the policy itself knows no shortcut priority.
-    const qnav::ParamList commit = qnav::NodeCommitment::parameters(true);
-    list.insert(list.end(), commit.begin(), commit.end());
-    return list;
+    // The commitment applies in mode argmax only; the policy itself knows no shortcut priority.
+    return qnav::ParamList{
+               qnav::param<std::string>("checkpoint", d.checkpoint,
+                                        "checkpoint from 'qnav train' (a path, or a file name in checkpoints/gnn_pointer/; "
+                                        "empty: ours.pt, the full method's)"),
+               qnav::param<std::string>("mode", d.mode, "argmax: the most probable node; sample: a node drawn from pi")
+                   .one_of({"argmax", "sample"}),
+               qnav::param<int>("seed", d.seed, "mode sample: seed, mixed with each episode's start pose").range(0, 1 << 30),
+           } +
+           qnav::NodeCommitment::parameters(true);
   }
 
   GnnPointer(const qnav::Params& p, const qnav::PluginContext& ctx)

@@ -15,10 +15,8 @@ namespace {
 class GreedyScore final : public qnav::SelectionPolicy {
  public:
   static qnav::ParamList parameters() {
-    qnav::ParamList list{qnav::param<bool>("prefer_shortcut", true, "a shortcut node beats any exploration node")};
-    const qnav::ParamList commit = qnav::NodeCommitment::parameters(false);
-    list.insert(list.end(), commit.begin(), commit.end());
-    return list;
+    return qnav::ParamList{qnav::param<bool>("prefer_shortcut", true, "a shortcut node beats any exploration node")} +
+           qnav::NodeCommitment::parameters(false);
   }
   GreedyScore(const qnav::Params& p, const qnav::PluginContext&)
       : prefer_shortcut_(p.get<bool>("prefer_shortcut")),

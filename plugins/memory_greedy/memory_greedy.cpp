@@ -23,7 +23,7 @@ class MemoryGreedy final : public qnav::SelectionPolicy {
  public:
   static qnav::ParamList parameters() {
     using qnav::param;
-    qnav::ParamList list{
+    return qnav::ParamList{
                param<bool>("prefer_shortcut", true, "a shortcut node beats any exploration node"),
                param<double>("semantic_weight", 0.5,
                              "bonus for a node whose observation node sees an object like the goal, in units of the score spread")
@@ -33,10 +33,8 @@ class MemoryGreedy final : public qnav::SelectionPolicy {
                    .range(0.0, 100),
                param<double>("min_similarity", 0.3, "object nodes less similar to the goal object than this give no bonus")
                    .range(-1.0, 0.99),
-    };
-    const qnav::ParamList commit = qnav::NodeCommitment::parameters(true);
-    list.insert(list.end(), commit.begin(), commit.end());
-    return list;
+           } +
+           qnav::NodeCommitment::parameters(true);
   }
   MemoryGreedy(const qnav::Params& p, const qnav::PluginContext&)
       : prefer_shortcut_(p.get<bool>("prefer_shortcut")),

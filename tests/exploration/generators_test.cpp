@@ -185,50 +185,6 @@ TEST(FrontierViewpoints, AViewAlreadyTakenIsNotOfferedAgain) {
   }
 }
 
-TEST(FrontierViewpoints, FrontierCellsThatStayAfterBeingInViewGoDormant) {
-  // The camera 1 m before the frontier looks east at it three times and the map does not change
-  // (what lies beyond cannot be seen: a gap, a grazing surface, the inside of furniture). From
-  // then on the cells it saw count no IG and need no cover; with dormant_views 0 they do.
-  TestGrid map;
-  half_seen_room(map);
-  const Pose looking = Pose::from_position_yaw(V(3.05, 2.05, 1.25), 0.0);
-  auto exploration_ig = [](const std::vector<ActionNode>& nodes) {
-    double ig = 0;
-    for (const auto& n : nodes)
-      if (n.cluster >= 0) ig += n.information;
-    return ig;
-  };
-  for (const int views : {3, 0}) {
-    FrontierViewpointOptions o = viewpoint_options();
-    o.gain_scale = GainScale::frontier_cells;
-    o.dormant_views = views;
-    FrontierViewpoints gen(o);
-    gen.generate(map, looking);
-    const double before = exploration_ig(gen.generate(map, looking));
-    EXPECT_GT(before, 0);
-    EXPECT_EQ(gen.dormant_count(), 0u);
-    const double after = exploration_ig(gen.generate(map, looking));
-    if (views == 3) {
-      EXPECT_GT(gen.dormant_count(), 0u);
-      EXPECT_LT(after, before);
-    } else {
-      EXPECT_EQ(gen.dormant_count(), 0u);
-      EXPECT_EQ(after, before);
-    }
-  }
-  // Cells out of the frustum, or farther than dormant_range, are not counted.
-  for (const Pose& away : {Pose::from_position_yaw(V(3.05, 2.05, 1.25), M_PI), Pose::from_position_yaw(V(1.05, 2.05, 1.25), 0.0)}) {
-    FrontierViewpointOptions o = viewpoint_options();
-    o.dormant_range = 2.0;
-    FrontierViewpoints gen(o);
-    for (int k = 0; k < 4; ++k) gen.generate(map, away);
-    const auto nodes = gen.generate(map, away);
-    EXPECT_TRUE(std::any_of(nodes.begin(), nodes.end(), [](const ActionNode& n) {
-      return n.cluster >= 0 && std::cos(n.viewpoint.yaw) > 0.5 && n.viewpoint.position.x() > 2.5;  // a view east, near the frontier
-    })) << away.position.transpose();
-  }
-}
-
 TEST(FrontierCentroids, GiveOneReachableNodePerCluster) {
   TestGrid map;
   half_seen_room(map);

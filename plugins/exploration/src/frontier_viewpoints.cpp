@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <set>
-#include <tuple>
 
 namespace qnav::exploration {
 
@@ -22,46 +20,6 @@ void FrontierViewpoints::reset() {
   observations_.reset();
   candidates_.clear();
   looked_.clear();
-  views_.clear();
-}
-
-bool FrontierViewpoints::dormant(const Eigen::Vector3d& sample) const {
-  if (options_.dormant_views <= 0) return false;
-  const auto it = views_.find(voxel_key(sample, options_.clustering.sample_cell));
-  return it != views_.end() && it->second >= options_.dormant_views;
-}
-
-size_t FrontierViewpoints::dormant_count() const {
-  if (options_.dormant_views <= 0) return 0;
-  return static_cast<size_t>(std::count_if(views_.begin(), views_.end(),
-                                           [&](const auto& kv) { return kv.second >= options_.dormant_views; }));
-}
-
-std::map<std::uint64_t, std::vector<char>> FrontierViewpoints::update_dormant(const OccupancyMap& map,
-                                                                              const Pose& pose) {
-  std::map<std::uint64_t, std::vector<char>> flags;
-  if (options_.dormant_views > 0) {
-    // Each lattice cell counts once per decision, however many samples fall in it.
-    const Eigen::Vector3d here = pose.position;
-    const double c = std::cos(pose.yaw()), s = std::sin(pose.yaw());
-    std::set<std::tuple<int, int, int>> seen;
-    for (const auto& [id, cluster] : tracker_.clusters())
-      for (const Eigen::Vector3d& q : cluster.samples) {
-        const Eigen::Vector3i key = voxel_key(q, options_.clustering.sample_cell);
-        if (seen.count({key.x(), key.y(), key.z()})) continue;
-        const Eigen::Vector3d d = q - here;
-        if (d.norm() <= std::min(options_.dormant_range, options_.frustum.range) && options_.frustum.contains(d, c, s) &&
-            line_of_sight(map, here, q, false))
-          seen.insert({key.x(), key.y(), key.z()});
-      }
-    for (const auto& [x, y, z] : seen) ++views_[Eigen::Vector3i(x, y, z)];
-  }
-  for (const auto& [id, cluster] : tracker_.clusters()) {
-    std::vector<char>& f = flags[id];
-    f.resize(cluster.samples.size());
-    for (size_t i = 0; i < cluster.samples.size(); ++i) f[i] = dormant(cluster.samples[i]);
-  }
-  return flags;
 }
 
 bool FrontierViewpoints::view_taken(const Eigen::Vector3d& position, double yaw) const {
@@ -161,7 +119,6 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
   observations_.add(here);
   field_.sync(map, here);
   tracker_.update(map);
-  const std::map<std::uint64_t, std::vector<char>> asleep = update_dormant(map, pose);
   // Forget candidates of dissolved clusters, make those of new ones.
   for (auto it = candidates_.begin(); it != candidates_.end();)
     it = tracker_.clusters().count(it->first) ? std::next(it) : candidates_.erase(it);
@@ -180,23 +137,17 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
     double d, s;
   };
   std::vector<ViewpointCandidate*> sources;  // the candidate behind each exploration node
-  std::vector<size_t> live_covers;  // per node: its candidate's cells that are not dormant
   for (auto& [id, cs] : candidates_) {
-    const std::vector<char>& sleeping = asleep.at(id);
-    const size_t awake = static_cast<size_t>(std::count(sleeping.begin(), sleeping.end(), 0));
-    if (awake == 0) continue;
-    auto live = [&](const ViewpointCandidate& c) {
-      return static_cast<size_t>(std::count_if(c.covers.begin(), c.covers.end(), [&](int i) { return !sleeping[i]; }));
-    };
+    const FrontierCluster& cluster = tracker_.clusters().at(id);
     std::vector<Scored> scored;
     for (auto& c : cs) {
       const double d = field_.distance(c.position);
-      if (!std::isfinite(d) || view_taken(c.position, c.yaw) || live(c) == 0) continue;
-      scored.push_back({&c, d, options_.weights.exploration(scaled_gain(map, c.gain, live(c)), yaw_change(yaw_now, c.yaw), d)});
+      if (!std::isfinite(d) || view_taken(c.position, c.yaw)) continue;
+      scored.push_back({&c, d, options_.weights.exploration(scaled_gain(map, c.gain, c.covers.size()), yaw_change(yaw_now, c.yaw), d)});
     }
     std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.s > b.s; });
     // Greedy coverage of the cluster's cells by descending S.
-    std::vector<char> covered = sleeping;  // dormant cells need no cover
+    std::vector<char> covered(cluster.samples.size(), 0);
     size_t n_covered = 0, picked = 0;
     for (const auto& sc : scored) {
       size_t fresh = 0;
@@ -212,14 +163,13 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
       n.viewpoint.position = sc.c->position;
       n.viewpoint.yaw = sc.c->yaw;
       n.viewpoint.score = sc.s;
-      n.information = scaled_gain(map, sc.c->gain, live(*sc.c));
+      n.information = scaled_gain(map, sc.c->gain, sc.c->covers.size());
       n.path_length = sc.d;
       n.cluster = static_cast<int>(id);
       nodes.push_back(n);
       sources.push_back(sc.c);
-      live_covers.push_back(live(*sc.c));
       if (++picked >= static_cast<size_t>(options_.max_per_cluster) ||
-          n_covered >= options_.coverage_fraction * static_cast<double>(awake))
+          n_covered >= options_.coverage_fraction * static_cast<double>(cluster.samples.size()))
         break;
     }
   }
@@ -240,13 +190,12 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
     }
     c->gain = gain_.evaluate(map, c->position, {c->yaw}).front();
     c->evaluated_at = now;
-    nodes[best].information = scaled_gain(map, c->gain, live_covers[best]);
+    nodes[best].information = scaled_gain(map, c->gain, c->covers.size());
     nodes[best].viewpoint.score =
         options_.weights.exploration(nodes[best].information, yaw_change(yaw_now, c->yaw), nodes[best].path_length);
     if (c->gain < options_.min_gain) {
       nodes.erase(nodes.begin() + best);
       sources.erase(sources.begin() + best);
-      live_covers.erase(live_covers.begin() + best);
     }
   }
   if (options_.turn_in_place) {
@@ -258,9 +207,8 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
     std::vector<size_t> cells(yaws.size(), 0);
     if (options_.gain_scale == GainScale::frontier_cells)
       for (const auto& [id, cluster] : tracker_.clusters())
-        for (size_t k = 0; k < cluster.samples.size(); ++k) {
-          const Eigen::Vector3d& q = cluster.samples[k];
-          if (asleep.at(id)[k] || (q - here).norm() > options_.frustum.range) continue;
+        for (const Eigen::Vector3d& q : cluster.samples) {
+          if ((q - here).norm() > options_.frustum.range) continue;
           bool checked = false, seen = false;
           for (size_t y = 0; y < yaws.size(); ++y) {
             if (!options_.frustum.contains(q - here, yaws[y])) continue;

@@ -6,11 +6,6 @@
 
 namespace qnav::exploration {
 
-ParamList operator+(ParamList a, const ParamList& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
 ParamList band_params() {
   return {
       param<double>("floor_z", 0.0, "floor height of the scene, m"),

@@ -49,6 +49,12 @@ struct ParamSpec {
 
 using ParamList = std::vector<ParamSpec>;
 
+// Appends lists (a plugin's own parameters + a shared block, e.g. NodeCommitment's).
+inline ParamList operator+(ParamList a, const ParamList& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 namespace detail {
 template <class T> struct ParamTypeOf;
 template <> struct ParamTypeOf<bool> { static constexpr ParamType value = ParamType::boolean; using stored = bool; };

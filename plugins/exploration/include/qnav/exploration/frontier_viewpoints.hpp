@@ -57,17 +57,6 @@ struct FrontierViewpointOptions {
   // learned-policy episodes with no node to fly to).
   double looked_radius = 0.1;
   double looked_yaw = 7.5 * M_PI / 180;
-  // A frontier cell the camera had in view (frustum, range and line of sight through known-free
-  // space) at this many decision poses, each after that frame was integrated, and that is
-  // still a frontier cannot be cleared by looking: the unknown voxels beside it are behind a
-  // surface at a grazing angle, in a gap narrower than a voxel, or inside furniture. Such a
-  // cell is dormant: it no longer counts towards IG nor draws viewpoints. Cells are tracked
-  // at the cluster_sample lattice. 0: never dormant (the earlier rule; stop 24's runs spent
-  // up to 300 s of flight re-visiting one corner whose cluster changed by a few cells per look).
-  int dormant_views = 0;
-  // A view counts only this near (m): a cell near the sensor's range keeps its unknown
-  // neighbours beyond the range however often it is in view.
-  double dormant_range = 2.0;
   bool connect_observation_nodes = true;
   SafePathOptions path;           // also gives the flight band (min_z, max_z)
   ViewpointWeights weights;
@@ -94,8 +83,6 @@ class FrontierViewpoints {
   const FrontierTracker& tracker() const { return tracker_; }
   SafePathField& path_field() { return field_; }
   size_t candidate_count() const;
-  // Lattice cells of the cluster samples that are dormant now (dormant_views).
-  size_t dormant_count() const;
   const FrontierViewpointOptions& options() const { return options_; }
 
  private:
@@ -113,11 +100,6 @@ class FrontierViewpoints {
   // The pose of every decision of this episode, by cell of side looked_radius.
   std::unordered_map<Eigen::Vector3i, std::vector<Pose>, KeyHash> looked_;
   bool view_taken(const Eigen::Vector3d& position, double yaw) const;
-  // Per cluster sample lattice cell: decisions that had it in view while it stayed a frontier.
-  std::unordered_map<Eigen::Vector3i, int, KeyHash> views_;
-  // Counts this decision's views; returns the dormant flags of every cluster's samples.
-  std::map<std::uint64_t, std::vector<char>> update_dormant(const OccupancyMap& map, const Pose& pose);
-  bool dormant(const Eigen::Vector3d& sample) const;
 };
 
 }  // namespace qnav::exploration

@@ -29,7 +29,4 @@ SafePathOptions path_options(const Params& p, const PluginContext& ctx);
 Frustum camera_frustum(const Settings& s);
 ViewpointWeights viewpoint_weights(const Settings& s);
 
-// Appends lists.
-ParamList operator+(ParamList a, const ParamList& b);
-
 }  // namespace qnav::exploration
