@@ -27,7 +27,8 @@ void help_train_stop() {
                "  --out DIR              output folder (default results/train_stop/<config name>)\n"
                "  --fresh                train from epoch 0 on the folder's pair cache (no resume of epochs)\n"
                "  --resample             also render and label the pairs again\n"
-               "  --projection N         width of each Siamese projection (default 32)\n"
+               "  --projection N         width of each Siamese projection (default 32; 0: none, the MLP reads the\n"
+               "                         scalar similarities alone)\n"
                "  --hidden N             width of the MLP's hidden layer (default 64)\n"
                "  --learning-rate X      Adam's step size (default 0.002)\n"
                "  --weight-decay X       Adam's L2 weight decay (default 0.0001)\n"
@@ -72,9 +73,9 @@ int run_train_stop(const Args& args) {
     return usage_error("train-stop: a numeric option has a value that is not a number", help_train_stop);
   }
   if (o.epochs < 1 || o.max_scenes < 2 || o.episodes_per_scene < 1 || !(o.threshold >= 0 && o.threshold <= 1) ||
-      o.architecture.projection < 1 || o.architecture.hidden < 1 || !(o.train.learning_rate > 0) ||
+      o.architecture.projection < 0 || o.architecture.hidden < 1 || !(o.train.learning_rate > 0) ||
       !(o.train.weight_decay >= 0))
-    return usage_error("train-stop: --epochs, --episodes-per-scene, --projection and --hidden must be at least 1, "
+    return usage_error("train-stop: --epochs, --episodes-per-scene and --hidden must be at least 1, --projection at least 0, "
                        "--scenes at least 2, --threshold in [0, 1], --learning-rate above 0, --weight-decay at least 0",
                        help_train_stop);
   TrainingSetup setup;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "qnav/config/config.hpp"
@@ -293,6 +294,44 @@ TEST(SiameseTraining, SeparableSyntheticFeaturesAreLearned) {
   EXPECT_LT(many.final_validation_loss, 0.2);
   EXPECT_GE(many.validation.f1(), 0.95) << log.str();
   EXPECT_GE(many.validation.f1(), one.validation.f1());
+}
+
+// projection 0: the MLP reads the scalar similarities alone. It learns the synthetic views
+// (their similarities and distances separate them), its checkpoint records no projection and
+// comes back with the same outputs, and the output folder lists every candidate in pairs.csv.
+TEST(SiameseTraining, ScalarsOnlyNetLearnsAndRoundTripsAndListsItsPairs) {
+  test::TempDir dir;
+  const PairSet set = synthetic_pairs(200, 11);
+  StopTrainingOptions o = quick_options(25);
+  o.architecture.projection = 0;
+  o.out = dir.path();
+  std::ostringstream log;
+  const StopTrainingReport r = train_on_pairs(set, {"held"}, o, log);
+  EXPECT_GE(r.validation.f1(), 0.95) << log.str();
+  const SiameseNet back = SiameseNet::load(r.checkpoint);
+  EXPECT_EQ(back.shape().projection, 0);
+  // The embeddings do not enter: other embeddings with the same scalars give the same p.
+  FrameFeatures f = hand_features(9);
+  const std::vector<float> p = back.probabilities(f);
+  f.goal_observation.assign(f.goal_observation.size(), 0.5f);
+  f.candidates[0].object.assign(f.candidates[0].object.size(), -0.5f);
+  const std::vector<float> q = back.probabilities(f);
+  ASSERT_EQ(p.size(), 3u);
+  ASSERT_EQ(q.size(), 3u);
+  for (size_t i = 0; i < p.size(); ++i) EXPECT_FLOAT_EQ(p[i], q[i]);
+  std::ifstream csv(dir.path() / "pairs.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("candidate,view,scene,kind,held_out,view_label,label,probability,observation_similarity", 0), 0u)
+      << header;
+  EXPECT_NE(header.find(",context_similarity"), std::string::npos) << header;
+  int rows = 0, held = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    held += line.find(",held,") != std::string::npos;
+  }
+  EXPECT_EQ(rows, static_cast<int>(set.candidates.size()));
+  EXPECT_EQ(held, 40);
 }
 
 TEST(SiameseTraining, PairCacheRoundTrip) {

@@ -21,11 +21,18 @@ constexpr std::int64_t kCheckpointVersion = 2;
 constexpr const char* kShapeKey = "qnav_siamese_stop_shape";
 
 struct StopNetImpl : torch::nn::Module {
+  // projection 0: no embedding branches, the MLP reads the scalars alone (the similarities the
+  // memory already computed). The raw embeddings let a 2,500-candidate training set be learnt
+  // by heart (train F1 0.99 against 0.74 held out, docs/learned_stop.md); the scalars generalise.
   explicit StopNetImpl(const NetShape& s)
-      : observation_projection(register_module("observation_projection",
-                                               torch::nn::Linear(std::max(1, s.inputs.observation), s.projection))),
-        object_projection(
-            register_module("object_projection", torch::nn::Linear(std::max(1, s.inputs.object), s.projection))),
+      : embeddings(s.projection > 0),
+        observation_projection(embeddings ? register_module("observation_projection",
+                                                            torch::nn::Linear(std::max(1, s.inputs.observation),
+                                                                              s.projection))
+                                          : torch::nn::Linear(nullptr)),
+        object_projection(embeddings ? register_module("object_projection",
+                                                       torch::nn::Linear(std::max(1, s.inputs.object), s.projection))
+                                     : torch::nn::Linear(nullptr)),
         hidden(register_module("hidden", torch::nn::Linear(4 * s.projection + s.inputs.scalars(), s.hidden))),
         output(register_module("output", torch::nn::Linear(s.hidden, 1))),
         scalar_mean(register_buffer("scalar_mean", torch::zeros({s.inputs.scalars()}))),
@@ -36,17 +43,19 @@ struct StopNetImpl : torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& goal_obs, const torch::Tensor& obs, const torch::Tensor& goal_obj,
                         const torch::Tensor& obj, const torch::Tensor& scalars) {
     namespace F = torch::nn::functional;
+    const torch::Tensor s = (scalars - scalar_mean) / scalar_scale;
+    if (!embeddings) return output(torch::relu(hidden(s))).squeeze(1);
     const auto unit = F::NormalizeFuncOptions().dim(1).eps(1e-8);
     // One projection per embedding kind, shared by the goal and the view (the Siamese pair).
     const torch::Tensor a = torch::relu(observation_projection(F::normalize(goal_obs, unit)));
     const torch::Tensor b = torch::relu(observation_projection(F::normalize(obs, unit)));
     const torch::Tensor x = torch::relu(object_projection(F::normalize(goal_obj, unit)));
     const torch::Tensor y = torch::relu(object_projection(F::normalize(obj, unit)));
-    const torch::Tensor s = (scalars - scalar_mean) / scalar_scale;
     const torch::Tensor h = torch::cat({(a - b).abs(), a * b, (x - y).abs(), x * y, s}, 1);
     return output(torch::relu(hidden(h))).squeeze(1);
   }
 
+  bool embeddings;
   torch::nn::Linear observation_projection, object_projection, hidden, output;
   torch::Tensor scalar_mean, scalar_scale;
 };
@@ -162,9 +171,9 @@ SiameseNet SiameseNet::load(const std::filesystem::path& file) {
   // Every tensor must have the recorded shape; a mismatch would otherwise surface later as a
   // matrix-size error in the middle of an episode.
   const auto& n = *net.impl_->net;
-  const bool fits = n.observation_projection->weight.size(1) == s.inputs.observation &&
-                    n.object_projection->weight.size(1) == s.inputs.object &&
-                    n.hidden->weight.size(1) == 4 * s.projection + s.inputs.scalars() &&
+  const bool projections_fit = !n.embeddings || (n.observation_projection->weight.size(1) == s.inputs.observation &&
+                                                  n.object_projection->weight.size(1) == s.inputs.object);
+  const bool fits = projections_fit && n.hidden->weight.size(1) == 4 * s.projection + s.inputs.scalars() &&
                     n.hidden->weight.size(0) == s.hidden && n.scalar_mean.numel() == s.inputs.scalars();
   if (!fits) throw Error(file.string() + ": its weights do not fit its recorded shape (" + sizes_text(s.inputs) + ")");
   net.impl_->net->eval();

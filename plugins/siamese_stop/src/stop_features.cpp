@@ -5,6 +5,15 @@
 
 namespace qnav::siamese {
 
+const char* scalar_name(int feature) {
+  static const char* const names[] = {"observation_similarity", "object_similarity", "semantic_similarity",
+                                      "detection_score",        "mask_share",        "median_depth",
+                                      "box_distance",           "recognition_similarity", "context_similarity",
+                                      "match_count"};
+  static_assert(sizeof(names) / sizeof(names[0]) == kBaseScalars + 1);
+  return feature >= 0 && feature <= kBaseScalars ? names[feature] : "unknown";
+}
+
 int detection_pixels(const Detection& d) {
   if (d.mask.empty()) return static_cast<int>(std::max(0.0f, d.area()));
   int n = 0;

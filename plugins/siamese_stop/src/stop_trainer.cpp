@@ -99,6 +99,26 @@ void draw_precision_recall(const PairSet& set, const std::vector<int>& views, co
   if (!cv::imwrite(file.string(), img)) throw Error(file.string() + ": cannot write");
 }
 
+// Every candidate with its view, labels, held-out flag, the final probability and the scalar
+// inputs: what a researcher reads the classifier's mistakes from (or fits another model to).
+void write_pairs_csv(const PairSet& set, const std::vector<std::string>& validation_scenes,
+                     const std::vector<float>& probability, const fs::path& file) {
+  std::ostringstream csv;
+  csv << "candidate,view,scene,kind,held_out,view_label,label,probability";
+  for (int k = 0; k < set.sizes.scalars(); ++k) csv << "," << scalar_name(k);
+  csv << "\n" << std::setprecision(6);
+  for (size_t c = 0; c < set.candidates.size(); ++c) {
+    const PairSet::Candidate& cand = set.candidates[c];
+    const PairSet::View& v = set.views[cand.view];
+    const bool held = std::find(validation_scenes.begin(), validation_scenes.end(), v.scene) != validation_scenes.end();
+    csv << c << "," << cand.view << "," << v.scene << "," << v.kind << "," << held << "," << v.label << ","
+        << cand.label << "," << probability.at(c);
+    for (float x : cand.scalars) csv << "," << x;
+    csv << "\n";
+  }
+  write_text(file, csv.str());
+}
+
 }  // namespace
 
 StopTrainingReport train_on_pairs(const PairSet& set, const std::vector<std::string>& validation_scenes,
@@ -187,6 +207,7 @@ StopTrainingReport train_on_pairs(const PairSet& set, const std::vector<std::str
   if (files) {
     r.checkpoint = o.out / "siamese_stop.pt";
     net.save(r.checkpoint);
+    write_pairs_csv(set, validation_scenes, net.probabilities(set, {}), o.out / "pairs.csv");
     if (!val.views.empty()) draw_precision_recall(set, val.views, scores, o.threshold, o.out / "precision_recall.png");
   }
   return r;

@@ -19,7 +19,7 @@ namespace qnav::siamese {
 
 struct NetShape {
   FeatureSizes inputs;
-  int projection = 32;  // width of each Siamese projection
+  int projection = 32;  // width of each Siamese projection; 0: no embedding branches, the scalars alone
   int hidden = 64;      // width of the MLP's hidden layer
 };
 

@@ -34,6 +34,8 @@ enum ScalarFeature {
 };
 constexpr int kBaseScalars = 9;
 inline int scalar_count(bool matcher) { return kBaseScalars + (matcher ? 1 : 0); }
+// The scalar's column name (pairs.csv), in ScalarFeature order.
+const char* scalar_name(int feature);
 
 // The input sizes a network is built for; they follow from the configured encoders.
 struct FeatureSizes {

@@ -8,6 +8,8 @@
 //   curves.csv           epoch, train loss, held-out loss, held-out precision / recall / F1
 //   precision_recall.png held-out precision against recall over thresholds, the chosen one marked
 //   siamese_stop.pt      the final checkpoint; summary.md the data, timings and held-out scores
+//   pairs.csv            one row per candidate: its view (scene, kind, label), its label, whether it
+//                        was held out, the final network's probability and the scalar inputs
 // No torch here (siamese_net.hpp keeps it).
 #include <cstdint>
 #include <filesystem>
