@@ -16,7 +16,8 @@ namespace qnav::cli {
 
 void help_train_stop() {
   std::cout << "usage: qnav train-stop CONFIG [--out DIR] [--fresh | --resample] [--epochs N] [--scenes N]\n"
-               "                        [--episodes-per-scene N] [--threshold P] [--matcher] [key.path=value ...]\n\n"
+               "                        [--episodes-per-scene N] [--threshold P] [--matcher] [--views around|flights|both]\n"
+               "                        [key.path=value ...]\n\n"
                "Trains the learned Siamese stop (stop_criterion type 'siamese') for the config's detector and\n"
                "encoders. Labelled views come from the TRAIN split only (generated first, as 'qnav dataset'\n"
                "does, when missing): around each episode's goal, views within the success distance that see\n"
@@ -37,7 +38,10 @@ void help_train_stop() {
                "  --scenes N             train scenes used (default 40)\n"
                "  --episodes-per-scene N episodes of each scene (default 3)\n"
                "  --threshold P          stop threshold the held-out precision / recall / F1 are reported at (0.5)\n"
-               "  --matcher              add pipeline.feature_matcher's inlier count between I_g and the view\n\n"
+               "  --matcher              add pipeline.feature_matcher's inlier count between I_g and the view\n"
+               "  --views SOURCE         around: views sampled around each goal (default); flights: the config's\n"
+               "                         own flight of each episode, one view per decision, with a stop that\n"
+               "                         never fires (budgets from task.*); both\n\n"
                "Writes DIR/siamese_stop.pt (set pipeline.stop_criterion.checkpoint to it), curves.csv,\n"
                "precision_recall.png, summary.md, and the resumable state (pairs.bin, last.pt, ...).\n";
 }
@@ -67,6 +71,13 @@ int run_train_stop(const Args& args) {
       else if (a == "--learning-rate") o.train.learning_rate = std::stod(number(i, a));
       else if (a == "--weight-decay") o.train.weight_decay = std::stod(number(i, a));
       else if (a == "--resample") o.resume = false, resample = true;
+      else if (a == "--views") {
+        const std::string v = number(i, a);
+        if (v != "around" && v != "flights" && v != "both")
+          return usage_error("train-stop: --views is around, flights or both (got '" + v + "')", help_train_stop);
+        o.around_goal = v != "flights";
+        o.flights = v != "around";
+      }
       else rest.push_back(a);
     }
   } catch (const std::logic_error&) {
@@ -89,6 +100,10 @@ int run_train_stop(const Args& args) {
   o.sampler.success_distance = s.task.success_distance;
   o.sampler.max_depth = s.camera.max_depth;
   o.sampler.clearance = s.agent.body_radius + 0.05;
+  // Recorded flights run under the evaluation's budgets.
+  o.flight.step_limit = s.task.step_limit;
+  o.flight.max_flight_time = s.task.max_flight_time;
+  o.flight.max_planning_failures = s.eval.max_planning_failures;
   // --fresh trains from epoch 0 on the cached pairs; --resample renders them again too.
   if (!o.resume && fs::exists(o.out)) {
     for (const char* f : {"last.pt", "last_adam.pt", "last_epoch.txt", "curves.csv"}) fs::remove(o.out / f);

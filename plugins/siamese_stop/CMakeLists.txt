@@ -1,12 +1,13 @@
 # The paper's learned stop ("a lightweight Siamese classifier following Modular ImageNav").
 # libqnav_siamese: the features (stop_features), the labelled pair set and its metrics, the
-# ground-truth pair sampler and the trainer behind `qnav train-stop` (plain C++), and the
+# ground-truth pair samplers (around the goal, along flights) and the trainer behind `qnav train-stop` (plain C++), and the
 # network with its checkpoint and training step (siamese_net.cpp, the one torch translation
 # unit). A shared library (not a plugin), so the CLI's trainer and the tests call it directly.
 add_library(qnav_siamese SHARED
   src/stop_features.cpp
   src/pair_set.cpp
   src/pair_sampler.cpp
+  src/flight_sampler.cpp
   src/checkpoint_path.cpp
   src/stop_trainer.cpp
   src/siamese_net.cpp)

@@ -14,9 +14,12 @@
 #include "qnav/memory/memory_graph.hpp"
 #include "qnav/memory/perception.hpp"
 #include "qnav/plugin/registry.hpp"
+#include "qnav/ground_truth.hpp"
+#include "qnav/siamese_stop/flight_sampler.hpp"
 #include "qnav/siamese_stop/siamese_net.hpp"
 #include "qnav/siamese_stop/stop_trainer.hpp"
 #include "qnav/stages/stop_criterion.hpp"
+#include "memory/loop_doubles.hpp"
 #include "test_util.hpp"
 
 using namespace qnav;
@@ -332,6 +335,91 @@ TEST(SiameseTraining, ScalarsOnlyNetLearnsAndRoundTripsAndListsItsPairs) {
   }
   EXPECT_EQ(rows, static_cast<int>(set.candidates.size()));
   EXPECT_EQ(held, 40);
+}
+
+// The goal, a 1 m box whose near face is at x = 4; every pose sees 400 of its pixels and every
+// pixel of a view is on it: only the distance decides the success test.
+class BoxAheadTruth final : public GroundTruth {
+ public:
+  BoxAheadTruth() {
+    ObjectInstance box;
+    box.id = 7;
+    box.category = "chair";
+    box.box = Eigen::AlignedBox3d(Eigen::Vector3d(4, -0.5, 0.5), Eigen::Vector3d(5, 0.5, 1.5));
+    instances_.push_back(box);
+  }
+  const std::vector<ObjectInstance>& instances() const override { return instances_; }
+  int goal_instance() const override { return 7; }
+  int visible_pixels(int, const Pose&) const override { return 400; }
+  InstanceImage instance_image(const Pose&) const override { return InstanceImage(8, 8, 7); }
+  double clearance(const Eigen::Vector3d&) const override { return 1.0; }
+  std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d&) const override { return {}; }
+  double success_yaw(const Eigen::Vector3d&) const override { return 0.0; }
+  TopDownMap top_down_map() const override { return {}; }
+  int min_visible_pixels() const override { return 150; }
+
+ private:
+  std::vector<ObjectInstance> instances_;
+};
+
+// A recorded flight: one "flight" view per decision (the three of the step limit and the
+// last look after it), labelled by the success test at the decision's pose (4 m from the goal
+// at the start: negative; 1 m after the first flight: positive, its detection on the goal);
+// the stop slot holds what it held before.
+TEST(SiameseFlights, EveryDecisionIsAViewLabelledAtItsPoseAndTheStopSlotComesBack) {
+  Pipeline p;
+  p.environment = std::make_unique<test::ScriptedEnvironment>();
+  auto nodes = std::make_unique<test::FixedNodes>();
+  ActionNode n;
+  n.viewpoint.position = {3, 0, 1};
+  n.viewpoint.score = 1.0;
+  nodes->nodes = {n};
+  p.node_generators.emplace_back("fixed", std::move(nodes));
+  p.selection_policy = std::make_unique<test::HighestScore>();
+  p.trajectory_planner = std::make_unique<test::LinePlanner>();
+  auto stop = std::make_unique<test::StopAt>();
+  stop->at = 0;  // would end the flight at once; the recorder holds the slot instead
+  const StopCriterion* before = stop.get();
+  p.stop_criterion = std::move(stop);
+  auto detector = std::make_unique<test::FixedDetector>();
+  Detection d;
+  d.x0 = 2, d.y0 = 2, d.x1 = 6, d.y1 = 6;
+  d.label = "chair";
+  d.score = 0.9f;
+  detector->detections = {d};
+  p.detector = std::move(detector);
+  p.observation_encoder = std::make_unique<test::ConstantObservationEncoder>();
+  p.object_encoder = std::make_unique<test::ConstantObjectEncoder>();
+  p.settings.memory.min_object_pixels = 10;
+  Episode e;
+  e.episode_id = "e0";
+  e.scene_id = "s0";
+  e.goal_object_id = 7;
+  e.start = Pose::from_position_yaw({0, 0, 1}, 0);
+  NavigatorOptions nav;
+  nav.step_limit = 3;
+  const BoxAheadTruth truth;
+  PairSet set;
+  const FlightSamples s = sample_flight(p, truth, e, ImageRGB(8, 8, 50), nav, false, SamplerOptions{}, set);
+  EXPECT_EQ(p.stop_criterion.get(), before);
+  EXPECT_EQ(s.termination, Termination::step_limit);
+  EXPECT_EQ(s.decisions, 4);
+  ASSERT_EQ(s.views, 4);
+  EXPECT_EQ(s.positives, 3);
+  ASSERT_EQ(set.views.size(), 4u);
+  EXPECT_EQ(set.goal_observation.size(), 1u);  // one goal description per flight
+  for (size_t v = 0; v < set.views.size(); ++v) {
+    EXPECT_EQ(set.views[v].kind, "flight");
+    EXPECT_EQ(set.views[v].scene, "s0");
+    EXPECT_EQ(set.views[v].label, v > 0) << v;
+    ASSERT_EQ(set.views[v].candidate_count, 1) << v;
+    const PairSet::Candidate& c = set.candidates[set.views[v].first_candidate];
+    EXPECT_EQ(c.label, v > 0) << v;
+    EXPECT_FLOAT_EQ(c.scalars[kMedianDepth], 2.0f) << v;  // the frame's own depth under the detection
+  }
+  // Without a matcher the count cannot be recorded: a clear error, the slot still restored.
+  EXPECT_THROW(sample_flight(p, truth, e, ImageRGB(8, 8, 50), nav, true, SamplerOptions{}, set), Error);
+  EXPECT_EQ(p.stop_criterion.get(), before);
 }
 
 TEST(SiameseTraining, PairCacheRoundTrip) {

@@ -52,23 +52,6 @@ double facing(const Eigen::Vector3d& p, const Eigen::Vector3d& target, double ji
   return std::atan2(target.y() - p.y(), target.x() - p.x()) + noise(rng);
 }
 
-// Fraction of the detection's mask (box without one) on instance `id`.
-double share_on(const Detection& d, const InstanceImage& ids, int id) {
-  if (ids.empty()) return 0.0;
-  int on = 0, all = 0;
-  const int u0 = std::max(0, static_cast<int>(d.x0)), v0 = std::max(0, static_cast<int>(d.y0));
-  const int u1 = std::min(ids.width, static_cast<int>(std::ceil(d.x1)));
-  const int v1 = std::min(ids.height, static_cast<int>(std::ceil(d.y1)));
-  const bool mask = !d.mask.empty() && d.mask.width == ids.width && d.mask.height == ids.height;
-  for (int v = v0; v < v1; ++v)
-    for (int u = u0; u < u1; ++u) {
-      if (mask && *d.mask.at(u, v) == 0) continue;
-      ++all;
-      on += *ids.at(u, v) == id;
-    }
-  return all > 0 ? static_cast<double>(on) / all : 0.0;
-}
-
 }  // namespace
 
 EpisodeSamples sample_episode(Environment& env, const GroundTruth& truth, Perception& perception,
@@ -140,7 +123,7 @@ EpisodeSamples sample_episode(Environment& env, const GroundTruth& truth, Percep
       std::vector<bool> labels(f.candidates.size(), false);
       if (j.success) {
         const InstanceImage ids = truth.instance_image(obs.pose);
-        for (size_t i = 0; i < labels.size(); ++i) labels[i] = share_on(frame.detections[i], ids, target->id) >= 0.5;
+        for (size_t i = 0; i < labels.size(); ++i) labels[i] = detection_share_on(frame.detections[i], ids, target->id) >= 0.5;
       }
       set.add_view(goal_index, episode.scene_id, kind, j.success, f, labels);
       ++out.views;

@@ -21,6 +21,22 @@ int detection_pixels(const Detection& d) {
   return n;
 }
 
+double detection_share_on(const Detection& d, const InstanceImage& ids, int id) {
+  if (ids.empty()) return 0.0;
+  int on = 0, all = 0;
+  const int u0 = std::max(0, static_cast<int>(d.x0)), v0 = std::max(0, static_cast<int>(d.y0));
+  const int u1 = std::min(ids.width, static_cast<int>(std::ceil(d.x1)));
+  const int v1 = std::min(ids.height, static_cast<int>(std::ceil(d.y1)));
+  const bool mask = !d.mask.empty() && d.mask.width == ids.width && d.mask.height == ids.height;
+  for (int v = v0; v < v1; ++v)
+    for (int u = u0; u < u1; ++u) {
+      if (mask && *d.mask.at(u, v) == 0) continue;
+      ++all;
+      on += *ids.at(u, v) == id;
+    }
+  return all > 0 ? static_cast<double>(on) / all : 0.0;
+}
+
 namespace {
 
 // Median valid depth under the mask (the box without one): how far the candidate is seen,

@@ -16,6 +16,7 @@
 #include "qnav/error.hpp"
 #include "qnav/memory/memory_graph.hpp"
 #include "qnav/memory/perception.hpp"
+#include "qnav/siamese_stop/flight_sampler.hpp"
 
 namespace fs = std::filesystem;
 
@@ -191,6 +192,16 @@ StopTrainingReport train_on_pairs(const PairSet& set, const std::vector<std::str
   const std::vector<float> probability = net.probabilities(set, val.candidates);
   const std::vector<double> scores = view_scores(set, val.views, probability);
   r.validation = view_metrics(set, val.views, scores, o.threshold);
+  {
+    std::map<std::string, std::pair<std::vector<int>, std::vector<double>>> by_kind;
+    for (size_t k = 0; k < val.views.size(); ++k) {
+      auto& [views, kind_scores] = by_kind[set.views[val.views[k]].kind];
+      views.push_back(val.views[k]);
+      kind_scores.push_back(scores[k]);
+    }
+    for (const auto& [kind, vs] : by_kind)
+      r.validation_by_kind.emplace_back(kind, view_metrics(set, vs.first, vs.second, o.threshold));
+  }
   for (int c : val.candidates) {
     const bool predicted = probability.at(c) >= o.threshold, actual = set.candidates[c].label;
     if (predicted && actual) ++r.validation_pairs.true_positives;
@@ -238,24 +249,46 @@ StopTrainingReport train_stop(Pipeline& pipeline, const Dataset& dataset, const 
   int n = 0;
   std::string done_text;
   for (const auto& id : done) done_text += id + "\n";
+  // One entry per episode and source in pairs_done.txt: "<id>" (around the goal) and
+  // "flight:<id>", so a cache can be extended by the other source and a kill loses one of them.
+  auto mark_done = [&](const std::string& id) {
+    done.insert(id);
+    done_text += id + "\n";
+    set.write(cache);
+    write_text(done_file, done_text);
+  };
   for (const Episode* e : episodes) {
     ++n;
-    if (done.count(e->episode_id)) continue;
+    const std::string flight_id = "flight:" + e->episode_id;
+    const bool around = o.around_goal && !done.count(e->episode_id), flight = o.flights && !done.count(flight_id);
+    if (!around && !flight) continue;
     pipeline.environment->reset(*e);
     const GroundTruth* truth = pipeline.environment->ground_truth();
     if (!truth) throw Error("pipeline.environment: 'qnav train-stop' labels views with ground truth; it has none");
     const ImageRGB goal = pipeline.environment->goal_image(*e, dataset_dir);
-    std::mt19937_64 rng(o.seed ^ std::hash<std::string>{}(e->episode_id));
-    SamplerOptions so = o.sampler;
-    const EpisodeSamples s = sample_episode(*pipeline.environment, *truth, perception, memory, *e, goal,
-                                            pipeline.feature_matcher.get(), o.use_matcher, so, rng, set);
-    log << "train-stop: sampled " << e->episode_id << " (" << e->scene_id << ", " << n << "/" << episodes.size()
-        << "): " << s.views << " views, " << s.positives << " positive"
-        << (s.goal_object ? "" : " (no goal object detected in I_g: skipped)") << std::endl;
-    done_text += e->episode_id + "\n";
-    // The cache and its episode list, after every episode: a killed run loses one episode.
-    set.write(cache);
-    write_text(done_file, done_text);
+    const std::string where = " (" + e->scene_id + ", " + std::to_string(n) + "/" + std::to_string(episodes.size()) + ")";
+    if (around) {
+      std::mt19937_64 rng(o.seed ^ std::hash<std::string>{}(e->episode_id));
+      SamplerOptions so = o.sampler;
+      const EpisodeSamples s = sample_episode(*pipeline.environment, *truth, perception, memory, *e, goal,
+                                              pipeline.feature_matcher.get(), o.use_matcher, so, rng, set);
+      log << "train-stop: sampled " << e->episode_id << where << ": " << s.views << " views, " << s.positives
+          << " positive" << (s.goal_object ? "" : " (no goal object detected in I_g: skipped)") << std::endl;
+      mark_done(e->episode_id);
+    }
+    if (flight) {
+      // sample_episode moved the environment about; the flight starts from the episode's start.
+      const GroundTruth* t = truth;
+      if (around) {
+        pipeline.environment->reset(*e);
+        t = pipeline.environment->ground_truth();
+      }
+      const FlightSamples s = sample_flight(pipeline, *t, *e, goal, o.flight, o.use_matcher, o.sampler, set);
+      log << "train-stop: flew " << e->episode_id << where << ": " << s.decisions << " decisions ("
+          << to_string(s.termination) << "), " << s.views << " views, " << s.positives << " positive"
+          << (s.goal_object ? "" : " (no goal object detected in I_g: no views)") << std::endl;
+      mark_done(flight_id);
+    }
   }
   const double sampling = seconds_since(t0);
   const std::vector<std::string> validation = pick_validation_scenes(set, o.validation_fraction, o.seed);
@@ -268,13 +301,22 @@ StopTrainingReport train_stop(Pipeline& pipeline, const Dataset& dataset, const 
      << "- held-out train scenes: " << r.validation_scenes.size() << " (" << r.validation_views << " views, "
      << r.validation_positive_views << " positive; " << r.validation_candidates << " candidates):";
   for (const auto& s : r.validation_scenes) md << " " << s;
-  md << "\n- epochs: " << o.epochs << " (resumed after " << r.epochs_resumed << ")\n"
+  md << "\n- views: "
+     << (o.around_goal && o.flights ? "around each goal and along each flight"
+         : o.flights               ? "along each flight"
+                                   : "around each goal")
+     << "\n- epochs: " << o.epochs << " (resumed after " << r.epochs_resumed << ")\n"
      << "- final loss: train " << r.final_train_loss << ", held-out " << r.final_validation_loss << "\n"
      << "- held-out views at threshold " << o.threshold << ": precision " << r.validation.precision() << ", recall "
      << r.validation.recall() << ", F1 " << r.validation.f1() << " (TP " << r.validation.true_positives << ", FP "
      << r.validation.false_positives << ", FN " << r.validation.false_negatives << ", TN "
      << r.validation.true_negatives << ")\n"
-     << "- held-out pairs (goal, detection) at threshold " << o.threshold << ": precision "
+     ;
+  for (const auto& [kind, m] : r.validation_by_kind)
+    md << "  - " << kind << " views: precision " << m.precision() << ", recall " << m.recall() << ", F1 " << m.f1()
+       << " (TP " << m.true_positives << ", FP " << m.false_positives << ", FN " << m.false_negatives << ", TN "
+       << m.true_negatives << ")\n";
+  md << "- held-out pairs (goal, detection) at threshold " << o.threshold << ": precision "
      << r.validation_pairs.precision() << ", recall " << r.validation_pairs.recall() << ", F1 "
      << r.validation_pairs.f1() << " (TP " << r.validation_pairs.true_positives << ", FP "
      << r.validation_pairs.false_positives << ", FN " << r.validation_pairs.false_negatives << ", TN "

@@ -73,5 +73,8 @@ FrameFeatures frame_features(const MemoryGraph& memory, const FramePerception& f
 
 // Mask (or box) pixels of a detection.
 int detection_pixels(const Detection& detection);
+// Fraction of the detection's mask (its box without one) on instance `id` of `ids`: the
+// trainers' test that a detection lies on the goal (a candidate is positive at 0.5).
+double detection_share_on(const Detection& detection, const InstanceImage& ids, int id);
 
 }  // namespace qnav::siamese

@@ -19,6 +19,7 @@
 
 #include "qnav/episode_io.hpp"
 #include "qnav/pipeline.hpp"
+#include "qnav/navigation/navigator.hpp"
 #include "qnav/siamese_stop/pair_sampler.hpp"
 #include "qnav/siamese_stop/siamese_net.hpp"
 
@@ -36,6 +37,10 @@ struct StopTrainingOptions {
   bool resume_epochs = true;      // continue from the folder's last epoch
   std::uint64_t seed = 0;
   SamplerOptions sampler;
+  // Where views come from: around each goal (pair_sampler.hpp), along the config's own flights
+  // of each episode (flight_sampler.hpp), or both. Flights use `flight` as their budgets.
+  bool around_goal = true, flights = false;
+  NavigatorOptions flight;
   NetShape architecture;          // its inputs are taken from the sampled features
   TrainOptions train;
 };
@@ -46,6 +51,7 @@ struct StopTrainingReport {
   int train_candidates = 0, validation_candidates = 0;
   double final_train_loss = 0.0, final_validation_loss = 0.0;
   BinaryMetrics validation;  // per view, at options.threshold
+  std::vector<std::pair<std::string, BinaryMetrics>> validation_by_kind;  // the same per view kind
   // Per pair (the goal description and one detection, the classifier's own input), at
   // options.threshold: what the network gets right of what the detector gave it.
   BinaryMetrics validation_pairs;
