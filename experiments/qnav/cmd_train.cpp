@@ -22,7 +22,7 @@ void help_train() {
       << "usage: qnav train CONFIG [--out DIR] [--fresh] [--scenes N] [--dagger-iterations N]\n"
          "                  [--episodes-per-iteration N] [--ppo-iterations N] [--ppo-episodes N]\n"
          "                  [--imitation-epochs N] [--validation-episodes N] [--step-limit N]\n"
-         "                  [--validation-step-limit N] [--temperature M] [key.path=value ...]\n\n"
+         "                  [--validation-step-limit N] [--temperature M] [--expert E] [key.path=value ...]\n\n"
          "Trains the learned action-node policy (selection_policy type 'gnn_pointer') for the config's\n"
          "perception and node generators, on the TRAIN split only (generated first when missing). The\n"
          "network's sizes come from the config's policy: section (policy.cross_layer=false trains the\n"
@@ -47,7 +47,10 @@ void help_train() {
       << "  --step-limit N             decisions per training episode (default " << d.step_limit << ")\n"
       << "  --validation-step-limit N  decisions per validation episode (default: task.step_limit)\n"
       << "  --temperature M            the expert label's softmax temperature over node costs, metres (default "
-      << d.temperature << "; lower teaches the expert's own choice)\n\n"
+      << d.temperature << "; lower teaches the expert's own choice)\n"
+      << "  --expert E                 true_path (default): the true shortest-path expert at every decision;\n"
+         "                             observable: memory_greedy's choice until the goal has been in view at a\n"
+         "                             decision, the true-path expert after (docs/learned_policy.md)\n\n"
       << "Writes DIR/gnn_pointer.pt (set pipeline.selection_policy.checkpoint to it), curves.csv,\n"
          "learning_curve.png, summary.md, and the resumable state (samples.bin, iteration_N.pt, state.txt).\n";
 }
@@ -83,6 +86,12 @@ int run_train(const Args& args) {
         o.temperature = std::stod(args[++i]);
         if (!(o.temperature > 0.0) || !std::isfinite(o.temperature))
           return usage_error("train: --temperature must be a positive number of metres", help_train);
+      }
+      else if (a == "--expert") {
+        if (i + 1 >= args.size()) return usage_error("train: --expert needs true_path or observable", help_train);
+        o.expert = args[++i];
+        if (o.expert != "true_path" && o.expert != "observable")
+          return usage_error("train: --expert is true_path or observable (got '" + o.expert + "')", help_train);
       }
       else rest.push_back(a);
     }

@@ -17,6 +17,7 @@
 #include "qnav/config/settings.hpp"
 #include "qnav/error.hpp"
 #include "qnav/gnn_policy/expert.hpp"
+#include "qnav/ground_truth.hpp"
 #include "qnav/gnn_policy/policy_graph.hpp"
 #include "qnav/gnn_policy/policy_net.hpp"
 #include "qnav/gnn_policy/policy_trainer.hpp"
@@ -386,6 +387,86 @@ TEST(Rollout, GaeOfAKnownEpisode) {
   EXPECT_NEAR(s[1].advantage, a1, 1e-5);
   EXPECT_NEAR(s[0].advantage, a0, 1e-5);
   EXPECT_NEAR(s[0].ret, a0 + 1.0, 1e-5);
+}
+
+// A goal at `goal`, reached in a straight line from anywhere; the test sets how much of it a
+// pose sees.
+class PointGoalTruth final : public GroundTruth {
+ public:
+  explicit PointGoalTruth(const Eigen::Vector3d& goal) : goal_(goal) {
+    ObjectInstance i;
+    i.id = 3;
+    i.box = Eigen::AlignedBox3d(goal - Eigen::Vector3d::Constant(0.1), goal + Eigen::Vector3d::Constant(0.1));
+    instances_.push_back(i);
+  }
+  const std::vector<ObjectInstance>& instances() const override { return instances_; }
+  int goal_instance() const override { return 3; }
+  int visible_pixels(int, const Pose&) const override { return visible; }
+  double clearance(const Eigen::Vector3d&) const override { return 1.0; }
+  std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d& from) const override { return {from, goal_}; }
+  double success_yaw(const Eigen::Vector3d&) const override { return 0.0; }
+  TopDownMap top_down_map() const override { return {}; }
+  int min_visible_pixels() const override { return 150; }
+  int visible = 0;
+
+ private:
+  Eigen::Vector3d goal_;
+  std::vector<ObjectInstance> instances_;
+};
+
+// Always the same node; counts what it was asked.
+class SameNode final : public SelectionPolicy {
+ public:
+  void reset() override { ++resets; }
+  int select(const SelectionInput&) override {
+    ++calls;
+    return node;
+  }
+  int node = 4, calls = 0, resets = 0;
+};
+
+// The observable expert labels the explorer's choice (one-hot) until the goal has been in view
+// at a decision, then the true-path expert's, also once the goal is out of view again; the
+// explorer is reset with the episode and asked at every decision. Without it the true-path
+// expert labels from the start.
+TEST(Rollout, TheObservableExpertLabelsTheExplorersChoiceUntilTheGoalIsInView) {
+  const auto d = hand_decision(3);
+  PointGoalTruth truth(d->nodes[2].viewpoint.position);  // node 2 stands on the goal
+  SameNode explorer;
+  RolloutOptions ro;
+  ro.exploration_expert = &explorer;
+  const PolicyNet net(small_shape(), 0);
+  RolloutPolicy policy(net, truth, ro, 1);
+  policy.reset();
+  EXPECT_EQ(explorer.resets, 1);
+  SelectionInput in = d->input();
+  auto label_argmax = [&] {
+    const std::vector<float>& e = policy.samples().back().expert;
+    EXPECT_NEAR(std::accumulate(e.begin(), e.end(), 0.0), 1.0, 1e-5);
+    return static_cast<int>(std::max_element(e.begin(), e.end()) - e.begin());
+  };
+  policy.select(in);
+  EXPECT_EQ(label_argmax(), 4);
+  EXPECT_EQ(policy.samples().back().expert[4], 1.0f);  // one-hot
+  in.step = 8;
+  truth.visible = 400;
+  policy.select(in);
+  EXPECT_EQ(label_argmax(), 2);
+  EXPECT_LT(policy.samples().back().expert[2], 1.0f);  // the true-path expert's soft label
+  in.step = 9;
+  truth.visible = 0;
+  policy.select(in);
+  EXPECT_EQ(label_argmax(), 2);
+  EXPECT_EQ(explorer.calls, 3);
+  EXPECT_EQ(policy.samples().size(), 3u);
+
+  RolloutOptions plain;
+  RolloutPolicy alone(net, truth, plain, 1);
+  alone.reset();
+  in.step = 7;
+  alone.select(in);
+  const std::vector<float>& e = alone.samples().back().expert;
+  EXPECT_EQ(std::max_element(e.begin(), e.end()) - e.begin(), 2);
 }
 
 // A synthetic decision problem: the reward of choosing node i is its IG column, so the

@@ -14,7 +14,9 @@
 #include <random>
 #include <sstream>
 
+#include "qnav/config/config.hpp"
 #include "qnav/error.hpp"
+#include "qnav/plugin/registry.hpp"
 #include "qnav/gnn_policy/rollout.hpp"
 
 namespace qnav::gnn {
@@ -224,7 +226,8 @@ std::string fingerprint(const PolicyTrainingOptions& o, const NetShape& shape) {
     << " validation=" << o.validation_fraction << "/" << o.validation_episodes << "/" << o.validation_step_limit
     << " step_limit=" << o.step_limit << " dagger=" << o.dagger_iterations << "x" << o.episodes_per_iteration
     << " beta_decay=" << o.beta_decay << " epochs=" << o.imitation_epochs << " lr=" << o.imitation_learning_rate
-    << " temperature=" << o.temperature << " ppo_episodes=" << o.ppo_episodes << " ppo_epochs=" << o.ppo_epochs
+    << " temperature=" << o.temperature << (o.expert == "true_path" ? "" : " expert=" + o.expert)
+    << " ppo_episodes=" << o.ppo_episodes << " ppo_epochs=" << o.ppo_epochs
     << " ppo_lr=" << o.ppo_learning_rate << " clip=" << o.ppo.clip << " gamma=" << o.gamma << " lambda=" << o.lambda
     << " batch=" << o.batch_size << " reward=" << o.reward.omega_d << "/" << o.reward.omega_s << "/"
     << o.reward.goal_reward;
@@ -325,6 +328,15 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
 
   RolloutOptions ro;
   ro.temperature = o.temperature;
+  // The observable expert's explorer: memory_greedy with the pipeline's settings.
+  std::unique_ptr<SelectionPolicy> explorer;
+  if (o.expert == "observable") {
+    const Config c = Config::parse("explorer: {type: memory_greedy}\n", "qnav train --expert observable");
+    explorer = PluginRegistry::global().create<SelectionPolicy>(c.stage("explorer"), pipeline.settings);
+    ro.exploration_expert = explorer.get();
+  } else if (o.expert != "true_path") {
+    throw Error("train: --expert is true_path or observable (got '" + o.expert + "')");
+  }
   ro.step_limit = o.step_limit;
   ro.reward = o.reward;
   ro.gamma = o.gamma;
@@ -350,6 +362,7 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
       r.beta = l.beta;
       r.behaviour = imitation ? Behaviour::argmax : Behaviour::sample;
       r.label = imitation;
+      if (!r.label) r.exploration_expert = nullptr;  // PPO: no labels, no explorer to ask
       EpisodeRollout out = run_rollout(pipeline, ep, dataset_dir, net, r, mix(o.seed, 2, it * 1000003ull + k));
       returns += out.episode_return;
       successes += out.success ? 1 : 0;
@@ -413,6 +426,7 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
       r.beta = 0.0;
       r.behaviour = Behaviour::argmax;
       r.label = false;  // the deployed policy alone: no expert label needed
+      r.exploration_expert = nullptr;
       r.step_limit = o.validation_step_limit > 0 ? o.validation_step_limit : pipeline.settings.task.step_limit;
       const EpisodeRollout out = run_rollout(pipeline, *val_eps[k], dataset_dir, net, r, mix(o.seed, 4, k));
       sr += out.success ? 1 : 0;

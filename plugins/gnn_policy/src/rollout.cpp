@@ -21,6 +21,8 @@ void RolloutPolicy::reset() {
   steps_.clear();
   by_expert_.clear();
   expert_decisions_ = 0;
+  goal_seen_ = false;
+  if (options_.exploration_expert) options_.exploration_expert->reset();
 }
 
 int RolloutPolicy::select(const SelectionInput& in) {
@@ -42,7 +44,20 @@ int RolloutPolicy::select(const SelectionInput& in) {
   const PolicyOutput out = net_.evaluate(s.graph);
   for (float p : out.probabilities)
     if (!std::isfinite(p)) throw Error("gnn policy: the network gave a probability that is not finite");
-  if (options_.label) s.expert = expert_distribution(expert_costs(*in.nodes, in.pose, truth_), options_.temperature);
+  // The explorer sees every decision (its commitment follows its own choices), labelled or not.
+  int explorer = -1;
+  if (options_.exploration_expert) {
+    goal_seen_ = goal_seen_ || truth_.visible_pixels(truth_.goal_instance(), in.pose) >= truth_.min_visible_pixels();
+    explorer = options_.exploration_expert->select(in);
+  }
+  if (options_.label) {
+    if (options_.exploration_expert && !goal_seen_ && explorer >= 0 && explorer < static_cast<int>(in.nodes->size())) {
+      s.expert.assign(in.nodes->size(), 0.0f);
+      s.expert[explorer] = 1.0f;
+    } else {
+      s.expert = expert_distribution(expert_costs(*in.nodes, in.pose, truth_), options_.temperature);
+    }
+  }
   s.value = out.value;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const bool expert = !s.expert.empty() && unit(rng_) < options_.beta;

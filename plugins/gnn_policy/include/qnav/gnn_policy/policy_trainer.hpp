@@ -52,6 +52,10 @@ struct PolicyTrainingOptions {
   int imitation_epochs = 6;         // passes over the aggregate set per iteration
   double imitation_learning_rate = 1e-3;
   double temperature = 1.0;         // the expert's softmax temperature, metres
+  // The expert's label: "true_path" (the true-path expert at every decision) or "observable"
+  // (memory_greedy's choice until the goal has been in view at a decision, the true-path expert
+  // after; rollout.hpp).
+  std::string expert = "true_path";
   // PPO.
   int ppo_iterations = 1;
   int ppo_episodes = 8;

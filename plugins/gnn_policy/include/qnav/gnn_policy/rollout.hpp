@@ -35,6 +35,13 @@ struct RolloutOptions {
   RewardSettings reward;
   double gamma = 0.99, lambda = 0.95;  // discount and GAE
   bool label = true;         // ask the expert for its label at every decision (false: beta must be 0)
+  // Not null: the "observable" expert. Until the goal has been in view at a decision (ground
+  // truth: at least min_visible_pixels of it), the label is this policy's choice (one-hot), and
+  // the true-path expert's only after. The true-path expert knows where an unseen goal is, which
+  // nothing the policy reads can tell it, so imitating it while exploring teaches a hedge
+  // between directions; a hand-written explorer's choice is a function of what the policy reads.
+  // Not owned; reset with each episode; it sees every decision, so its own commitment holds.
+  SelectionPolicy* exploration_expert = nullptr;
 };
 
 struct EpisodeRollout {
@@ -71,6 +78,7 @@ class RolloutPolicy final : public SelectionPolicy {
   std::vector<int> steps_;
   std::vector<bool> by_expert_;
   int expert_decisions_ = 0;
+  bool goal_seen_ = false;  // the observable expert's switch
 };
 
 // Runs `episode` with the pipeline (its selection slot is borrowed for the episode and given
