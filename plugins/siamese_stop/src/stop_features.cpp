@@ -21,44 +21,45 @@ int detection_pixels(const Detection& d) {
   return n;
 }
 
-double detection_share_on(const Detection& d, const InstanceImage& ids, int id) {
-  if (ids.empty()) return 0.0;
-  int on = 0, all = 0;
-  const int u0 = std::max(0, static_cast<int>(d.x0)), v0 = std::max(0, static_cast<int>(d.y0));
-  const int u1 = std::min(ids.width, static_cast<int>(std::ceil(d.x1)));
-  const int v1 = std::min(ids.height, static_cast<int>(std::ceil(d.y1)));
-  const bool mask = !d.mask.empty() && d.mask.width == ids.width && d.mask.height == ids.height;
-  for (int v = v0; v < v1; ++v)
-    for (int u = u0; u < u1; ++u) {
-      if (mask && *d.mask.at(u, v) == 0) continue;
-      ++all;
-      on += *ids.at(u, v) == id;
-    }
-  return all > 0 ? static_cast<double>(on) / all : 0.0;
-}
-
 namespace {
+
+// Calls f(u, v) for every pixel of the detection's mask within an image of width x height (every
+// pixel of its box when it has no mask of that size).
+template <class F>
+void for_each_mask_pixel(const Detection& d, int width, int height, F&& f) {
+  const int u0 = std::max(0, static_cast<int>(d.x0)), v0 = std::max(0, static_cast<int>(d.y0));
+  const int u1 = std::min(width, static_cast<int>(std::ceil(d.x1)));
+  const int v1 = std::min(height, static_cast<int>(std::ceil(d.y1)));
+  const bool mask = !d.mask.empty() && d.mask.width == width && d.mask.height == height;
+  for (int v = v0; v < v1; ++v)
+    for (int u = u0; u < u1; ++u)
+      if (!mask || *d.mask.at(u, v) != 0) f(u, v);
+}
 
 // Median valid depth under the mask (the box without one): how far the candidate is seen,
 // independent of how well its 3D box was estimated.
 double median_depth(const Detection& d, const DepthImage& depth, double fallback) {
   std::vector<float> z;
-  const int u0 = std::max(0, static_cast<int>(d.x0)), v0 = std::max(0, static_cast<int>(d.y0));
-  const int u1 = std::min(depth.width, static_cast<int>(std::ceil(d.x1)));
-  const int v1 = std::min(depth.height, static_cast<int>(std::ceil(d.y1)));
-  const bool mask = !d.mask.empty() && d.mask.width == depth.width && d.mask.height == depth.height;
-  for (int v = v0; v < v1; ++v)
-    for (int u = u0; u < u1; ++u) {
-      if (mask && *d.mask.at(u, v) == 0) continue;
-      const float x = *depth.at(u, v);
-      if (std::isfinite(x) && x > 0) z.push_back(x);
-    }
+  for_each_mask_pixel(d, depth.width, depth.height, [&](int u, int v) {
+    const float x = *depth.at(u, v);
+    if (std::isfinite(x) && x > 0) z.push_back(x);
+  });
   if (z.empty()) return fallback;
   std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
   return z[z.size() / 2];
 }
 
 }  // namespace
+
+double detection_share_on(const Detection& d, const InstanceImage& ids, int id) {
+  if (ids.empty()) return 0.0;
+  int on = 0, all = 0;
+  for_each_mask_pixel(d, ids.width, ids.height, [&](int u, int v) {
+    ++all;
+    on += *ids.at(u, v) == id;
+  });
+  return all > 0 ? static_cast<double>(on) / all : 0.0;
+}
 
 FrameFeatures frame_features(const MemoryGraph& memory, const FramePerception& frame, const Observation& obs,
                              bool matcher, int match_count, double max_depth) {
