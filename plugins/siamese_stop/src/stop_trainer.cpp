@@ -277,13 +277,9 @@ StopTrainingReport train_stop(Pipeline& pipeline, const Dataset& dataset, const 
       mark_done(e->episode_id);
     }
     if (flight) {
-      // sample_episode moved the environment about; the flight starts from the episode's start.
-      const GroundTruth* t = truth;
-      if (around) {
-        pipeline.environment->reset(*e);
-        t = pipeline.environment->ground_truth();
-      }
-      const FlightSamples s = sample_flight(pipeline, *t, *e, goal, o.flight, o.use_matcher, o.sampler, set);
+      // navigate() resets the environment to the episode's start (sample_episode moved it about);
+      // the ground truth is the environment's own object and stays valid through the reset.
+      const FlightSamples s = sample_flight(pipeline, *truth, *e, goal, o.flight, o.use_matcher, o.sampler, set);
       log << "train-stop: flew " << e->episode_id << where << ": " << s.decisions << " decisions ("
           << to_string(s.termination) << "), " << s.views << " views, " << s.positives << " positive"
           << (s.goal_object ? "" : " (no goal object detected in I_g: no views)") << std::endl;
