@@ -242,6 +242,22 @@ StopTrainingReport train_stop(Pipeline& pipeline, const Dataset& dataset, const 
       throw Error(cache.string() + ": sampled " + (set.sizes.matcher ? "with" : "without") +
                   " the matcher count; delete it or match --matcher");
   }
+  // Flights in one cache share their budgets: a rerun with other ones would mix flights of two
+  // lengths without a word, so it is refused (a new --out, or --resample, starts afresh).
+  if (o.flights) {
+    std::ostringstream budgets;
+    budgets << std::setprecision(9) << "step_limit=" << o.flight.step_limit
+            << " max_flight_time=" << o.flight.max_flight_time
+            << " max_planning_failures=" << o.flight.max_planning_failures;
+    const fs::path file = o.out / "flights.txt";
+    const bool flown = std::any_of(done.begin(), done.end(), [](const std::string& id) { return id.rfind("flight:", 0) == 0; });
+    std::string recorded;
+    if (fs::exists(file)) std::getline(std::ifstream(file) >> std::ws, recorded);
+    if (flown && !recorded.empty() && recorded != budgets.str())
+      throw Error(file.string() + ": the cached flights were flown with " + recorded + ", this run asks for " +
+                  budgets.str() + "; use another --out or --resample");
+    write_text(file, budgets.str() + "\n");
+  }
   const auto episodes = chosen_episodes(dataset, o);
   const auto t0 = Clock::now();
   MemoryGraph memory(pipeline.settings.memory);

@@ -3,7 +3,8 @@
 // held-out part of the train scenes for validation, Adam + binary cross-entropy for a fixed
 // number of epochs, and an output folder that a killed run resumes from:
 //   pairs.bin            the sampled features (the sample cache; a rerun does not re-render)
-//   pairs_done.txt       episodes whose views are in pairs.bin
+//   pairs_done.txt       episodes whose views are in pairs.bin ("flight:<id>" for a flight's)
+//   flights.txt          the budgets the cached flights were flown with (a rerun must match)
 //   last.pt, last_adam.pt, last_epoch.txt   the state after the last finished epoch
 //   curves.csv           epoch, train loss, held-out loss, held-out precision / recall / F1
 //   precision_recall.png held-out precision against recall over thresholds, the chosen one marked
