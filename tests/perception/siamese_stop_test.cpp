@@ -435,6 +435,36 @@ TEST(SiameseTraining, PairCacheRoundTrip) {
   EXPECT_EQ(back.observation[2], set.observation[2]);
 }
 
+// A cache whose candidates do not carry the scalars its header promises (here: a header that
+// says the matcher count is there, as if edited or written by another build) is refused,
+// naming the file, instead of feeding the head misaligned inputs.
+TEST(SiameseTraining, PairCacheWhoseCandidatesDoNotFitItsHeaderIsRefused) {
+  test::TempDir dir;
+  const auto file = dir.path() / "pairs.bin";
+  const PairSet set = synthetic_pairs(10, 5);
+  ASSERT_FALSE(set.sizes.matcher);
+  set.write(file);
+  auto set_matcher_field = [&](std::int32_t value) {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(8 + 3 * 4);  // after the magic, the version, the observation and object sizes
+    f.write(reinterpret_cast<const char*>(&value), sizeof value);
+  };
+  set_matcher_field(1);
+  try {
+    PairSet::read(file);
+    FAIL() << "a cache whose candidates lack the matcher count was read";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(file.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("candidate 0 has " + std::to_string(kBaseScalars) + " scalar inputs where the cache's layout has " +
+                     std::to_string(kBaseScalars + 1)),
+              std::string::npos)
+        << m;
+  }
+  set_matcher_field(0);
+  EXPECT_EQ(PairSet::read(file).candidates.size(), set.candidates.size());
+}
+
 TEST(SiameseStopPlugin, FiresForTheGoalObjectAndNotForADissimilarOne) {
   test::TempDir dir;
   StopTrainingOptions o = quick_options(25);

@@ -147,6 +147,10 @@ PairSet PairSet::read(const std::filesystem::path& file) {
     c.label = r.i32() != 0;
     c.object = r.vec();
     c.scalars = r.vec();
+    if (static_cast<int>(c.scalars.size()) != s.sizes.scalars())
+      throw Error(file.string() + ": candidate " + std::to_string(i) + " has " + std::to_string(c.scalars.size()) +
+                  " scalar inputs where the cache's layout has " + std::to_string(s.sizes.scalars()) +
+                  "; delete it (or pass --resample) to resample");
     s.candidates.push_back(std::move(c));
   }
   return s;
