@@ -52,7 +52,9 @@ void help_train() {
          "                             observable: memory_greedy's choice until the goal has been in view at a\n"
          "                             decision, the true-path expert after (docs/learned_policy.md)\n\n"
       << "Writes DIR/gnn_pointer.pt (set pipeline.selection_policy.checkpoint to it), curves.csv,\n"
-         "learning_curve.png, summary.md, and the resumable state (samples.bin, iteration_N.pt, state.txt).\n";
+         "learning_curve.png, summary.md, every iteration's weights (iteration_N.pt), validation_episodes.txt (the\n"
+         "held-out episodes, to compare iterations with qnav eval: summary.md gives the command) and the\n"
+         "resumable state (samples.bin, the last iteration's optimiser, state.txt).\n";
 }
 
 int run_train(const Args& args) {

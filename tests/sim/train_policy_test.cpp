@@ -46,9 +46,19 @@ TEST(TrainPolicyCommand, WritesResumesAndRepeats) {
 
   const auto first = test::run_command(qnav + " --ppo-iterations 1 --out " + a.string());
   ASSERT_EQ(first.exit_code, 0) << first.output;
-  for (const char* f : {"gnn_pointer.pt", "iteration_2.pt", "iteration_2_adam.pt", "state.txt", "samples.bin", "curves.csv",
-                        "learning_curve.png", "summary.md"})
+  for (const char* f : {"gnn_pointer.pt", "iteration_1.pt", "iteration_2.pt", "iteration_2_adam.pt", "state.txt",
+                        "samples.bin", "curves.csv", "learning_curve.png", "summary.md", "validation_episodes.txt"})
     EXPECT_TRUE(fs::exists(a / f)) << f;
+  EXPECT_FALSE(fs::exists(a / "iteration_1_adam.pt")) << "only the last optimiser state is kept";
+  // Every episode of the held-out scene (one per difficulty: the other scene has the rest), for a
+  // choice among the iterations with qnav eval; summary.md gives the command.
+  std::istringstream held(test::read_file(a / "validation_episodes.txt"));
+  std::vector<std::string> ids;
+  for (std::string id; std::getline(held, id);) ids.push_back(id);
+  EXPECT_EQ(ids.size(), 3u) << test::read_file(a / "validation_episodes.txt");
+  const std::string summary = test::read_file(a / "summary.md");
+  EXPECT_NE(summary.find("'eval.episode_ids=[" + (ids.empty() ? std::string("?") : ids[0])), std::string::npos)
+      << summary;
   const auto rows = curve_rows(a / "curves.csv");
   ASSERT_EQ(rows.size(), 3u) << test::read_file(a / "curves.csv");  // header, imitation, ppo
   EXPECT_EQ(rows[1].rfind("imitation,0,", 0), 0u) << rows[1];

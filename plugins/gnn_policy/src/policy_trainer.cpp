@@ -281,6 +281,11 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
     if (!std::binary_search(report.validation_scenes.begin(), report.validation_scenes.end(), s))
       report.train_scenes.push_back(s);
   if (train_eps.empty() || val_eps.empty()) throw Error("train: no train or no validation episodes");
+  // Every held-out episode, for choosing among the iterations with the deployed pipeline
+  // afterwards (`qnav eval ... eval.episode_ids=[...]`, summary.md): the few flown after each
+  // iteration are a noisy guide, and the trainer's rollouts are not the plugin's flights.
+  std::vector<std::string> held_out_ids;
+  for (const Episode* e : val_eps) held_out_ids.push_back(e->episode_id);
   if (static_cast<int>(val_eps.size()) > o.validation_episodes) val_eps.resize(static_cast<size_t>(o.validation_episodes));
 
   NetShape shape = o.shape;
@@ -455,11 +460,9 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
     state.best_iteration = report.best_iteration;
     write_curves(o.out / "curves.csv", report.curve);
     write_state(state_file, state);
-    // Older iterations' files go, except the best one's weights.
-    for (int old = 0; old < it; ++old) {
-      if (old != report.best_iteration) fs::remove(weights_of(o.out, old));
-      fs::remove(adam_of(o.out, old));
-    }
+    // Every iteration's weights stay (2 MB each; what a choice among them after the run needs);
+    // only the last optimiser state is kept, for a resume.
+    for (int old = 0; old < it; ++old) fs::remove(adam_of(o.out, old));
     draw_learning_curve(report.curve, o.out / "learning_curve.png");
   }
   // The best-validated weights under the name the docs give (copied anew on every run, so a
@@ -468,6 +471,14 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
   if (report.best_iteration >= 0)
     fs::copy_file(weights_of(o.out, report.best_iteration), report.checkpoint, fs::copy_options::overwrite_existing);
 
+  std::string ids_text;
+  {
+    std::ofstream ids(o.out / "validation_episodes.txt");
+    for (const auto& id : held_out_ids) {
+      ids << id << "\n";
+      ids_text += (ids_text.empty() ? "" : ",") + id;
+    }
+  }
   std::ofstream md(o.out / "summary.md");
   md << "# qnav train: learned action-node policy\n\n"
      << "- network: " << describe(net.shape()) << "\n"
@@ -479,7 +490,12 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
      << (o.validation_step_limit > 0 ? o.validation_step_limit : pipeline.settings.task.step_limit) << "; imitation samples " << aggregate.size()
      << "; environment steps " << state.env_steps << " over " << state.episodes << " training episodes\n"
      << "- best validation: iteration " << report.best_iteration + 1 << ", SR " << report.best_sr << ", SPL "
-     << report.best_spl << " -> gnn_pointer.pt\n\n"
+     << report.best_spl << " -> gnn_pointer.pt\n"
+     << "- to compare iterations as deployed (the plugin, its commitment, the task's flight budget) on all "
+     << held_out_ids.size() << " held-out episodes (validation_episodes.txt): `qnav eval CONFIG dataset.split=train "
+        "'eval.episode_ids=["
+     << ids_text << "]' pipeline.selection_policy.checkpoint=" << o.out.string()
+     << "/iteration_N.pt`, with the config and dataset overrides given to `qnav train`\n\n"
      << "| phase | iteration | env steps | beta | train return | train SR | policy loss | value loss | entropy | "
         "val SR | val SPL | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   md << std::setprecision(3);
