@@ -125,6 +125,23 @@ TEST(TableCli, NoRunTabulatesTheResultsFoldersBesideThePapersNumbers) {
   const std::string t2 = read_file(p.dir.path() / "custom" / "dir" / "table.md");
   EXPECT_EQ(t2.rfind("# qnav table t2\n", 0), 0u) << t2;
   EXPECT_FALSE(fs::exists(p.dir.path() / "results" / "tables" / "t2"));
+
+  // {config} in eval.out: one override gives each config its own folder (a table on another
+  // dataset beside the default one).
+  p.add("configs/baselines/fuel.yaml", "seed: 1\n", "results/test90/fuel", 2, {}, {"eval.out=results/test90/{config}"});
+  p.add("configs/methods/mine.yaml", "seed: 2\n", "results/test90/mine", 4, {}, {"eval.out=results/test90/{config}"});
+  const auto moved = p.qnav("table --no-run configs/baselines/fuel.yaml configs/methods/mine.yaml "
+                            "'eval.out=results/test90/{config}' --name t90");
+  ASSERT_EQ(moved.exit_code, 0) << moved.output;
+  const std::string t90 = read_file(p.dir.path() / "results" / "tables" / "t90" / "table.md");
+  EXPECT_EQ(md_row(t90, "fuel").rfind("| fuel | Table I: FUEL | 6 (4/1/1) | 0.50 [", 0), 0u) << t90;
+  EXPECT_EQ(md_row(t90, "mine").rfind("| mine | — | 6 (4/1/1) | 1.00 [", 0), 0u) << t90;
+  EXPECT_NE(t90.find("results `results/test90/mine/summary.json`"), std::string::npos) << t90;
+  // Without the placeholder one eval.out for both is refused, and the message says what to do.
+  const auto shared = p.qnav("table --no-run configs/baselines/fuel.yaml configs/methods/mine.yaml "
+                             "eval.out=results/test90/all");
+  EXPECT_EQ(shared.exit_code, 1);
+  EXPECT_NE(shared.output.find("put {config} in it"), std::string::npos) << shared.output;
 }
 
 TEST(TableCli, MissingSummariesAndConfigsAreNamedAndNothingIsWritten) {

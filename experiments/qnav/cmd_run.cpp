@@ -274,8 +274,14 @@ EvaluationOptions eval_options(const Settings& s, const Environment& environment
 }  // namespace
 
 std::string eval_results_folder(const std::string& file, const Settings& settings) {
-  if (!settings.eval.out.empty()) return settings.eval.out;
-  return (fs::path("results") / fs::path(file).stem()).string();
+  const std::string stem = fs::path(file).stem().string();
+  if (settings.eval.out.empty()) return (fs::path("results") / stem).string();
+  // "{config}" stands for the config file's name, so one override gives every config of a
+  // `qnav table` its own folder (eval.out=results/test90/{config}).
+  std::string out = settings.eval.out;
+  for (size_t at = out.find("{config}"); at != std::string::npos; at = out.find("{config}", at + stem.size()))
+    out.replace(at, 8, stem);
+  return out;
 }
 
 int run_eval(const Args& args) {

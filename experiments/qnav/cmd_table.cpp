@@ -101,7 +101,7 @@ int run_table(const Args& args) {
     if (!folders.insert(fs::absolute(r.results).lexically_normal()).second)
       return fail(file + ": its results folder " + r.results.string() +
                   " is another config's too (the same file name, or one eval.out for all); give each config "
-                  "its own eval.out");
+                  "its own eval.out, or put {config} in it (eval.out=results/NAME/{config})");
     rows.push_back(std::move(r));
   }
 

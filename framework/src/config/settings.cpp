@@ -58,7 +58,7 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<int>("episodes_per_difficulty", 10, "episodes per difficulty, balanced Easy / Medium / Hard").range(1, 100000),
         param<std::string>("root", "data/datasets", "folder holding <environment>/<split>/episodes.json")}},
       {"eval",
-       {param<std::string>("out", "", "results folder ('' = results/<config file name>)"),
+       {param<std::string>("out", "", "results folder ('' = results/<config file name>; {config} in it stands for that name)"),
         param<int>("max_episodes", 0, "evaluate at most this many episodes (0 = all)").at_least(0),
         param<std::vector<std::string>>("difficulties", std::vector<std::string>{"easy", "medium", "hard"},
                                         "difficulties to evaluate")
