@@ -137,7 +137,7 @@ TEST(TableCli, NoRunTabulatesTheResultsFoldersBesideThePapersNumbers) {
   EXPECT_EQ(md_row(t90, "fuel").rfind("| fuel | Table I: FUEL | 6 (4/1/1) | 0.50 [", 0), 0u) << t90;
   EXPECT_EQ(md_row(t90, "mine").rfind("| mine | — | 6 (4/1/1) | 1.00 [", 0), 0u) << t90;
   EXPECT_NE(t90.find("results `results/test90/mine/summary.json`"), std::string::npos) << t90;
-  // Without the placeholder one eval.out for both is refused, and the message says what to do.
+  // One eval.out without {config} for both is refused, and the message says what to do.
   const auto shared = p.qnav("table --no-run configs/baselines/fuel.yaml configs/methods/mine.yaml "
                              "eval.out=results/test90/all");
   EXPECT_EQ(shared.exit_code, 1);
