@@ -284,8 +284,15 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
   // Every held-out episode, for choosing among the iterations with the deployed pipeline
   // afterwards (`qnav eval ... eval.episode_ids=[...]`, summary.md): the few flown after each
   // iteration are a noisy guide, and the trainer's rollouts are not the plugin's flights.
-  std::vector<std::string> held_out_ids;
-  for (const Episode* e : val_eps) held_out_ids.push_back(e->episode_id);
+  std::string held_out_ids;  // comma-separated, as eval.episode_ids takes them
+  {
+    std::ofstream ids(o.out / "validation_episodes.txt");
+    for (const Episode* e : val_eps) {
+      ids << e->episode_id << "\n";
+      held_out_ids += (held_out_ids.empty() ? "" : ",") + e->episode_id;
+    }
+  }
+  const size_t held_out_count = val_eps.size();
   if (static_cast<int>(val_eps.size()) > o.validation_episodes) val_eps.resize(static_cast<size_t>(o.validation_episodes));
 
   NetShape shape = o.shape;
@@ -471,14 +478,6 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
   if (report.best_iteration >= 0)
     fs::copy_file(weights_of(o.out, report.best_iteration), report.checkpoint, fs::copy_options::overwrite_existing);
 
-  std::string ids_text;
-  {
-    std::ofstream ids(o.out / "validation_episodes.txt");
-    for (const auto& id : held_out_ids) {
-      ids << id << "\n";
-      ids_text += (ids_text.empty() ? "" : ",") + id;
-    }
-  }
   std::ofstream md(o.out / "summary.md");
   md << "# qnav train: learned action-node policy\n\n"
      << "- network: " << describe(net.shape()) << "\n"
@@ -492,9 +491,9 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
      << "- best validation: iteration " << report.best_iteration + 1 << ", SR " << report.best_sr << ", SPL "
      << report.best_spl << " -> gnn_pointer.pt\n"
      << "- to compare iterations as deployed (the plugin, its commitment, the task's flight budget) on all "
-     << held_out_ids.size() << " held-out episodes (validation_episodes.txt): `qnav eval CONFIG dataset.split=train "
+     << held_out_count << " held-out episodes (validation_episodes.txt): `qnav eval CONFIG dataset.split=train "
         "'eval.episode_ids=["
-     << ids_text << "]' pipeline.selection_policy.checkpoint=" << o.out.string()
+     << held_out_ids << "]' pipeline.selection_policy.checkpoint=" << o.out.string()
      << "/iteration_N.pt`, with the config and dataset overrides given to `qnav train`\n\n"
      << "| phase | iteration | env steps | beta | train return | train SR | policy loss | value loss | entropy | "
         "val SR | val SPL | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
