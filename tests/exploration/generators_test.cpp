@@ -67,6 +67,44 @@ TEST(FrontierViewpoints, PlacesScoredViewpointsInKnownFreeSpaceFacingTheFrontier
   EXPECT_GT(best->information, 200);
 }
 
+// viewpoints.utility: discounted. A subtracted λ_path·D costs every viewpoint the same per
+// metre; the discount takes a share of its gain, so a far view must see e^(λ·ΔD) times more.
+TEST(FrontierViewpoints, DiscountedUtilityTakesAShareOfTheGainPerMetre) {
+  ViewpointWeights sum, discounted;
+  discounted.discounted = true;
+  discounted.lambda_discount = 0.1;
+  // 30 frontier cells 10 m away against 20 cells 1 m away, no turn.
+  EXPECT_GT(sum.exploration(30, 0, 10), sum.exploration(20, 0, 1));
+  EXPECT_LT(discounted.exploration(30, 0, 10), discounted.exploration(20, 0, 1));
+  EXPECT_NEAR(discounted.exploration(30, 0.5, 10), 30 * std::exp(-1.0) + 0.3 * 0.5, 1e-12);
+  // The inspection score (Eq. 4) keeps its sum.
+  EXPECT_DOUBLE_EQ(discounted.inspection(0.8, 0.5, 3), sum.inspection(0.8, 0.5, 3));
+  // Every node of the generator is scored that way, and from the YAML.
+  TestGrid map;
+  half_seen_room(map);
+  FrontierViewpointOptions o = viewpoint_options();
+  o.weights = discounted;
+  FrontierViewpoints gen(o);
+  const Pose pose = Pose::from_position_yaw(V(1.05, 2.05, 1.25), M_PI);
+  const auto nodes = gen.generate(map, pose);
+  ASSERT_GE(nodes.size(), 2u);
+  for (const auto& n : nodes) {
+    const double dpsi = std::abs(std::remainder(n.viewpoint.yaw - pose.yaw(), 2 * M_PI));
+    EXPECT_NEAR(n.viewpoint.score, n.information * std::exp(-0.1 * n.path_length) + 0.3 * dpsi, 1e-9);
+  }
+  const Settings s = Settings::from_config(
+      Config::parse("viewpoints: {utility: discounted, lambda_discount: 0.25}\n", "inline.yaml"));
+  EXPECT_TRUE(s.viewpoints.discounted);
+  EXPECT_DOUBLE_EQ(s.viewpoints.lambda_discount, 0.25);
+  EXPECT_FALSE(Settings::from_config(Config::parse("seed: 1\n", "inline.yaml")).viewpoints.discounted);
+  try {
+    Settings::from_config(Config::parse("viewpoints: {utility: product}\n", "inline.yaml"));
+    FAIL() << "utility: product accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("viewpoints.utility"), std::string::npos) << e.what();
+  }
+}
+
 TEST(FrontierViewpoints, GreedySelectionIsBoundedPerClusterAndDeterministic) {
   TestGrid map;
   half_seen_room(map);

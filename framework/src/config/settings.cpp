@@ -40,6 +40,11 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<double>("lambda_cov", 1.0, "weight of box coverage Cov in Eq. 4").at_least(0),
         param<double>("lambda_yaw", 0.3, "weight of the yaw change |dpsi| in Eq. 3 and 4"),
         param<double>("lambda_path", 0.1, "weight of the path length D in Eq. 3 and 4").at_least(0),
+        param<std::string>("utility", "sum",
+                           "exploration score: sum (Eq. 3: lambda_ig*IG + lambda_yaw*|dpsi| - lambda_path*D) or "
+                           "discounted (lambda_ig*IG*exp(-lambda_discount*D) + lambda_yaw*|dpsi|)")
+            .one_of({"sum", "discounted"}),
+        param<double>("lambda_discount", 0.1, "per-metre decay of IG in the discounted utility, 1/m").range(0, 10),
         param<double>("spacing", 0.5, "distance between viewpoints along a frontier cluster, metres").range(0.05, 10),
         param<double>("yaw_step_deg", 30.0, "yaw step between candidate headings, degrees").range(1, 180)}},
       {"reward",
@@ -238,6 +243,8 @@ Settings Settings::from_config(const Config& config) {
   s.viewpoints.lambda_cov = vp.get_double("lambda_cov");
   s.viewpoints.lambda_yaw = vp.get_double("lambda_yaw");
   s.viewpoints.lambda_path = vp.get_double("lambda_path");
+  s.viewpoints.discounted = vp.get<std::string>("utility") == "discounted";
+  s.viewpoints.lambda_discount = vp.get_double("lambda_discount");
   s.viewpoints.spacing = vp.get_double("spacing");
   s.viewpoints.yaw_step_deg = vp.get_double("yaw_step_deg");
   const Params rw = section("reward");

@@ -99,6 +99,8 @@ ViewpointWeights viewpoint_weights(const Settings& s) {
   w.lambda_cov = s.viewpoints.lambda_cov;
   w.lambda_yaw = s.viewpoints.lambda_yaw;
   w.lambda_path = s.viewpoints.lambda_path;
+  w.discounted = s.viewpoints.discounted;
+  w.lambda_discount = s.viewpoints.lambda_discount;
   return w;
 }
 

@@ -46,6 +46,9 @@ struct MapSettings {
 // Eq. 3 and Eq. 4 weights and the cylindrical sampling of viewpoints.
 struct ViewpointSettings {
   double lambda_ig = 1.0, lambda_cov = 1.0, lambda_yaw = 0.3, lambda_path = 0.1;
+  // The exploration score: Eq. 3's sum, or IG discounted by exp(-lambda_discount * D).
+  bool discounted = false;
+  double lambda_discount = 0.1;
   double spacing = 0.5;       // metres between viewpoints along a cluster
   double yaw_step_deg = 30.0;
 };
