@@ -69,6 +69,20 @@ ImageRGB warped(const ImageRGB& src, double degrees, double scale, double du, do
   return out;
 }
 
+// A matcher that never takes a result from the process-wide memo (reuse_results), so its
+// result is its own matching.
+std::unique_ptr<FeatureMatcher> fresh_matcher(const std::string& type, const std::string& extra = "") {
+  return make_matcher(type, ", reuse_results: false" + extra);
+}
+
+void expect_same_result(const MatchResult& x, const MatchResult& y) {
+  EXPECT_EQ(x.keypoints_a, y.keypoints_a);
+  EXPECT_EQ(x.keypoints_b, y.keypoints_b);
+  EXPECT_EQ(x.matches, y.matches);
+  EXPECT_EQ(x.inliers, y.inliers);
+  EXPECT_EQ(x.points_b, y.points_b);
+}
+
 class EveryMatcher : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryMatcher, WarpedCopyMatchesFarBetterThanAnotherImage) {
@@ -88,28 +102,49 @@ TEST_P(EveryMatcher, WarpedCopyMatchesFarBetterThanAnotherImage) {
 // view): a matcher that has seen other images first gives what a fresh one gives, also after
 // the goal changes and when the goal image is edited in place.
 TEST_P(EveryMatcher, KeptGoalFeaturesGiveWhatAFreshMatcherGives) {
-  auto same_result = [](const MatchResult& x, const MatchResult& y) {
-    EXPECT_EQ(x.keypoints_a, y.keypoints_a);
-    EXPECT_EQ(x.keypoints_b, y.keypoints_b);
-    EXPECT_EQ(x.matches, y.matches);
-    EXPECT_EQ(x.inliers, y.inliers);
-    EXPECT_EQ(x.points_b, y.points_b);
-  };
+  const auto same_result = expect_same_result;
   ImageRGB goal = textured_scene(21);
   const ImageRGB other_goal = textured_scene(22);
   const ImageRGB view = warped(goal, 15.0, 0.9, 4.0, 3.0);
-  auto used = make_matcher(GetParam());
+  auto used = fresh_matcher(GetParam());
   const MatchResult first = used->match(goal, view);
   EXPECT_GT(first.inliers, 20);
   same_result(used->match(goal, view), first);
-  same_result(used->match(other_goal, view), make_matcher(GetParam())->match(other_goal, view));
+  same_result(used->match(other_goal, view), fresh_matcher(GetParam())->match(other_goal, view));
   same_result(used->match(goal, view), first);
   // An edit in place (same size, same buffer) is a new goal image.
   const ImageRGB unrelated = textured_scene(23);
   std::copy(unrelated.data.begin(), unrelated.data.end(), goal.data.begin());
   const MatchResult edited = used->match(goal, view);
-  same_result(edited, make_matcher(GetParam())->match(goal, view));
+  same_result(edited, fresh_matcher(GetParam())->match(goal, view));
   EXPECT_LT(edited.inliers, first.inliers);
+}
+
+// The stop, the approach generator and the shortcut trigger match the same pair at a decision,
+// each with a matcher of the ${templates.matcher} settings: the second and third take the
+// first one's result. Only a matcher of the same settings does, only for the same two images
+// (an edit in place of either is a new pair), and what it takes is what it would have found.
+TEST_P(EveryMatcher, MatchersOfOneSettingShareTheResultOfTheSamePairOnly) {
+  const ImageRGB goal = textured_scene(31);
+  ImageRGB view = warped(goal, 10.0, 0.95, 5.0, -4.0);
+  auto stop = make_matcher(GetParam()), approach = make_matcher(GetParam());
+  const MatchResult first = stop->match(goal, view);
+  EXPECT_GT(first.inliers, 20);
+  expect_same_result(approach->match(goal, view), first);
+  expect_same_result(approach->match(goal, view), fresh_matcher(GetParam())->match(goal, view));
+  // Other settings: its own matching, not the memo's.
+  const MatchResult strict = make_matcher(GetParam(), ", ratio: 0.5")->match(goal, view);
+  expect_same_result(strict, fresh_matcher(GetParam(), ", ratio: 0.5")->match(goal, view));
+  EXPECT_LT(strict.matches, first.matches);
+  // The view edited in place (same size, same buffer): matched again.
+  const ImageRGB unrelated = textured_scene(32);
+  std::copy(unrelated.data.begin(), unrelated.data.end(), view.data.begin());
+  const MatchResult edited = approach->match(goal, view);
+  expect_same_result(edited, fresh_matcher(GetParam())->match(goal, view));
+  EXPECT_LT(edited.inliers, first.inliers);
+  // The images swapped are another pair.
+  const ImageRGB warped_view = warped(goal, 10.0, 0.95, 5.0, -4.0);
+  expect_same_result(stop->match(warped_view, goal), fresh_matcher(GetParam())->match(warped_view, goal));
 }
 
 TEST_P(EveryMatcher, HomographyInliersLieWhereTheWarpPutsThem) {

@@ -5,6 +5,8 @@
 //       side turned 15°, cycling over the rooms of the bench apartment
 //   matcher/orb/one_goal     the same views against one goal image (the loop's case: the
 //       goal's features are found once)
+//   matcher/orb/reused       a second matcher of the same settings given the pair the first
+//       just matched (the memo of DetectorMatcher)
 //   encoder/wordnet          one label per iteration, cache off (the WordNet search every time)
 //   encoder/wordnet/cached   one label per iteration from a few repeated labels, cache on
 //   encoder/label_id         one label per iteration (a hash lookup), for scale
@@ -53,7 +55,8 @@ const std::vector<ImagePair>& image_pairs() {
 // otherwise the goal changes every iteration and is detected every time.
 void matcher(benchmark::State& state, const std::string& type, bool one_goal = false) {
   cv::setNumThreads(1);
-  auto m = make_stage<FeatureMatcher>("{type: " + type + "}", "pipeline.feature_matcher");
+  // reuse_results off: every iteration matches (a room's pair recurs once the rooms cycle).
+  auto m = make_stage<FeatureMatcher>("{type: " + type + ", reuse_results: false}", "pipeline.feature_matcher");
   const auto& pairs = image_pairs();
   size_t i = 0;
   double inliers = 0, keypoints = 0;
@@ -72,6 +75,27 @@ BENCHMARK_CAPTURE(matcher, orb, "orb")->Name("matcher/orb")->Unit(benchmark::kMi
 BENCHMARK_CAPTURE(matcher, sift, "sift")->Name("matcher/sift")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(matcher, akaze, "akaze")->Name("matcher/akaze")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(matcher, orb_one_goal, "orb", true)->Name("matcher/orb/one_goal")->Unit(benchmark::kMillisecond);
+
+// The second stage of a decision to match the same pair (the stop after the shortcut
+// trigger): a matcher of the same settings takes the first one's result. Timed: that call only.
+void matcher_reused(benchmark::State& state) {
+  cv::setNumThreads(1);
+  auto first = make_stage<FeatureMatcher>("{type: orb}", "pipeline.feature_matcher");
+  auto second = make_stage<FeatureMatcher>("{type: orb}", "pipeline.feature_matcher");
+  const auto& pairs = image_pairs();
+  size_t i = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const ImagePair& p = pairs[i++ % pairs.size()];
+    benchmark::DoNotOptimize(first->match(pairs.front().goal, p.view).inliers);
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(second->match(pairs.front().goal, p.view).inliers);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+// A fixed count: the untimed first match (22 ms) would otherwise run until the timed calls
+// add up to the minimum time.
+BENCHMARK(matcher_reused)->Name("matcher/orb/reused")->Iterations(40)->Unit(benchmark::kMillisecond);
 
 // Labels an indoor detector emits: single nouns, compounds, head-noun fallbacks.
 const std::vector<std::string> kLabels = {

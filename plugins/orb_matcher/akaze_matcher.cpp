@@ -49,7 +49,8 @@ class AkazeMatcher final : public qnav::matching::DetectorMatcher {
             cv::AKAZE::create(cv::AKAZE::DESCRIPTOR_MLDB, 0, 3, static_cast<float>(p.get_double("threshold")),
                               p.get_int("octaves"), p.get_int("octave_layers"),
                               diffusivity_of(p.get<std::string>("diffusivity"))),
-            cv::NORM_HAMMING, qnav::matching::matching_options(p)),
+            cv::NORM_HAMMING, qnav::matching::matching_options(p),
+            qnav::matching::matcher_signature("akaze", p)),
         features_(p.get_int("features")) {}
 
  protected:

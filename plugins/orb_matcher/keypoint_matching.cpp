@@ -3,6 +3,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <deque>
+#include <mutex>
+
 namespace qnav::matching {
 
 ParamList with_matching_parameters(ParamList detector) {
@@ -13,6 +16,9 @@ ParamList with_matching_parameters(ParamList detector) {
       param<std::string>("geometry", d.geometry, "model fitted by RANSAC to count inliers")
           .one_of({"fundamental", "homography", "none"}),
       param<double>("ransac_threshold_px", d.ransac_threshold_px, "RANSAC inlier threshold, pixels").range(0.1, 50),
+      param<bool>("reuse_results", d.reuse_results,
+                  "hand back the result a matcher of the same settings just gave for the same two images "
+                  "(deterministic; false: match every time, as benchmarks do)"),
   };
   detector.insert(detector.end(), shared.begin(), shared.end());
   return detector;
@@ -24,6 +30,7 @@ MatchingOptions matching_options(const Params& p) {
   o.mutual = p.get<bool>("mutual");
   o.geometry = p.get<std::string>("geometry");
   o.ransac_threshold_px = p.get_double("ransac_threshold_px");
+  o.reuse_results = p.get<bool>("reuse_results");
   return o;
 }
 
@@ -77,10 +84,72 @@ cv::Mat grey_image(const ImageRGB& rgb) {
   return grey;
 }
 
-DetectorMatcher::DetectorMatcher(cv::Ptr<cv::Feature2D> detector, int norm, MatchingOptions options)
-    : detector_(std::move(detector)), norm_(norm), options_(std::move(options)) {}
+std::string matcher_signature(const std::string& type, const Params& params) {
+  std::string s = type;
+  for (const auto& [name, value] : params.items()) s += " " + name + "=" + to_yaml_text(value);
+  return s;
+}
+
+namespace {
+
+bool same_image(const ImageRGB& x, const ImageRGB& y) {
+  return x.width == y.width && x.height == y.height && x.data == y.data;
+}
+
+// The last few pairs matched in this process, by matcher signature.
+class MatchMemo {
+ public:
+  bool find(const std::string& signature, const ImageRGB& a, const ImageRGB& b, MatchResult& out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const Entry& e : entries_)
+      if (e.signature == signature && same_image(e.b, b) && same_image(e.a, a)) {
+        out = e.result;
+        return true;
+      }
+    return false;
+  }
+  void add(const std::string& signature, const ImageRGB& a, const ImageRGB& b, const MatchResult& result) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entries_.push_front({signature, a, b, result});
+    if (entries_.size() > kEntries) entries_.pop_back();
+  }
+
+ private:
+  // A decision matches one pair per matcher configuration; a few entries cover a pipeline
+  // whose stages use two or three configurations.
+  static constexpr size_t kEntries = 4;
+  struct Entry {
+    std::string signature;
+    ImageRGB a, b;
+    MatchResult result;
+  };
+  std::mutex mutex_;
+  std::deque<Entry> entries_;
+};
+
+MatchMemo& match_memo() {
+  static MatchMemo memo;
+  return memo;
+}
+
+}  // namespace
+
+bool find_reused_result(const std::string& signature, const ImageRGB& a, const ImageRGB& b, MatchResult& out) {
+  return match_memo().find(signature, a, b, out);
+}
+
+void keep_result_for_reuse(const std::string& signature, const ImageRGB& a, const ImageRGB& b,
+                           const MatchResult& result) {
+  match_memo().add(signature, a, b, result);
+}
+
+DetectorMatcher::DetectorMatcher(cv::Ptr<cv::Feature2D> detector, int norm, MatchingOptions options,
+                                 std::string signature)
+    : detector_(std::move(detector)), norm_(norm), options_(std::move(options)), signature_(std::move(signature)) {}
 
 MatchResult DetectorMatcher::match(const ImageRGB& a, const ImageRGB& b) {
+  MatchResult memo;
+  if (options_.reuse_results && find_reused_result(signature_, a, b, memo)) return memo;
   // The loop matches the one goal image against every decision's view: its features are found
   // once and kept while `a` is the same image (compared byte for byte, so a new goal or an
   // edited one is detected again; detection is deterministic, so nothing else changes).
@@ -92,7 +161,9 @@ MatchResult DetectorMatcher::match(const ImageRGB& a, const ImageRGB& b) {
   }
   const cv::Mat gb = grey_image(b);
   const Features fb = gb.empty() ? Features{} : detect(gb);
-  return match_features(cached_fa_, fb, norm_, options_);
+  MatchResult result = match_features(cached_fa_, fb, norm_, options_);
+  if (options_.reuse_results) keep_result_for_reuse(signature_, a, b, result);
+  return result;
 }
 
 Features DetectorMatcher::detect(const cv::Mat& grey) {

@@ -22,9 +22,11 @@ struct MatchingOptions {
   std::string geometry = "fundamental";
   // RANSAC inlier threshold in pixels.
   double ransac_threshold_px = 3.0;
+  // Reuse the result of a matcher with the same signature for the same pair (DetectorMatcher).
+  bool reuse_results = true;
 };
 
-// `detector` (a matcher's own parameters) followed by the four MatchingOptions parameters,
+// `detector` (a matcher's own parameters) followed by the MatchingOptions parameters,
 // which every matcher declares with the same names, defaults and ranges.
 ParamList with_matching_parameters(ParamList detector);
 MatchingOptions matching_options(const Params& params);
@@ -48,11 +50,28 @@ void count_inliers(const std::vector<cv::Point2f>& pa, const std::vector<cv::Poi
 // The grey image a detector runs on (8-bit, one channel); empty for an empty image.
 cv::Mat grey_image(const ImageRGB& rgb);
 
+// What makes two matchers give the same result for the same pair: the type and every
+// parameter ("orb features=1000 ratio=0.8 ...").
+std::string matcher_signature(const std::string& type, const Params& params);
+
+// The process-wide memo of the last few pairs matched (see DetectorMatcher): find() fills
+// `out` with the result a matcher of `signature` gave for (a, b), compared byte for byte.
+bool find_reused_result(const std::string& signature, const ImageRGB& a, const ImageRGB& b, MatchResult& out);
+void keep_result_for_reuse(const std::string& signature, const ImageRGB& a, const ImageRGB& b,
+                           const MatchResult& result);
+
 // A FeatureMatcher over one OpenCV detector-descriptor: detect in both images, then
 // match_features. Subclasses pick the detector and may override how features are found.
+//
+// In one decision the loop may match the same pair (I_g, the view) in several stages: the
+// feature_match stop, the match_approach node generator and the shortcut trigger each hold a
+// matcher built from one ${templates.matcher} block. Matching is deterministic (detection,
+// brute-force kNN, and RANSAC with OpenCV's fixed seed), so a matcher with the same
+// `signature` that was just given the same two images (compared byte for byte) hands back
+// that result instead of matching again (a process-wide memo of the last few pairs).
 class DetectorMatcher : public FeatureMatcher {
  public:
-  DetectorMatcher(cv::Ptr<cv::Feature2D> detector, int norm, MatchingOptions options);
+  DetectorMatcher(cv::Ptr<cv::Feature2D> detector, int norm, MatchingOptions options, std::string signature);
   MatchResult match(const ImageRGB& a, const ImageRGB& b) override;
 
  protected:
@@ -63,6 +82,7 @@ class DetectorMatcher : public FeatureMatcher {
  private:
   int norm_;
   MatchingOptions options_;
+  std::string signature_;
   // The last `a` image and its features (the goal image, matched against every view).
   bool cached_ = false;
   ImageRGB cached_a_;

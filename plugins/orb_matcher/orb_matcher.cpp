@@ -35,7 +35,8 @@ class OrbMatcher final : public qnav::matching::DetectorMatcher {
       : DetectorMatcher(
             cv::ORB::create(p.get_int("features"), static_cast<float>(p.get_double("scale_factor")),
                             p.get_int("levels"), 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, p.get_int("fast_threshold")),
-            cv::NORM_HAMMING, qnav::matching::matching_options(p)) {}
+            cv::NORM_HAMMING, qnav::matching::matching_options(p),
+            qnav::matching::matcher_signature("orb", p)) {}
 };
 
 }  // namespace

@@ -38,7 +38,8 @@ class SiftMatcher final : public qnav::matching::DetectorMatcher {
       : DetectorMatcher(
             cv::SIFT::create(p.get_int("features"), p.get_int("octave_layers"), p.get_double("contrast_threshold"),
                              p.get_double("edge_threshold"), p.get_double("sigma")),
-            cv::NORM_L2, qnav::matching::matching_options(p)) {}
+            cv::NORM_L2, qnav::matching::matching_options(p),
+            qnav::matching::matcher_signature("sift", p)) {}
 };
 
 }  // namespace

@@ -73,7 +73,8 @@ class TorchScriptMatcher final : public qnav::FeatureMatcher {
         grey_(p.get<bool>("grey")),
         scale_(p.get_double("scale")),
         min_score_(p.get_double("min_score")),
-        options_(qnav::matching::matching_options(p)) {
+        options_(qnav::matching::matching_options(p)),
+        signature_(qnav::matching::matcher_signature("torchscript", p)) {
     at::set_num_threads(p.get_int("threads"));
     extractor_ = ts::load_module(key_ + ".extractor", extractor_path_);
     if (const size_t n = ts::forward_arity(extractor_); n != 1)
@@ -90,7 +91,18 @@ class TorchScriptMatcher final : public qnav::FeatureMatcher {
     }
   }
 
+  // The stages of one decision that match the same pair with the same settings share one
+  // forward pass (reuse_results, as for the OpenCV matchers).
   qnav::MatchResult match(const qnav::ImageRGB& a, const qnav::ImageRGB& b) override {
+    qnav::MatchResult result;
+    if (options_.reuse_results && qnav::matching::find_reused_result(signature_, a, b, result)) return result;
+    result = match_uncached(a, b);
+    if (options_.reuse_results) qnav::matching::keep_result_for_reuse(signature_, a, b, result);
+    return result;
+  }
+
+ private:
+  qnav::MatchResult match_uncached(const qnav::ImageRGB& a, const qnav::ImageRGB& b) {
     if (a.empty() || b.empty()) return {};
     const Keypoints ka = extract(a), kb = extract(b);
     if (matcher_path_.empty()) return match_in_cpp(ka, kb);
@@ -199,6 +211,7 @@ class TorchScriptMatcher final : public qnav::FeatureMatcher {
   bool grey_;
   double scale_, min_score_;
   qnav::matching::MatchingOptions options_;
+  std::string signature_;
   torch::jit::Module extractor_, matcher_;
   size_t matcher_arity_ = 0;
 };

@@ -448,6 +448,37 @@ TEST_F(TorchScriptPlugins, LearnedMatcherMatchesAndRansacKeepsTheConsistentOnes)
   EXPECT_EQ(s.points_b.size(), 8u);
 }
 
+// A stateful matcher (one match fewer at every call) shows when a forward pass ran: the loop's
+// stages that match the same pair with the same settings share one (reuse_results), a new
+// pair or reuse_results: false runs the model again.
+TEST_F(TorchScriptPlugins, LearnedMatcherRunsOncePerPairForStagesOfOneSetting) {
+  torch::jit::Module counting("__torch__.qnav_test.counting");
+  counting.register_attribute("calls", c10::IntType::get(), int64_t{0});
+  counting.define(R"JIT(
+def forward(self, k0, d0, k1, d1):
+    self.calls += 1
+    m = torch.nonzero((d0.unsqueeze(1) - d1.unsqueeze(0)).abs().sum(2) < 0.0001)
+    return m[: max(0, m.size(0) - self.calls + 1)]
+)JIT");
+  const std::string file = (dir_.path() / "counting.ts").string();
+  counting.save(file);
+  YAML::Node node = config("torchscript");
+  node["extractor"] = save_model("corners", kCornerExtractor);
+  node["matcher"] = file;
+  node["geometry"] = "none";
+  const ImageRGB a = image_with(96, 64, {kRed, kGreen, kBlue});
+  const ImageRGB b = image_with(96, 64, {shifted(kRed, 5, 3), shifted(kGreen, 5, 3), shifted(kBlue, 5, 3)});
+  auto stop = matcher(node), approach = matcher(node);
+  EXPECT_EQ(stop->match(a, b).matches, 12);      // the first pass
+  EXPECT_EQ(approach->match(a, b).matches, 12);  // the same pair: the first pass's result
+  EXPECT_EQ(stop->match(a, b).matches, 12);
+  EXPECT_EQ(stop->match(b, a).matches, 11);      // another pair: the stop's model runs again
+  node["reuse_results"] = false;
+  auto own = matcher(node);
+  EXPECT_EQ(own->match(a, b).matches, 12);
+  EXPECT_EQ(own->match(a, b).matches, 11);
+}
+
 TEST_F(TorchScriptPlugins, ExtractorSeesGreyOrRgb) {
   YAML::Node node = config("torchscript");
   node["extractor"] = save_model("channels", kChannelExtractor);
