@@ -29,9 +29,10 @@ class OctomapMap final : public qnav::OccupancyMap {
   static qnav::ParamList parameters() {
     qnav::ParamList list = qnav::occupancy_model_params();
     list.insert(list.end(), {
-        qnav::param<int>("inner_update_interval", 10,
-                         "frames between refreshes of the tree's inner-node occupancy (for exports; queries read leaves)")
-            .range(1, 1000),
+        qnav::param<int>("inner_update_interval", 0,
+                         "frames between refreshes of the tree's inner-node occupancy; 0: never (queries read leaves, "
+                         "only a copy of the tree for other OctoMap tools needs them)")
+            .range(0, 1000),
         qnav::param<std::vector<double>>("mirror_extent", std::vector<double>{30.0, 30.0, 6.0},
                                          "size of the dense state mirror centred on the first pose, m (x, y, z)")
             .at_least(0.0),
@@ -98,12 +99,15 @@ class OctomapMap final : public qnav::OccupancyMap {
     };
     for (const auto& k : hit_keys_) trace(k, false);
     for (const auto& k : end_keys_) trace(k, true);
-    // Lazy updates: inner nodes are refreshed below, every inner_update_interval frames. Queries
-    // read leaves (the mirror, or OcTree::search, which never returns a stale inner node of a
-    // tree that is not pruned), so only exports of the tree need them.
+    // Lazy updates: inner nodes are refreshed below, every inner_update_interval frames, or
+    // never (0, the default). Queries read leaves (the mirror, or OcTree::search, which never
+    // returns a stale inner node of a tree that is not pruned), and a leaf's update never reads
+    // its parent (lazy updates do not prune, so OctoMap never expands a pruned node from its
+    // parent's value): only a copy of the tree for other tools needs them. The refresh cost 4%
+    // of an episode's CPU time (docs/evaluation_at_scale.md).
     for (const auto& k : free_keys_) mirror(k, update(k, false));
     for (const auto& k : hit_keys_) mirror(k, update(k, true));
-    if (++frames_since_inner_ >= inner_interval_) {
+    if (inner_interval_ > 0 && ++frames_since_inner_ >= inner_interval_) {
       tree_.updateInnerOccupancy();
       frames_since_inner_ = 0;
     }

@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 
+#include "qnav/config/config.hpp"
 #include "qnav/config/settings.hpp"
 #include "qnav/mapping/voxel_traversal.hpp"
 #include "qnav/plugin/registry.hpp"
@@ -48,6 +49,11 @@ std::unique_ptr<OccupancyMap> make_map(const std::string& type) {
   StageConfig sc = StageConfig::of_type(type);
   sc.key_path = "pipeline.occupancy_map";
   return registry().create<OccupancyMap>(sc, Settings{});
+}
+
+std::unique_ptr<OccupancyMap> make_map_from(const std::string& yaml) {
+  const Config c = Config::parse("m: " + yaml + "\n", "inline.yaml");
+  return registry().create<OccupancyMap>(c.stage("m"), Settings{});
 }
 
 TEST(MapBackends, ClassifyTheObservedVoxelsAlike) {
@@ -101,6 +107,33 @@ TEST(MapBackends, ClassifyTheObservedVoxelsAlike) {
     EXPECT_NEAR(hit.distance, 1.0, 0.11);
     EXPECT_NEAR(m->clearance({3.75, 1.5, 1.5}, 1.0, false), 0.25, 0.06);  // the partition's face voxels
   }
+}
+
+// The octomap backend's inner nodes are refreshed never (the default) or every frame: no
+// voxel's state differs, inside the dense mirror or outside it (a 2 m mirror, so most of the
+// room is answered by the tree itself), after every frame.
+TEST(MapBackends, OctomapInnerNodeRefreshChangesNoVoxel) {
+  const sim::Renderer renderer(room(), {}, sim::RenderOptions{});
+  const CameraModel cam = CameraModel::from_fov(256, 256, 90, 90);
+  auto never = make_map_from("{type: octomap, mirror_extent: [2, 2, 2]}");
+  auto every = make_map_from("{type: octomap, mirror_extent: [2, 2, 2], inner_update_interval: 1}");
+  DepthImage depth;
+  size_t compared = 0, known = 0;
+  for (int i = 0; i < 12; ++i) {
+    const Pose pose = Pose::from_position_yaw({1.0 + 0.4 * i, 3.8 - 0.1 * i, 1.2}, -0.6 + 0.7 * i);
+    renderer.render(pose, cam, nullptr, &depth, nullptr);
+    never->integrate(depth, pose, cam);
+    every->integrate(depth, pose, cam);
+    for (double z = 0.05; z < 2.7; z += 0.2)
+      for (double y = 0.05; y < 5.0; y += 0.1)
+        for (double x = 0.05; x < 7.0; x += 0.1) {
+          const VoxelState a = never->state({x, y, z});
+          ASSERT_EQ(a, every->state({x, y, z})) << "frame " << i << " at " << x << " " << y << " " << z;
+          ++compared;
+          known += a != VoxelState::unknown;
+        }
+  }
+  EXPECT_GT(known, compared / 4);
 }
 
 TEST(MapBackends, FollowTheDepthCleaningRules) {
