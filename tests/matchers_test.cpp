@@ -124,6 +124,9 @@ TEST_P(EveryMatcher, KeptGoalFeaturesGiveWhatAFreshMatcherGives) {
 // each with a matcher of the ${templates.matcher} settings: the second and third take the
 // first one's result. Only a matcher of the same settings does, only for the same two images
 // (an edit in place of either is a new pair), and what it takes is what it would have found.
+// (That a second matcher does take the first one's result, rather than match again, shows only
+// in time here: `matcher/orb/reused`; the TorchScript matcher's test, on the same memo, counts
+// the forward passes.)
 TEST_P(EveryMatcher, MatchersOfOneSettingShareTheResultOfTheSamePairOnly) {
   const ImageRGB goal = textured_scene(31);
   ImageRGB view = warped(goal, 10.0, 0.95, 5.0, -4.0);

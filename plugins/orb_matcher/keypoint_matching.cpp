@@ -3,6 +3,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cstdio>
 #include <deque>
 #include <mutex>
 
@@ -85,8 +86,24 @@ cv::Mat grey_image(const ImageRGB& rgb) {
 }
 
 std::string matcher_signature(const std::string& type, const Params& params) {
+  // Decimals to the last bit (hexadecimal floats): to_yaml_text's six significant digits would
+  // give 0.0012345678 and 0.0012345699 one signature.
+  auto exact = [](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%a", v);
+    return std::string(buf);
+  };
   std::string s = type;
-  for (const auto& [name, value] : params.items()) s += " " + name + "=" + to_yaml_text(value);
+  for (const auto& [name, value] : params.items()) {
+    s += " " + name + "=";
+    if (const double* d = std::get_if<double>(&value)) {
+      s += exact(*d);
+    } else if (const auto* list = std::get_if<std::vector<double>>(&value)) {
+      for (double v : *list) s += exact(v) + ",";
+    } else {
+      s += to_yaml_text(value);
+    }
+  }
   return s;
 }
 

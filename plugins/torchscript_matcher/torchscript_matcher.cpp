@@ -18,6 +18,7 @@
 //   test and the mutual check of the orb matcher (parameters ratio and mutual).
 // An output of another shape or type, or a match index outside the keypoints, is a
 // qnav::Error naming the file, the output and what was found.
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,19 @@ struct Keypoints {
   int64_t count() const { return keypoints.size(0); }
 };
 
+// A model file as the memo of reuse_results tells it apart: its path is in the parameters,
+// its size and modification time here, so a model exported again to the same path in one
+// process is run afresh.
+std::string file_stamp(const std::string& path) {
+  if (path.empty()) return " -";
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) return " ?";
+  const auto time = std::filesystem::last_write_time(path, ec);
+  if (ec) return " ?";
+  return " " + std::to_string(size) + "@" + std::to_string(time.time_since_epoch().count());
+}
+
 class TorchScriptMatcher final : public qnav::FeatureMatcher {
  public:
   static qnav::ParamList parameters() {
@@ -74,7 +88,8 @@ class TorchScriptMatcher final : public qnav::FeatureMatcher {
         scale_(p.get_double("scale")),
         min_score_(p.get_double("min_score")),
         options_(qnav::matching::matching_options(p)),
-        signature_(qnav::matching::matcher_signature("torchscript", p)) {
+        signature_(qnav::matching::matcher_signature("torchscript", p) + file_stamp(extractor_path_) +
+                   file_stamp(matcher_path_)) {
     at::set_num_threads(p.get_int("threads"));
     extractor_ = ts::load_module(key_ + ".extractor", extractor_path_);
     if (const size_t n = ts::forward_arity(extractor_); n != 1)

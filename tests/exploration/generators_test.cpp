@@ -10,6 +10,7 @@
 #include "qnav/exploration/frontier_centroids.hpp"
 #include "qnav/exploration/frontier_viewpoints.hpp"
 #include "qnav/exploration/object_viewpoints.hpp"
+#include "qnav/exploration/plugin_params.hpp"
 #include "qnav/plugin/registry.hpp"
 #include "qnav/stages/node_generator.hpp"
 #include "qnav/stages/selection_policy.hpp"
@@ -96,6 +97,9 @@ TEST(FrontierViewpoints, DiscountedUtilityTakesAShareOfTheGainPerMetre) {
       Config::parse("viewpoints: {utility: discounted, lambda_discount: 0.25}\n", "inline.yaml"));
   EXPECT_TRUE(s.viewpoints.discounted);
   EXPECT_DOUBLE_EQ(s.viewpoints.lambda_discount, 0.25);
+  const ViewpointWeights from_yaml = viewpoint_weights(s);  // what the plugins are built with
+  EXPECT_TRUE(from_yaml.discounted);
+  EXPECT_DOUBLE_EQ(from_yaml.lambda_discount, 0.25);
   EXPECT_FALSE(Settings::from_config(Config::parse("seed: 1\n", "inline.yaml")).viewpoints.discounted);
   try {
     Settings::from_config(Config::parse("viewpoints: {utility: product}\n", "inline.yaml"));

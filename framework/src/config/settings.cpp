@@ -42,7 +42,8 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<double>("lambda_path", 0.1, "weight of the path length D in Eq. 3 and 4").at_least(0),
         param<std::string>("utility", "sum",
                            "exploration score: sum (Eq. 3: lambda_ig*IG + lambda_yaw*|dpsi| - lambda_path*D) or "
-                           "discounted (lambda_ig*IG*exp(-lambda_discount*D) + lambda_yaw*|dpsi|)")
+                           "discounted (lambda_ig*IG*exp(-lambda_discount*D) + lambda_yaw*|dpsi|, lambda_path unused); "
+                           "nearest_frontier scores -D either way")
             .one_of({"sum", "discounted"}),
         param<double>("lambda_discount", 0.1, "per-metre decay of IG in the discounted utility, 1/m").range(0, 10),
         param<double>("spacing", 0.5, "distance between viewpoints along a frontier cluster, metres").range(0.05, 10),
