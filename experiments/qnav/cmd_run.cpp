@@ -197,6 +197,7 @@ int run_explore(const Args& args) {
     eo.max_path_length = s.explore.max_path_length;
     eo.max_decisions = s.explore.max_decisions;
     eo.max_scenes = s.explore.max_scenes;
+    eo.pictures = s.explore.pictures;
     if (max_distance > 0 && max_distance != eo.max_path_length)
       return fail(file + ": explore.max_path_length differs between the configs; curves must share one axis");
     max_distance = eo.max_path_length;
@@ -233,6 +234,12 @@ int run_explore(const Args& args) {
   }
   fs::create_directories(out);
   write_text(fs::path(out) / "curves.csv", csv.str());
+  for (const auto& m : methods)
+    for (const auto& c : m.curves)
+      if (!c.picture.empty()) {
+        fs::create_directories(fs::path(out) / "pictures");
+        write_png(fs::path(out) / "pictures" / (m.label + "_" + c.scene_id + ".png"), c.picture);
+      }
   write_png(fs::path(out) / "exploration.png", plot_exploration(methods, max_distance));
   std::ostringstream md;
   md << "# qnav explore\n\nExplored fraction of each scene's reachable free space (ground truth voxels at the map\n"

@@ -280,6 +280,7 @@ TEST(Exploration, CurvesGrowWithDistanceAndRepeat) {
   std::vector<ExplorationCurve> runs[2];
   for (auto& run : runs) {
     Built b(compose("exploration/viewpoints.yaml", t.root));
+    o.pictures = &run == &runs[0];  // a picture of the first run only
     run = run_exploration(*b.pipeline, t.dataset, o);
   }
   ASSERT_EQ(runs[0].size(), 1u);  // one scene
@@ -293,9 +294,21 @@ TEST(Exploration, CurvesGrowWithDistanceAndRepeat) {
   EXPECT_GT(c.points.back().second, c.points.front().second + 0.05) << c.termination;
   EXPECT_LE(c.points.back().second, 1.0);
   EXPECT_EQ(c.termination.rfind("error", 0), std::string::npos) << c.termination;
-  // Deterministic: the same config gives the same curve.
+  // Deterministic: the same config gives the same curve (a picture or not).
   ASSERT_EQ(runs[1][0].points.size(), c.points.size());
   for (size_t i = 0; i < c.points.size(); ++i) EXPECT_EQ(runs[1][0].points[i], c.points[i]);
+  // The picture: the flown path (blue), and the free space never observed (orange), which a
+  // run of 6 m leaves in an apartment.
+  EXPECT_TRUE(runs[1][0].picture.empty());
+  ASSERT_FALSE(c.picture.empty());
+  size_t path = 0, unseen = 0;
+  for (size_t i = 0; i + 2 < c.picture.data.size(); i += 3) {
+    const std::uint8_t* px = &c.picture.data[i];
+    path += px[0] == 30 && px[1] == 90 && px[2] == 230;
+    unseen += px[0] == 250 && px[1] == 160 && px[2] == 40;
+  }
+  EXPECT_GT(path, 100u);
+  EXPECT_GT(unseen, 1000u);
 }
 
 TEST(Evaluation, EnvironmentErrorIsRecordedAndTheRestFinish) {

@@ -93,7 +93,9 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
        {param<std::string>("out", "", "results folder of `qnav explore` ('' = results/explore_<config names>)"),
         param<double>("max_path_length", 40.0, "each exploration run ends once this far has been flown, m").range(0.5, 10000),
         param<int>("max_decisions", 300, "... or after this many decisions").range(1, 100000),
-        param<int>("max_scenes", 0, "explore at most this many scenes (0 = every scene of the split)").at_least(0)}},
+        param<int>("max_scenes", 0, "explore at most this many scenes (0 = every scene of the split)").at_least(0),
+        param<bool>("pictures", true,
+                    "write pictures/<config>_<scene>.png: the flown path over the plan and the free space never observed")}},
       {"memory",
        {param<int>("frame_stride", MemoryOptions{}.frame_stride,
                    "also perceive every n-th frame along a flight (0: only the frame of each decision)")
@@ -276,6 +278,7 @@ Settings Settings::from_config(const Config& config) {
   s.eval.episode_time_limit_s = ev.get_double("episode_time_limit_s");
   const Params ex = section("explore");
   s.explore.out = ex.get<std::string>("out");
+  s.explore.pictures = ex.get<bool>("pictures");
   s.explore.max_path_length = ex.get_double("max_path_length");
   s.explore.max_decisions = ex.get_int("max_decisions");
   s.explore.max_scenes = ex.get_int("max_scenes");

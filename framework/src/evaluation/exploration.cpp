@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cstring>
 #include <map>
+#include <set>
 #include <opencv2/imgproc.hpp>
 
 #include "qnav/error.hpp"
+#include "qnav/evaluation/topdown_picture.hpp"
 #include "qnav/ground_truth.hpp"
 #include "qnav/navigation/navigator.hpp"
 #include "qnav/progress.hpp"
@@ -32,12 +34,26 @@ class ExplorationRecorder final : public NavigationObserver {
     size_t known = 0;
     for (const auto& p : space_) known += map->state(p) != VoxelState::unknown;
     curve_.points.emplace_back(path_length, static_cast<double>(known) / static_cast<double>(space_.size()));
+    trajectory_.push_back(obs.pose.position);
+  }
+  const std::vector<Eigen::Vector3d>& trajectory() const { return trajectory_; }
+  // The explorable voxels the map has not observed, one per (x, y) column.
+  std::vector<Eigen::Vector3d> unseen_columns(const OccupancyMap& map) const {
+    std::vector<Eigen::Vector3d> out;
+    std::set<std::pair<long, long>> columns;
+    const double res = map.resolution();
+    for (const auto& p : space_)
+      if (map.state(p) == VoxelState::unknown &&
+          columns.emplace(std::lround(std::floor(p.x() / res)), std::lround(std::floor(p.y() / res))).second)
+        out.push_back(p);
+    return out;
   }
 
  private:
   const Environment& env_;
   ExplorationCurve& curve_;
   std::vector<Eigen::Vector3d> space_;
+  std::vector<Eigen::Vector3d> trajectory_;
 };
 
 }  // namespace
@@ -66,14 +82,26 @@ std::vector<ExplorationCurve> run_exploration(Pipeline& p, const Dataset& datase
     curve.scene_id = e->scene_id;
     const auto t0 = std::chrono::steady_clock::now();
     ExplorationRecorder recorder(*p.environment, curve);
+    Pose final_pose = e->start;
     try {
       const ImageRGB no_goal;
       const NavigationOutcome o = navigate(p, *e, no_goal, nav, &recorder);
       curve.termination = to_string(o.termination) + (o.reason.empty() ? "" : ": " + o.reason);
+      final_pose = o.final_observation.pose;
     } catch (const ConfigError&) {
       throw;
     } catch (const std::exception& ex) {
       curve.termination = std::string("error: ") + ex.what();  // recorded; the curve so far is kept
+    }
+    if (opt.pictures && !curve.points.empty()) {
+      if (const GroundTruth* truth = p.environment->ground_truth()) {
+        char title[160];
+        std::snprintf(title, sizeof title, "%s  %.2f after %.1f m (orange: unseen)", e->scene_id.c_str(),
+                      curve.points.back().second, curve.points.back().first);
+        curve.picture = draw_exploration_picture(truth->top_down_map(), recorder.trajectory(), e->start.position,
+                                                 final_pose, recorder.unseen_columns(*p.occupancy_map),
+                                                 p.occupancy_map->resolution(), title);
+      }
     }
     curve.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (opt.progress) progress.tick(e->scene_id + ": " + curve.termination);

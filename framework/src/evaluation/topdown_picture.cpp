@@ -11,37 +11,68 @@ cv::Mat to_mat(const ImageRGB& img) {
   std::memcpy(m.data, img.data.data(), img.data.size());
   return m;
 }
+
+ImageRGB to_image(const cv::Mat& m) {
+  ImageRGB img(m.cols, m.rows);
+  std::memcpy(img.data.data(), m.data, img.data.size());
+  return img;
+}
+
+// The floor plan scaled to at least 512 px tall, with a world-to-pixel map; drawn in RGB order.
+struct Plan {
+  cv::Mat image;
+  double res = 0.05;
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  cv::Point px(const Eigen::Vector3d& p) const {
+    return cv::Point(static_cast<int>(std::lround((p.x() - origin.x()) / res)),
+                     image.rows - 1 - static_cast<int>(std::lround((p.y() - origin.y()) / res)));
+  }
+};
+
+Plan scaled_plan(const TopDownMap& map) {
+  Plan plan;
+  const int scale = std::max(1, (512 + map.image.height - 1) / map.image.height);
+  cv::resize(to_mat(map.image), plan.image, cv::Size(), scale, scale, cv::INTER_NEAREST);
+  plan.res = map.resolution / scale;
+  plan.origin = map.origin;
+  return plan;
+}
+
+// The flown path, the start (green disc) and the final pose (arrow).
+void draw_flight(Plan& plan, const std::vector<Eigen::Vector3d>& trajectory, const Eigen::Vector3d& start,
+                 const Pose& final_pose) {
+  std::vector<cv::Point> path;
+  for (const auto& p : trajectory) path.push_back(plan.px(p));
+  if (path.size() >= 2) cv::polylines(plan.image, path, false, cv::Scalar(30, 90, 230), 3, cv::LINE_AA);
+  cv::circle(plan.image, plan.px(start), 9, cv::Scalar(30, 170, 40), cv::FILLED, cv::LINE_AA);
+  const cv::Point end = plan.px(final_pose.position);
+  const double yaw = final_pose.yaw();
+  const cv::Point tip = end + cv::Point(static_cast<int>(28 * std::cos(yaw)), static_cast<int>(-28 * std::sin(yaw)));
+  cv::arrowedLine(plan.image, end, tip, cv::Scalar(20, 20, 140), 3, cv::LINE_AA, 0, 0.35);
+}
+
+ImageRGB with_header(const cv::Mat& body, const std::string& text, const cv::Scalar& colour) {
+  cv::Mat header(34, body.cols, CV_8UC3, cv::Scalar(250, 250, 250));
+  cv::putText(header, text, cv::Point(8, 23), cv::FONT_HERSHEY_SIMPLEX, 0.6, colour, 1, cv::LINE_AA);
+  cv::Mat out;
+  cv::vconcat(header, body, out);
+  return to_image(out);
+}
 }  // namespace
 
 ImageRGB draw_topdown_picture(const TopDownMap& map, const EpisodeRecord& r, const ObjectInstance* goal,
                               const Episode& episode, const ImageRGB& goal_image, const ImageRGB& final_view) {
   if (map.image.empty()) return {};
-  // Scale the plan so it is at least 512 px tall; draw in RGB order throughout.
-  const int scale = std::max(1, (512 + map.image.height - 1) / map.image.height);
-  cv::Mat plan;
-  cv::resize(to_mat(map.image), plan, cv::Size(), scale, scale, cv::INTER_NEAREST);
-  const int rows = plan.rows;
-  const double res = map.resolution / scale;
-  auto px = [&](const Eigen::Vector3d& p) {
-    return cv::Point(static_cast<int>(std::lround((p.x() - map.origin.x()) / res)),
-                     rows - 1 - static_cast<int>(std::lround((p.y() - map.origin.y()) / res)));
-  };
+  Plan plan = scaled_plan(map);
   if (goal) {
     const Eigen::Vector3d lo = goal->box.min(), hi = goal->box.max();
-    cv::rectangle(plan, px(Eigen::Vector3d(lo.x(), hi.y(), 0)), px(Eigen::Vector3d(hi.x(), lo.y(), 0)),
+    cv::rectangle(plan.image, plan.px(Eigen::Vector3d(lo.x(), hi.y(), 0)), plan.px(Eigen::Vector3d(hi.x(), lo.y(), 0)),
                   cv::Scalar(220, 30, 30), cv::FILLED);
   }
-  std::vector<cv::Point> path;
-  for (const auto& p : r.trajectory) path.push_back(px(p));
-  if (path.size() >= 2) cv::polylines(plan, path, false, cv::Scalar(30, 90, 230), 3, cv::LINE_AA);
-  cv::circle(plan, px(episode.start.position), 9, cv::Scalar(30, 170, 40), cv::FILLED, cv::LINE_AA);
-  const cv::Point end = px(r.final_pose.position);
-  const double yaw = r.final_pose.yaw();
-  const cv::Point tip = end + cv::Point(static_cast<int>(28 * std::cos(yaw)), static_cast<int>(-28 * std::sin(yaw)));
-  cv::arrowedLine(plan, end, tip, cv::Scalar(20, 20, 140), 3, cv::LINE_AA, 0, 0.35);
+  draw_flight(plan, r.trajectory, episode.start.position, r.final_pose);
 
   // Goal image and final view stacked on the right, at the plan's height.
-  const int side = rows / 2;
+  const int rows = plan.image.rows, side = rows / 2;
   cv::Mat column(rows, side, CV_8UC3, cv::Scalar(255, 255, 255));
   auto paste = [&](const ImageRGB& img, int y, const char* label) {
     if (img.empty()) return;
@@ -53,19 +84,27 @@ ImageRGB draw_topdown_picture(const TopDownMap& map, const EpisodeRecord& r, con
   paste(goal_image, 0, "goal image");
   paste(final_view, side, "final view");
   cv::Mat body;
-  cv::hconcat(plan, column, body);
-  cv::Mat header(34, body.cols, CV_8UC3, cv::Scalar(250, 250, 250));
+  cv::hconcat(plan.image, column, body);
   const std::string text = r.episode_id + " (" + to_string(r.difficulty) + ", " + r.object_category + ")  " +
                            (r.success ? "SUCCESS" : "FAIL: " + std::string(to_string(r.termination))) +
                            cv::format("  P=%.1f m  L=%.1f m  SPL=%.2f  final distance %.2f m", r.path_length,
                                       r.geodesic_distance, r.spl, r.final_distance);
-  cv::putText(header, text, cv::Point(8, 23), cv::FONT_HERSHEY_SIMPLEX, 0.6,
-              r.success ? cv::Scalar(0, 120, 0) : cv::Scalar(170, 0, 0), 1, cv::LINE_AA);
-  cv::Mat out;
-  cv::vconcat(header, body, out);
-  ImageRGB img(out.cols, out.rows);
-  std::memcpy(img.data.data(), out.data, img.data.size());
-  return img;
+  return with_header(body, text, r.success ? cv::Scalar(0, 120, 0) : cv::Scalar(170, 0, 0));
+}
+
+ImageRGB draw_exploration_picture(const TopDownMap& map, const std::vector<Eigen::Vector3d>& trajectory,
+                                  const Eigen::Vector3d& start, const Pose& final_pose,
+                                  const std::vector<Eigen::Vector3d>& unseen, double unseen_size,
+                                  const std::string& title) {
+  if (map.image.empty()) return {};
+  Plan plan = scaled_plan(map);
+  // Reachable free space the map never observed, at any height: orange squares under the path.
+  const double half = 0.5 * unseen_size;
+  for (const auto& p : unseen)
+    cv::rectangle(plan.image, plan.px(p + Eigen::Vector3d(-half, half, 0)), plan.px(p + Eigen::Vector3d(half, -half, 0)),
+                  cv::Scalar(250, 160, 40), cv::FILLED);
+  draw_flight(plan, trajectory, start, final_pose);
+  return with_header(plan.image, title, cv::Scalar(30, 30, 30));
 }
 
 }  // namespace qnav

@@ -93,6 +93,7 @@ struct ExploreSettings {
   double max_path_length = 40.0;
   int max_decisions = 300;
   int max_scenes = 0;
+  bool pictures = true;  // pictures/<config>_<scene>.png
 };
 
 struct Settings {

@@ -21,6 +21,9 @@ struct ExplorationCurve {
   std::string termination;                        // why the run ended
   size_t explorable_voxels = 0;
   double wall_seconds = 0.0;
+  // With ExplorationOptions::pictures: the plan with the flown path and the free space the map
+  // never observed (draw_exploration_picture); empty otherwise.
+  ImageRGB picture;
 };
 
 struct ExplorationOptions {
@@ -28,6 +31,7 @@ struct ExplorationOptions {
   int max_decisions = 300;
   int max_scenes = 0;  // 0 = every scene of the dataset
   bool progress = true;
+  bool pictures = false;  // fill ExplorationCurve::picture
 };
 
 std::vector<ExplorationCurve> run_exploration(Pipeline& pipeline, const Dataset& dataset, const ExplorationOptions& options);

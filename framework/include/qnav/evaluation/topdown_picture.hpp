@@ -10,4 +10,12 @@ namespace qnav {
 ImageRGB draw_topdown_picture(const TopDownMap& map, const EpisodeRecord& record, const ObjectInstance* goal,
                               const Episode& episode, const ImageRGB& goal_image, const ImageRGB& final_view);
 
+// An exploration run (`qnav explore`) on the same plan: the flown path, start and final pose,
+// and in orange the scene's reachable free space the map never observed (`unseen`: centres of
+// voxels `unseen_size` metres wide, at any height), under a header line `title`.
+ImageRGB draw_exploration_picture(const TopDownMap& map, const std::vector<Eigen::Vector3d>& trajectory,
+                                  const Eigen::Vector3d& start, const Pose& final_pose,
+                                  const std::vector<Eigen::Vector3d>& unseen, double unseen_size,
+                                  const std::string& title);
+
 }  // namespace qnav
