@@ -151,13 +151,13 @@ MatchMemo& match_memo() {
 
 }  // namespace
 
-bool find_reused_result(const std::string& signature, const ImageRGB& a, const ImageRGB& b, MatchResult& out) {
-  return match_memo().find(signature, a, b, out);
-}
-
-void keep_result_for_reuse(const std::string& signature, const ImageRGB& a, const ImageRGB& b,
-                           const MatchResult& result) {
-  match_memo().add(signature, a, b, result);
+MatchResult reuse_or_match(bool reuse, const std::string& signature, const ImageRGB& a, const ImageRGB& b,
+                           const std::function<MatchResult()>& match) {
+  MatchResult result;
+  if (reuse && match_memo().find(signature, a, b, result)) return result;
+  result = match();
+  if (reuse) match_memo().add(signature, a, b, result);
+  return result;
 }
 
 DetectorMatcher::DetectorMatcher(cv::Ptr<cv::Feature2D> detector, int norm, MatchingOptions options,
@@ -165,22 +165,20 @@ DetectorMatcher::DetectorMatcher(cv::Ptr<cv::Feature2D> detector, int norm, Matc
     : detector_(std::move(detector)), norm_(norm), options_(std::move(options)), signature_(std::move(signature)) {}
 
 MatchResult DetectorMatcher::match(const ImageRGB& a, const ImageRGB& b) {
-  MatchResult memo;
-  if (options_.reuse_results && find_reused_result(signature_, a, b, memo)) return memo;
-  // The loop matches the one goal image against every decision's view: its features are found
-  // once and kept while `a` is the same image (compared byte for byte, so a new goal or an
-  // edited one is detected again; detection is deterministic, so nothing else changes).
-  if (!(a.width == cached_a_.width && a.height == cached_a_.height && a.data == cached_a_.data) || !cached_) {
-    const cv::Mat ga = grey_image(a);
-    cached_fa_ = ga.empty() ? Features{} : detect(ga);
-    cached_a_ = a;
-    cached_ = true;
-  }
-  const cv::Mat gb = grey_image(b);
-  const Features fb = gb.empty() ? Features{} : detect(gb);
-  MatchResult result = match_features(cached_fa_, fb, norm_, options_);
-  if (options_.reuse_results) keep_result_for_reuse(signature_, a, b, result);
-  return result;
+  return reuse_or_match(options_.reuse_results, signature_, a, b, [&] {
+    // The loop matches the one goal image against every decision's view: its features are
+    // found once and kept while `a` is the same image (compared byte for byte, so a new goal or
+    // an edited one is detected again; detection is deterministic, so nothing else changes).
+    if (!cached_ || !same_image(a, cached_a_)) {
+      const cv::Mat ga = grey_image(a);
+      cached_fa_ = ga.empty() ? Features{} : detect(ga);
+      cached_a_ = a;
+      cached_ = true;
+    }
+    const cv::Mat gb = grey_image(b);
+    const Features fb = gb.empty() ? Features{} : detect(gb);
+    return match_features(cached_fa_, fb, norm_, options_);
+  });
 }
 
 Features DetectorMatcher::detect(const cv::Mat& grey) {

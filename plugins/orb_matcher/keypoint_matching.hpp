@@ -5,6 +5,7 @@
 // two images show the same thing. Each matcher only says how it finds keypoints.
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -54,11 +55,11 @@ cv::Mat grey_image(const ImageRGB& rgb);
 // parameter ("orb features=1000 ratio=0.8 ...").
 std::string matcher_signature(const std::string& type, const Params& params);
 
-// The process-wide memo of the last few pairs matched (see DetectorMatcher): find() fills
-// `out` with the result a matcher of `signature` gave for (a, b), compared byte for byte.
-bool find_reused_result(const std::string& signature, const ImageRGB& a, const ImageRGB& b, MatchResult& out);
-void keep_result_for_reuse(const std::string& signature, const ImageRGB& a, const ImageRGB& b,
-                           const MatchResult& result);
+// The result a matcher of `signature` just gave for (a, b) (compared byte for byte), from the
+// process-wide memo of the last few pairs (see DetectorMatcher), else `match()`, kept there.
+// With `reuse` false: `match()`, and nothing kept.
+MatchResult reuse_or_match(bool reuse, const std::string& signature, const ImageRGB& a, const ImageRGB& b,
+                           const std::function<MatchResult()>& match);
 
 // A FeatureMatcher over one OpenCV detector-descriptor: detect in both images, then
 // match_features. Subclasses pick the detector and may override how features are found.

@@ -109,11 +109,8 @@ class TorchScriptMatcher final : public qnav::FeatureMatcher {
   // The stages of one decision that match the same pair with the same settings share one
   // forward pass (reuse_results, as for the OpenCV matchers).
   qnav::MatchResult match(const qnav::ImageRGB& a, const qnav::ImageRGB& b) override {
-    qnav::MatchResult result;
-    if (options_.reuse_results && qnav::matching::find_reused_result(signature_, a, b, result)) return result;
-    result = match_uncached(a, b);
-    if (options_.reuse_results) qnav::matching::keep_result_for_reuse(signature_, a, b, result);
-    return result;
+    return qnav::matching::reuse_or_match(options_.reuse_results, signature_, a, b,
+                                          [&] { return match_uncached(a, b); });
   }
 
  private:
