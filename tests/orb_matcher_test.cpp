@@ -1,4 +1,5 @@
-// The "orb" feature matcher and the "feature_match" stop criterion on synthetic images.
+// The "orb" feature matcher, the "feature_match" stop criterion and the "match_approach" node
+// generator on synthetic images.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -7,6 +8,7 @@
 #include "qnav/config/settings.hpp"
 #include "qnav/plugin/registry.hpp"
 #include "qnav/stages/feature_matcher.hpp"
+#include "qnav/stages/node_generator.hpp"
 #include "qnav/stages/stop_criterion.hpp"
 
 using namespace qnav;
@@ -91,6 +93,50 @@ TEST(FeatureMatchStop, StopsOnTheGoalViewOnly) {
   const StopDecision no = stop->decide(o);
   EXPECT_FALSE(no.stop) << no.reason;
   EXPECT_LT(no.confidence, 1.0);
+}
+
+
+// The view matches the goal image with the surface `depth` metres ahead, seen from `at` looking
+// along `yaw`.
+Observation matching_view(const ImageRGB& goal, const Eigen::Vector3d& at, double yaw, float depth) {
+  Observation o;
+  o.rgb = shifted(goal, 4, 3);
+  o.depth = DepthImage(o.rgb.width, o.rgb.height, depth);
+  o.pose.position = at;
+  o.pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  return o;
+}
+
+TEST(MatchApproach, AnApproachAlreadyFlownIsNotOfferedAgain) {
+  const ImageRGB goal = random_scene(7);
+  auto make = [](const std::string& extra) {
+    const Config c = Config::parse("g: {type: match_approach" + extra + "}\n", "inline.yaml");
+    return product_registry().create<NodeGenerator>(c.stage("g"), Settings{});
+  };
+  auto gen = make("");
+  NodeGenerationInput in;
+  in.goal_image = &goal;
+  // From the start the matched surface is 3 m ahead: one shortcut node 1 m in front of it.
+  const Observation start = matching_view(goal, {0.0, 0.0, 1.2}, 0.0, 3.0f);
+  in.observation = &start;
+  const std::vector<ActionNode> first = gen->generate(in);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0].kind, ActionNode::Kind::shortcut);
+  EXPECT_NEAR(first[0].viewpoint.position.x(), 2.0, 0.3);
+  // The drone flew there and the episode went on (the stop did not hold): the node would put
+  // it where it stands, so it is not offered.
+  const Observation there = matching_view(goal, first[0].viewpoint.position, first[0].viewpoint.yaw, 1.0f);
+  in.observation = &there;
+  EXPECT_TRUE(gen->generate(in).empty());
+  // Back at the start the same view gives the same node: already flown, still not offered.
+  in.observation = &start;
+  EXPECT_TRUE(gen->generate(in).empty());
+  // A new episode forgets it; reached_distance 0 offers it whatever was flown.
+  gen->reset();
+  EXPECT_EQ(gen->generate(in).size(), 1u);
+  auto always = make(", reached_distance: 0");
+  in.observation = &there;
+  EXPECT_EQ(always->generate(in).size(), 1u);
 }
 
 }  // namespace

@@ -45,6 +45,10 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
                              "is not offered again, m; 0: offer it whenever its IG counts")
                    .range(0.0, 10),
                param<double>("looked_yaw_deg", 7.5, "yaw tolerance of looked_radius, degrees").range(0.0, 180),
+               param<int>("max_views", 0,
+                          "a cluster looked at from this many decision poses (within radius_max + 0.5 m, its centroid "
+                          "in view) that is still a frontier is given up, whatever its id; 0: never")
+                   .range(0, 1000),
                param<bool>("connect_observation_nodes", true,
                            "connect each node to its nearest observation node (safe A* edge weight)"),
            };
@@ -83,6 +87,7 @@ class FrontierViewpointsPlugin final : public qnav::NodeGenerator {
     o.turn_in_place = p.get<bool>("turn_in_place");
     o.looked_radius = p.get_double("looked_radius");
     o.looked_yaw = p.get_double("looked_yaw_deg") * M_PI / 180.0;
+    o.max_views = p.get_int("max_views");
     o.connect_observation_nodes = p.get<bool>("connect_observation_nodes");
     o.weights = viewpoint_weights(s);
     return o;

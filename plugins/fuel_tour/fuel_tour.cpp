@@ -3,7 +3,9 @@
 // on flight times), a local refinement over the viewpoints of the next clusters, and the first
 // viewpoint of the refined tour as the decision (qnav/exploration/exploration_tour.hpp).
 // Shortcut (object-inspection) nodes keep their priority, as greedy_score gives them; nodes
-// outside any cluster (the turn in place) are taken only when no cluster is left.
+// outside any cluster (the turn in place) are taken only when no cluster is left, or, with
+// tour_turn_in_place, are a stop of the tour priced by their turn; min_gain_ratio tours only
+// the clusters that see at least that share of the best cluster's IG (docs/exploration.md).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -49,11 +51,14 @@ class FuelTour final : public qnav::SelectionPolicy {
                    .range(0.0, 100),
                param<double>("min_gain_ratio", 0.0,
                              "clusters whose best viewpoint's IG is below this share of the best cluster's stay out of "
-                             "the tour while others remain (0: all toured, FUEL)")
+                             "the tour while others remain (0: all toured, as FUEL does; docs/exploration.md)")
                    .range(0.0, 1.0),
                param<int>("exact_max", 12, "the tour is solved exactly (Held-Karp) up to this many clusters").range(1, 16),
                param<int>("restarts", 8, "local-search restarts of the tour beyond exact_max").range(0, 1000),
                param<int>("max_expansions", 20000, "bounded A* between two viewpoints, cells").range(100, 10000000),
+               param<bool>("tour_turn_in_place", false,
+                           "the turn in place (a node outside any cluster) is a stop of the tour, priced by its turn; "
+                           "false: taken only when no cluster is left"),
                param<bool>("commit", true, "keep flying to the last chosen viewpoint while it is offered and not reached"),
                param<bool>("prefer_shortcut", true, "a shortcut node beats any exploration node"),
            };
@@ -74,6 +79,7 @@ class FuelTour final : public qnav::SelectionPolicy {
     if (prefer_shortcut_) {
       const int s = best_by_score(nodes, [](const qnav::ActionNode& n) { return n.kind == qnav::ActionNode::Kind::shortcut; });
       if (s >= 0) {
+        if (debug_) std::fprintf(stderr, "fuel_tour step %d: shortcut node %d (score %.1f)\n", in.step, s, nodes[s].viewpoint.score);
         planned_.push_back(nodes[s].viewpoint);
         return s;
       }
@@ -86,6 +92,7 @@ class FuelTour final : public qnav::SelectionPolicy {
     last_step_ = in.step;
     if (reselection) {
       const int b = best_by_score(nodes, [](const qnav::ActionNode&) { return true; });
+      if (debug_) std::fprintf(stderr, "fuel_tour step %d: asked again, the best score of %zu nodes: %d\n", in.step, nodes.size(), b);
       if (b >= 0) planned_.push_back(nodes[b].viewpoint);
       return b;
     }
@@ -131,6 +138,7 @@ class FuelTour final : public qnav::SelectionPolicy {
     o.min_candidate_distance = p.get_double("min_candidate_distance");
     o.min_gain_ratio = p.get_double("min_gain_ratio");
     o.commit = p.get<bool>("commit");
+    o.tour_turn_in_place = p.get<bool>("tour_turn_in_place");
     o.atsp.exact_max = p.get_int("exact_max");
     o.atsp.restarts = p.get_int("restarts");
     o.max_expansions = static_cast<size_t>(p.get_int("max_expansions"));

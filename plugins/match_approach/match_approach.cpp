@@ -23,6 +23,10 @@ class MatchApproach final : public qnav::NodeGenerator {
         qnav::param<int>("min_count", 20, "correspondences that count as seeing the goal").range(1, 100000),
         qnav::param<double>("standoff", 1.0, "distance kept from the matched surface, m").range(0.2, 5),
         qnav::param<double>("score", 100.0, "score of the node (above any exploration node)"),
+        qnav::param<double>("reached_distance", 0.5,
+                            "a node this close to the drone is an approach already flown: it is not offered, nor any "
+                            "node this close to one, for the rest of the episode, m; 0: always offered")
+            .range(0.0, 5),
     };
   }
 
@@ -31,8 +35,11 @@ class MatchApproach final : public qnav::NodeGenerator {
         min_count_(p.get_int("min_count")),
         standoff_(p.get_double("standoff")),
         score_(p.get_double("score")),
+        reached_distance_(p.get_double("reached_distance")),
         camera_(ctx.settings->camera.model()),
         radius_(ctx.settings->agent.body_radius + 0.05) {}  // from voxel boxes, as the planners keep
+
+  void reset() override { reached_.clear(); }
 
   std::vector<qnav::ActionNode> generate(const qnav::NodeGenerationInput& in) override {
     if (!in.goal_image || in.goal_image->empty()) return {};
@@ -69,6 +76,15 @@ class MatchApproach final : public qnav::NodeGenerator {
     node.viewpoint.position.z() = o.pose.position.z();
     node.viewpoint.yaw = std::atan2(-back.y(), -back.x());
     node.viewpoint.score = score_;
+    // The drone already stands where the node would put it and the episode went on (the stop
+    // did not end it): flying there again changes nothing, and a policy that prefers shortcut
+    // nodes would take it decision after decision without moving (a view that matches the goal
+    // image falsely, or the goal seen from where the stop does not hold).
+    if (reached_distance_ > 0) {
+      const auto near = [&](const Eigen::Vector3d& p) { return (p - node.viewpoint.position).norm() <= reached_distance_; };
+      if (near(o.pose.position)) reached_.push_back(node.viewpoint.position);
+      if (std::any_of(reached_.begin(), reached_.end(), near)) return {};
+    }
     if (in.map) {
       qnav::MapSafety safety;
       safety.radius = radius_;
@@ -81,7 +97,8 @@ class MatchApproach final : public qnav::NodeGenerator {
  private:
   std::unique_ptr<qnav::FeatureMatcher> matcher_;
   int min_count_;
-  double standoff_, score_;
+  double standoff_, score_, reached_distance_;
+  std::vector<Eigen::Vector3d> reached_;  // approach viewpoints the drone stood at this episode
   qnav::CameraModel camera_;
   double radius_;
 };

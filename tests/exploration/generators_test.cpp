@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "qnav/config/config.hpp"
 #include "qnav/config/settings.hpp"
@@ -224,6 +225,43 @@ TEST(FrontierViewpoints, AViewAlreadyTakenIsNotOfferedAgain) {
     if (n.cluster < 0 && n.path_length == 0.0) {
       EXPECT_GT(std::abs(std::remainder(n.viewpoint.yaw - turned.yaw, 2 * M_PI)), viewpoint_options().looked_yaw);
     }
+  }
+}
+
+TEST(FrontierViewpoints, AClusterLookedAtFromMaxViewsDecisionsIsGivenUp) {
+  // The drone looks at one frontier cluster from 1.5 m, three decisions in a row, and the map
+  // does not change (what is unknown beside it cannot be seen): with max_views 3 that cluster
+  // is given up, the others stay; with 0 (never) it stays on offer.
+  TestGrid map;
+  half_seen_room(map);
+  const Pose start = Pose::from_position_yaw(V(1.05, 2.05, 1.25), M_PI);
+  auto clusters_offered = [](const std::vector<ActionNode>& nodes) {
+    std::set<int> ids;
+    for (const auto& n : nodes)
+      if (n.cluster >= 0) ids.insert(n.cluster);
+    return ids;
+  };
+  for (const int max_views : {3, 0}) {
+    FrontierViewpointOptions o = viewpoint_options();
+    o.max_views = max_views;
+    FrontierViewpoints gen(o);
+    const std::set<int> all = clusters_offered(gen.generate(map, start));
+    ASSERT_GE(all.size(), 2u);
+    const int target = *all.begin();
+    const V centroid = gen.tracker().clusters().at(static_cast<std::uint64_t>(target)).centroid;
+    V at = centroid - V(1.5, 0, 0);
+    at.z() = 1.25;
+    const double yaw = std::atan2(centroid.y() - at.y(), centroid.x() - at.x());
+    for (int k = 0; k < 2; ++k) {
+      gen.generate(map, Pose::from_position_yaw(at + V(0, 0.05 * k, 0), yaw));
+      EXPECT_TRUE(clusters_offered(gen.generate(map, start)).count(target)) << "after " << k + 1 << " views";
+    }
+    gen.generate(map, Pose::from_position_yaw(at + V(0, 0.1, 0), yaw));
+    const std::set<int> left = clusters_offered(gen.generate(map, start));
+    EXPECT_EQ(left.count(target), max_views == 0 ? 1u : 0u) << "max_views " << max_views;
+    std::set<int> others = all;
+    others.erase(target);
+    for (int id : others) EXPECT_TRUE(left.count(id)) << "cluster " << id << ", max_views " << max_views;
   }
 }
 

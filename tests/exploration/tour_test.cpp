@@ -235,6 +235,29 @@ TEST(ExplorationTour, IgnoresShortcutAndClusterlessNodes) {
   EXPECT_EQ(none.plan(g, pose_at({1.1, 2.1, 1.3}), Eigen::Vector3d::Zero(), {nodes[0], nodes[2]}).chosen, -1);
 }
 
+TEST(ExplorationTour, TheTurnInPlaceIsAStopOfTheTourWhenAsked) {
+  test::TestGrid g;
+  free_room(g);
+  // The turn in place (no cluster, at the drone, a quarter turn: 1 s at 90 deg/s) and two
+  // clusters 3 m and 8 m down the room (1.5 s and 4 s of flight).
+  const Eigen::Vector3d here(1.1, 2.1, 1.3);
+  std::vector<ActionNode> nodes{node(2, {4.1, 2.1, 1.3}, 0.0, 50), node(-1, here, M_PI / 2, 40, 0.0),
+                                node(3, {9.1, 2.1, 1.3}, 0.0, 50)};
+  ExplorationTourOptions o = tour_options();
+  ExplorationTour off(o);
+  EXPECT_EQ(off.plan(g, pose_at(here), Eigen::Vector3d::Zero(), nodes).chosen, 0);  // only when no cluster is left
+  o.tour_turn_in_place = true;
+  ExplorationTour on(o);
+  const TourPlan plan = on.plan(g, pose_at(here), Eigen::Vector3d::Zero(), nodes);
+  EXPECT_EQ(plan.clusters, 3);
+  EXPECT_EQ(plan.chosen, 1);  // turning first costs 1 s; turning back after 8 m would cost the flight back
+  EXPECT_EQ(plan.tour, (std::vector<int>{1, 0, 2}));
+  // min_gain_ratio prices it like a cluster: seeing less than 90% of the best, it waits.
+  o.min_gain_ratio = 0.9;
+  ExplorationTour choosy(o);
+  EXPECT_EQ(choosy.plan(g, pose_at(here), Eigen::Vector3d::Zero(), nodes).chosen, 0);
+}
+
 TEST(ExplorationTour, AReachedViewpointOfAnUnchangedClusterIsNotChosenAgain) {
   test::TestGrid g;
   free_room(g);

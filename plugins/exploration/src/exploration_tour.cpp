@@ -152,9 +152,15 @@ TourPlan ExplorationTour::plan(const OccupancyMap& map, const Pose& pose, const 
   TourPlan plan;
 
   // Group the exploration nodes by cluster (ordered by id: deterministic).
+  // With tour_turn_in_place, an exploration node outside any cluster (the turn in place) is a
+  // stop of its own, keyed below every cluster id: its first leg is the turn alone, so the
+  // tour takes it first when looking around is worth more than flying on.
   std::map<int, std::vector<int>> members;
-  for (int i = 0; i < static_cast<int>(nodes.size()); ++i)
-    if (nodes[i].kind == ActionNode::Kind::exploration && nodes[i].cluster >= 0) members[nodes[i].cluster].push_back(i);
+  for (int i = 0; i < static_cast<int>(nodes.size()); ++i) {
+    if (nodes[i].kind != ActionNode::Kind::exploration) continue;
+    if (nodes[i].cluster >= 0) members[nodes[i].cluster].push_back(i);
+    else if (options_.tour_turn_in_place) members[kLooseNode - i].push_back(i);
+  }
   // The viewpoint chosen last was reached and its cluster did not change: not again.
   if (last_cluster_ >= 0 && members.count(last_cluster_) &&
       (here - last_viewpoint_.position).norm() <= options_.reached_distance &&

@@ -20,6 +20,18 @@ void FrontierViewpoints::reset() {
   observations_.reset();
   candidates_.clear();
   looked_.clear();
+  decisions_.clear();
+}
+
+bool FrontierViewpoints::given_up(const FrontierCluster& cluster) const {
+  if (options_.max_views <= 0) return false;
+  const double reach = options_.sampling.r_max + 0.5;
+  int views = 0;
+  for (const Pose& p : decisions_)
+    if ((cluster.centroid - p.position).norm() <= reach && options_.frustum.contains(cluster.centroid - p.position, p.yaw()) &&
+        ++views >= options_.max_views)
+      return true;
+  return false;
 }
 
 bool FrontierViewpoints::view_taken(const Eigen::Vector3d& position, double yaw) const {
@@ -119,11 +131,14 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
   observations_.add(here);
   field_.sync(map, here);
   tracker_.update(map);
-  // Forget candidates of dissolved clusters, make those of new ones.
-  for (auto it = candidates_.begin(); it != candidates_.end();)
-    it = tracker_.clusters().count(it->first) ? std::next(it) : candidates_.erase(it);
+  if (options_.max_views > 0) decisions_.push_back(pose);
+  // Forget candidates of dissolved (or given-up) clusters, make those of new ones.
+  for (auto it = candidates_.begin(); it != candidates_.end();) {
+    const auto c = tracker_.clusters().find(it->first);
+    it = c != tracker_.clusters().end() && !given_up(c->second) ? std::next(it) : candidates_.erase(it);
+  }
   for (const auto& [id, cluster] : tracker_.clusters())
-    if (!candidates_.count(id)) candidates_[id] = make_candidates(map, cluster);
+    if (!candidates_.count(id) && !given_up(cluster)) candidates_[id] = make_candidates(map, cluster);
 
   // D for every candidate from one Dijkstra field grown from the current pose.
   std::vector<Eigen::Vector3d> targets;
@@ -206,7 +221,8 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
     // On the frontier-cell scale: the cells of every cluster this yaw would see.
     std::vector<size_t> cells(yaws.size(), 0);
     if (options_.gain_scale == GainScale::frontier_cells)
-      for (const auto& [id, cluster] : tracker_.clusters())
+      for (const auto& [id, cluster] : tracker_.clusters()) {
+        if (!candidates_.count(id)) continue;  // given up
         for (const Eigen::Vector3d& q : cluster.samples) {
           if ((q - here).norm() > options_.frustum.range) continue;
           bool checked = false, seen = false;
@@ -216,6 +232,7 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
             cells[y] += seen;
           }
         }
+      }
     int best = -1;
     std::vector<double> ig(yaws.size());
     for (size_t i = 0; i < yaws.size(); ++i) ig[i] = scaled_gain(map, gains[i], cells[i]);

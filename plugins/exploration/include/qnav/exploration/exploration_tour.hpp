@@ -61,6 +61,8 @@ struct LayeredPath {
 LayeredPath cheapest_layered_path(const std::vector<int>& sizes, const std::function<double(int j)>& start_cost,
                                   const std::function<double(int layer, int from, int to)>& edge_cost);
 
+// The defaults are FUEL's rules, as the fuel_tour plugin's; configs/exploration/tour.yaml turns
+// on the turn in place and a gain ratio of 0.7 (docs/exploration.md).
 struct ExplorationTourOptions {
   SafePathOptions path;             // the lattice (and its unknown-space cost) for lengths between viewpoints
   TourCostOptions cost;
@@ -71,6 +73,8 @@ struct ExplorationTourOptions {
   double min_gain_ratio = 0.0;      // clusters whose best IG is below this share of the best cluster's wait
                                     // outside the tour (0: every cluster is toured, as FUEL does)
   size_t max_expansions = 20000;    // bounded A* between two viewpoints
+  bool tour_turn_in_place = false;  // an exploration node outside any cluster (the turn in place) is a stop
+                                    // of the tour (true) or taken only when no cluster is left (false)
   bool commit = true;               // keep flying to the last chosen viewpoint while it is on offer and not reached
   double reached_distance = 0.3;    // a chosen viewpoint is reached this close, m ...
   double reached_yaw = 0.35;        // ... and within this yaw, rad
@@ -88,6 +92,8 @@ struct TourPlan {
 
 class ExplorationTour {
  public:
+  // Keys of nodes outside any cluster in the tour's grouping: kLooseNode - node index.
+  static constexpr int kLooseNode = -2;
   explicit ExplorationTour(const ExplorationTourOptions& options);
   void reset();
   // Plans over the exploration nodes of `nodes` that belong to a cluster (ActionNode::cluster

@@ -57,6 +57,12 @@ struct FrontierViewpointOptions {
   // learned-policy episodes with no node to fly to).
   double looked_radius = 0.1;
   double looked_yaw = 7.5 * M_PI / 180;
+  // A cluster the drone has looked at from max_views decision poses (within the sampling ring's
+  // outer radius + 0.5 m of its centroid, the centroid in the camera's frustum) and that is
+  // still a frontier is given up, whatever its id: what is unknown next to it cannot be seen
+  // from where the drone may fly (under furniture, above a wardrobe), and a policy that keeps
+  // choosing it flies back to it for the rest of the episode. 0: never given up.
+  int max_views = 0;
   bool connect_observation_nodes = true;
   SafePathOptions path;           // also gives the flight band (min_z, max_z)
   ViewpointWeights weights;
@@ -99,6 +105,8 @@ class FrontierViewpoints {
   std::map<std::uint64_t, std::vector<ViewpointCandidate>> candidates_;  // per cluster id
   // The pose of every decision of this episode, by cell of side looked_radius.
   std::unordered_map<Eigen::Vector3i, std::vector<Pose>, KeyHash> looked_;
+  std::vector<Pose> decisions_;  // every decision pose of this episode (max_views)
+  bool given_up(const FrontierCluster& cluster) const;
   bool view_taken(const Eigen::Vector3d& position, double yaw) const;
 };
 
