@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -56,19 +57,23 @@ std::unique_ptr<OccupancyMap> make_map_from(const std::string& yaml) {
   return registry().create<OccupancyMap>(c.stage("m"), Settings{});
 }
 
+// Renders the room's depth from `pose` and integrates the frame into every map of `maps`.
+void observe(const sim::Renderer& renderer, const CameraModel& cam, const Pose& pose,
+             std::initializer_list<OccupancyMap*> maps) {
+  DepthImage depth;
+  renderer.render(pose, cam, nullptr, &depth, nullptr);
+  for (OccupancyMap* m : maps) m->integrate(depth, pose, cam);
+}
+
 TEST(MapBackends, ClassifyTheObservedVoxelsAlike) {
   const sim::Renderer renderer(room(), {}, sim::RenderOptions{});
   const CameraModel cam = CameraModel::from_fov(256, 256, 90, 90);
   auto octo = make_map("octomap");
   auto grid = make_map("voxel_grid");
-  DepthImage depth;
   // A flight through the room, turning on the way: 24 frames.
   for (int i = 0; i < 24; ++i) {
     const Eigen::Vector3d p(1.0 + 0.2 * i, 3.8 - 0.05 * i, 1.0 + 0.02 * i);
-    const Pose pose = Pose::from_position_yaw(p, -0.6 + 0.35 * i);
-    renderer.render(pose, cam, nullptr, &depth, nullptr);
-    octo->integrate(depth, pose, cam);
-    grid->integrate(depth, pose, cam);
+    observe(renderer, cam, Pose::from_position_yaw(p, -0.6 + 0.35 * i), {octo.get(), grid.get()});
   }
   ASSERT_EQ(octo->update_count(), 24u);
   ASSERT_EQ(grid->update_count(), 24u);
@@ -117,13 +122,10 @@ TEST(MapBackends, OctomapInnerNodeRefreshChangesNoVoxel) {
   const CameraModel cam = CameraModel::from_fov(256, 256, 90, 90);
   auto never = make_map_from("{type: octomap, mirror_extent: [2, 2, 2]}");
   auto every = make_map_from("{type: octomap, mirror_extent: [2, 2, 2], inner_update_interval: 1}");
-  DepthImage depth;
   size_t compared = 0, known = 0;
   for (int i = 0; i < 12; ++i) {
-    const Pose pose = Pose::from_position_yaw({1.0 + 0.4 * i, 3.8 - 0.1 * i, 1.2}, -0.6 + 0.7 * i);
-    renderer.render(pose, cam, nullptr, &depth, nullptr);
-    never->integrate(depth, pose, cam);
-    every->integrate(depth, pose, cam);
+    observe(renderer, cam, Pose::from_position_yaw({1.0 + 0.4 * i, 3.8 - 0.1 * i, 1.2}, -0.6 + 0.7 * i),
+            {never.get(), every.get()});
     for (double z = 0.05; z < 2.7; z += 0.2)
       for (double y = 0.05; y < 5.0; y += 0.1)
         for (double x = 0.05; x < 7.0; x += 0.1) {

@@ -132,13 +132,14 @@ std::vector<ActionNode> FrontierViewpoints::generate(const OccupancyMap& map, co
   field_.sync(map, here);
   tracker_.update(map);
   if (options_.max_views > 0) decisions_.push_back(pose);
-  // Forget candidates of dissolved (or given-up) clusters, make those of new ones.
-  for (auto it = candidates_.begin(); it != candidates_.end();) {
-    const auto c = tracker_.clusters().find(it->first);
-    it = c != tracker_.clusters().end() && !given_up(c->second) ? std::next(it) : candidates_.erase(it);
+  // Forget candidates of dissolved clusters, make those of new ones; a given-up cluster has none
+  // (so below, a cluster without an entry is one given up).
+  for (auto it = candidates_.begin(); it != candidates_.end();)
+    it = tracker_.clusters().count(it->first) ? std::next(it) : candidates_.erase(it);
+  for (const auto& [id, cluster] : tracker_.clusters()) {
+    if (given_up(cluster)) candidates_.erase(id);
+    else if (!candidates_.count(id)) candidates_[id] = make_candidates(map, cluster);
   }
-  for (const auto& [id, cluster] : tracker_.clusters())
-    if (!candidates_.count(id) && !given_up(cluster)) candidates_[id] = make_candidates(map, cluster);
 
   // D for every candidate from one Dijkstra field grown from the current pose.
   std::vector<Eigen::Vector3d> targets;

@@ -92,8 +92,6 @@ struct TourPlan {
 
 class ExplorationTour {
  public:
-  // Keys of nodes outside any cluster in the tour's grouping: kLooseNode - node index.
-  static constexpr int kLooseNode = -2;
   explicit ExplorationTour(const ExplorationTourOptions& options);
   void reset();
   // Plans over the exploration nodes of `nodes` that belong to a cluster (ActionNode::cluster
@@ -107,6 +105,8 @@ class ExplorationTour {
   size_t cached_lengths() const { return cache_.size(); }
 
  private:
+  // Keys of nodes outside any cluster in the tour's grouping: kLooseNode - node index.
+  static constexpr int kLooseNode = -2;
   bool straight_clear(const OccupancyMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
   // Computes and caches the lengths between all pairs of `points` not cached yet.
   void prefetch_lengths(const OccupancyMap& map, const std::vector<Eigen::Vector3d>& points);
