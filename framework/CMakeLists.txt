@@ -25,6 +25,7 @@ add_library(qnav SHARED
   src/evaluation/evaluator.cpp
   src/evaluation/contact_map.cpp
   src/evaluation/workers.cpp
+  src/evaluation/thread_share.cpp
   src/evaluation/shards.cpp
   src/evaluation/topdown_picture.cpp
   src/evaluation/flight_picture.cpp

@@ -25,6 +25,7 @@ add_executable(qnav_tests
   docs_test.cpp
   orb_matcher_test.cpp
   matchers_test.cpp
+  hamming_knn_test.cpp
   label_encoders_test.cpp
   metrics_test.cpp
   results_folder_test.cpp
@@ -36,7 +37,10 @@ add_executable(qnav_tests
   memory/navigator_test.cpp
   memory/perception_plugins_test.cpp
   episode_io_test.cpp)
-target_link_libraries(qnav_tests PRIVATE qnav qnav_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(qnav_tests PRIVATE qnav qnav_warnings GTest::gtest_main nlohmann_json::nlohmann_json
+  opencv_core opencv_imgproc opencv_features2d)
+# hamming_knn_test.cpp checks the keypoint matchers' binary-descriptor search against OpenCV's.
+target_include_directories(qnav_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugins/orb_matcher)
 target_compile_definitions(qnav_tests PRIVATE
   QNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   QNAV_TEST_PLUGIN_ROOT="${QNAV_TEST_PLUGIN_ROOT}"
@@ -93,13 +97,17 @@ gtest_discover_tests(qnav_sim_fast_tests PROPERTIES LABELS fast DISCOVERY_TIMEOU
 # the safe A* and the node generators on hand-built maps.
 add_executable(qnav_exploration_tests
   exploration/map_backends_test.cpp
+  exploration/octomap_ray_walk_test.cpp
   exploration/frontier_test.cpp
   exploration/visibility_test.cpp
   exploration/path_field_test.cpp
   exploration/generators_test.cpp
   exploration/tour_test.cpp
   exploration/pictures_test.cpp)
-target_link_libraries(qnav_exploration_tests PRIVATE qnav_exploration qnav_simulator qnav qnav_warnings GTest::gtest_main)
+target_link_libraries(qnav_exploration_tests PRIVATE qnav_exploration qnav_simulator qnav qnav_octomap qnav_warnings
+  GTest::gtest_main)
+# The octomap plugin's ray walk is tested against OctoMap's computeRayKeys (octomap_ray_walk_test.cpp).
+target_include_directories(qnav_exploration_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugins/octomap_map)
 target_compile_definitions(qnav_exploration_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
 add_dependencies(qnav_exploration_tests qnav_plugin_octomap_map qnav_plugin_voxel_grid_map qnav_plugin_frontier_viewpoints
   qnav_plugin_frontier_centroids qnav_plugin_object_viewpoints qnav_plugin_nearest_frontier qnav_plugin_nearest_node

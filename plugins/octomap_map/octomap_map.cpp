@@ -8,7 +8,9 @@
 // answers state() in O(1), since frontier detection and planning ask it millions of times.
 // Beside the mirror, each 2x2x2 block of voxels keeps the tree node whose children are its
 // leaves, so a frame updates a leaf it has seen before without two descents from the root
-// (OcTree::updateNode searches, then descends again); the update itself is OctoMap's own.
+// (OcTree::updateNode searches, then descends again), and a new leaf beside a known one is
+// created under that parent; the update itself is OctoMap's own. The free keys of a ray are
+// those of OcTree::computeRayKeys, walked in place (ray_walk.hpp).
 #include <octomap/OcTree.h>
 
 #include <unordered_set>
@@ -21,6 +23,7 @@
 #include "qnav/mapping/voxel_traversal.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/occupancy_map.hpp"
+#include "ray_walk.hpp"
 
 namespace {
 
@@ -85,20 +88,22 @@ class OctomapMap final : public qnav::OccupancyMap {
       return tree_.coordToKeyChecked(
           octomap::point3d(static_cast<float>(e.x()), static_cast<float>(e.y()), static_cast<float>(e.z())), key);
     };
-    for (const auto& e : rays_.hits)
-      if (to_key(e) && mark(key, kHit)) hit_keys_.push_back(key);
+    // Neighbouring pixels mostly end in the voxel of the pixel before: that one is marked already.
+    octomap::OcTreeKey last(0, 0, 0);
+    bool have_last = false;
+    for (const auto& e : rays_.hits) {
+      if (!to_key(e)) continue;
+      if (have_last && key == last) continue;
+      last = key;
+      have_last = true;
+      if (mark(key, kHit)) hit_keys_.push_back(key);
+    }
     for (const auto& e : rays_.clears)
       if (to_key(e) && !has(key, kHit) && mark(key, kEnd)) end_keys_.push_back(key);
-    // One ray per distinct endpoint (OctoMap's own ray keys); each free key collected once,
-    // never one hit in this frame.
-    auto trace = [&](const octomap::OcTreeKey& k, bool include_end) {
-      if (!tree_.computeRayKeys(origin, tree_.keyToCoord(k), ray_)) return;
-      for (const auto& f : ray_)
-        if (mark_unless(f, kFree, kHit)) free_keys_.push_back(f);
-      if (include_end && mark(k, kFree)) free_keys_.push_back(k);
-    };
-    for (const auto& k : hit_keys_) trace(k, false);
-    for (const auto& k : end_keys_) trace(k, true);
+    // One ray per distinct endpoint (the keys of OctoMap's computeRayKeys, walked in place);
+    // each free key collected once, never one hit in this frame.
+    for (const auto& k : hit_keys_) trace_free(origin, origin_key, k, false);
+    for (const auto& k : end_keys_) trace_free(origin, origin_key, k, true);
     // Lazy updates: inner nodes are refreshed below, every inner_update_interval frames, or
     // never (0, the default). Queries read leaves (the mirror, or OcTree::search, which never
     // returns a stale inner node of a tree that is not pruned), and a leaf's update never reads
@@ -195,10 +200,50 @@ class OctomapMap final : public qnav::OccupancyMap {
         tree_.updateNodeLogOdds(leaf, change);
         return leaf;
       }
+      // A new leaf beside known ones: what updateNodeRecurs does at the last level for a child
+      // that does not exist under a parent that has children (never a pruned node here):
+      // createNodeChild, then updateNodeLogOdds on the new node (log-odds 0), without the
+      // descent from the root.
+      octomap::OcTreeNode* leaf = tree_.createNodeChild(parent, pos);
+      tree_.updateNodeLogOdds(leaf, occupied ? tree_.getProbHitLog() : tree_.getProbMissLog());
+      return leaf;
     }
     octomap::OcTreeNode* leaf = tree_.updateNode(k, occupied, true);
     if (!parent) parent = tree_.search(k, tree_.getTreeDepth() - 1);
     return leaf;
+  }
+  // The free keys of the ray from `origin` to the centre of voxel `end_key`, as
+  // OcTree::computeRayKeys gives them (ray_walk.hpp), each marked as it is walked instead of
+  // being written to a KeyRay and read back (a fifth of the map's time on the benchmark flight).
+  void trace_free(const octomap::point3d& origin, const octomap::OcTreeKey& origin_key, const octomap::OcTreeKey& end_key,
+                  bool include_end) {
+    // The key's place in the stamp array, moved with each step (mark_unless() for keys
+    // outside it): what stamp_of() computes from the key, without recomputing it.
+    int c[3] = {0, 0, 0};
+    size_t at = 0;
+    const long stride[3] = {1, mirror_dims_.x(), static_cast<long>(mirror_dims_.x()) * mirror_dims_.y()};
+    const bool inside = qnav::octomap_ray::walk_ray(
+        tree_, origin, origin_key, tree_.keyToCoord(end_key), [&](const octomap::OcTreeKey& f, int axis, int step) {
+          if (axis < 0) {
+            for (int a = 0; a < 3; ++a) c[a] = static_cast<int>(f[a]) - mirror_key0_[a];
+            at = index(Eigen::Vector3i(c[0], c[1], c[2]));
+          } else {
+            c[axis] += step;
+            at += step * stride[axis];
+          }
+          if (static_cast<unsigned>(c[0]) < static_cast<unsigned>(mirror_dims_.x()) &&
+              static_cast<unsigned>(c[1]) < static_cast<unsigned>(mirror_dims_.y()) &&
+              static_cast<unsigned>(c[2]) < static_cast<unsigned>(mirror_dims_.z())) {
+            std::uint32_t& s = stamp_[at];
+            if ((s >> kFlagBits) != tag_) s = tag_ << kFlagBits;
+            if (s & (kFree | kHit)) return;
+            s |= kFree;
+            free_keys_.push_back(f);
+          } else if (mark_unless(f, kFree, kHit)) {
+            free_keys_.push_back(f);
+          }
+        });
+    if (inside && include_end && mark(end_key, kFree)) free_keys_.push_back(end_key);
   }
   using KeySet = std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash>;
   // Per-frame flags of a key: a stamp array beside the mirror, hash sets outside it.
@@ -281,7 +326,6 @@ class OctomapMap final : public qnav::OccupancyMap {
   Eigen::Vector3i block_key0_ = Eigen::Vector3i::Zero(), block_dims_ = Eigen::Vector3i::Zero();
   std::uint32_t tag_ = 0;
   KeySet outside_flags_[3];
-  octomap::KeyRay ray_;
 };
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <deque>
 #include <mutex>
 
+#include "hamming_knn.hpp"
+
 namespace qnav::matching {
 
 ParamList with_matching_parameters(ParamList detector) {
@@ -42,10 +44,17 @@ MatchResult match_features(const Features& a, const Features& b, int norm, const
   // The ratio test needs a second-best neighbour in b.
   if (a.descriptors.empty() || b.descriptors.empty() || a.keypoints.size() < 2 || b.keypoints.size() < 2) return result;
 
-  cv::BFMatcher bf(norm);
   std::vector<std::vector<cv::DMatch>> ab, ba;
-  bf.knnMatch(a.descriptors, b.descriptors, ab, 2);
-  if (o.mutual) bf.knnMatch(b.descriptors, a.descriptors, ba, 1);
+  if (norm == cv::NORM_HAMMING && a.descriptors.type() == CV_8U && b.descriptors.type() == CV_8U &&
+      a.descriptors.cols == b.descriptors.cols) {
+    // Binary descriptors: BFMatcher's neighbours, counted without its per-pair calls (hamming_knn.hpp).
+    ab = hamming_knn(a.descriptors, b.descriptors, 2);
+    if (o.mutual) ba = hamming_knn(b.descriptors, a.descriptors, 1);
+  } else {
+    cv::BFMatcher bf(norm);
+    bf.knnMatch(a.descriptors, b.descriptors, ab, 2);
+    if (o.mutual) bf.knnMatch(b.descriptors, a.descriptors, ba, 1);
+  }
   std::vector<cv::Point2f> pa, pb;
   for (const auto& m : ab) {
     if (m.size() < 2 || m[0].distance >= o.ratio * m[1].distance) continue;

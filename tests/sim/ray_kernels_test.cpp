@@ -52,6 +52,17 @@ Differences compare(const Scene& scene, RayKernel kernel, int poses_per_room, un
       InstanceImage ia, ib;
       a.render(pose, cam, &ca, &da, &ia);
       b.render(pose, cam, &cb, &db, &ib);
+      // Without colour (most frames of a flight) the kernel takes its own path: the same
+      // depth and instances, alone or together.
+      DepthImage d_only, d_with_ids;
+      InstanceImage i_only, i_with_depth;
+      b.render(pose, cam, nullptr, &d_only, nullptr);
+      b.render(pose, cam, nullptr, nullptr, &i_only);
+      b.render(pose, cam, nullptr, &d_with_ids, &i_with_depth);
+      EXPECT_EQ(0, std::memcmp(d_only.data.data(), db.data.data(), db.data.size() * sizeof(float)));
+      EXPECT_EQ(0, std::memcmp(d_with_ids.data.data(), db.data.data(), db.data.size() * sizeof(float)));
+      EXPECT_EQ(i_only.data, ib.data);
+      EXPECT_EQ(i_with_depth.data, ib.data);
       ++d.frames;
       d.pixels += static_cast<long>(da.data.size());
       for (size_t i = 0; i < da.data.size(); ++i) {

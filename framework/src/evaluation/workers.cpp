@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "qnav/error.hpp"
+#include "qnav/evaluation/thread_share.hpp"
 #include "qnav/progress.hpp"
 
 namespace qnav {
@@ -88,6 +89,7 @@ struct Worker {
   const Episode* episode = nullptr;
   std::string scene;  // of the last episode it was given (its scene cache holds it)
   Clock::time_point started;
+  int share = 0;  // render threads last sent to it (0: the QNAV_RENDER_THREADS it started with)
 };
 
 // Starts `command` with one end of a socket pair as kWorkerFd. fork + execv: the child runs
@@ -229,9 +231,16 @@ EvaluationReport evaluate_in_workers(const std::string& config_yaml, const Datas
   auto assign = [&](Worker& w) {
     while (!pending.empty()) {
       // The next episode of the scene this worker has loaded, if one is pending (a scene costs
-      // seconds to build); else the next in order. Records do not depend on the order.
+      // seconds to build); else the next of a scene no other worker is on, so two workers do
+      // not both build the scene whose episodes come first; else the next in order. Records
+      // do not depend on the order.
       auto it = std::find_if(pending.begin(), pending.end(),
                              [&](const Episode* e) { return !w.scene.empty() && e->scene_id == w.scene; });
+      if (it == pending.end())
+        it = std::find_if(pending.begin(), pending.end(), [&](const Episode* e) {
+          return std::none_of(pool.workers.begin(), pool.workers.end(),
+                              [&](const Worker& o) { return &o != &w && o.pid > 0 && o.scene == e->scene_id; });
+        });
       if (it == pending.end()) it = pending.begin();
       const Episode* ep = *it;
       pending.erase(it);
@@ -345,6 +354,16 @@ EvaluationReport evaluate_in_workers(const std::string& config_yaml, const Datas
       }
     }
 
+    // Nothing left to hand out: the cores of the idle workers go to the busy ones (unless the
+    // user fixed QNAV_RENDER_THREADS), so the last episodes of a run render on every core.
+    if (pending.empty() && !user_threads) {
+      const int busy = static_cast<int>(std::count_if(pool.workers.begin(), pool.workers.end(),
+                                                      [](const Worker& w) { return w.pid > 0 && w.episode; }));
+      const int share = busy > 0 ? std::max(1, available_cores() / busy) : 0;
+      for (auto& w : pool.workers)
+        if (w.pid > 0 && w.episode && share > w.share && share > 1 && send_thread_share(w.pid, share)) w.share = share;
+    }
+
     // Everything handed out and answered: the idle workers are exiting; bound how long.
     const bool busy = std::any_of(pool.workers.begin(), pool.workers.end(),
                                   [](const Worker& w) { return w.pid > 0 && (w.episode || !w.ready); });
@@ -369,6 +388,7 @@ EvaluationReport evaluate_in_workers(const std::string& config_yaml, const Datas
 void serve_episodes(Pipeline& p, const Dataset& dataset, const EvaluationOptions& opt, int fd) {
   std::map<std::string, const Episode*> by_id;
   for (const auto& e : dataset.episodes) by_id.emplace(e.episode_id, &e);
+  accept_thread_share_signal();  // before "ready": the parent signals only workers it gave an episode
   if (!send_all(fd, "ready\n")) return;  // the parent is gone
   std::string input, id;
   for (;;) {

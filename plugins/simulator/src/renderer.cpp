@@ -13,6 +13,7 @@
 
 #include "qnav/sim/parallel_ranges.hpp"
 #include "qnav/error.hpp"
+#include "qnav/evaluation/thread_share.hpp"
 
 namespace qnav::sim {
 
@@ -260,6 +261,13 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
   std::vector<float> col_a(static_cast<size_t>(std::max(0, cam.width))), row_b(static_cast<size_t>(std::max(0, cam.height)));
   for (int u = 0; u < cam.width; ++u) col_a[u] = static_cast<float>((u - cam.cx) / cam.fx);
   for (int v = 0; v < cam.height; ++v) row_b[v] = static_cast<float>((v - cam.cy) / cam.fy);
+  // The column's term of direction(u, v), a_u * left, for the packet kernel.
+  std::vector<float> left_x(col_a.size()), left_y(col_a.size()), left_z(col_a.size());
+  for (size_t u = 0; u < col_a.size(); ++u) {
+    left_x[u] = col_a[u] * left.x();
+    left_y[u] = col_a[u] * left.y();
+    left_z[u] = col_a[u] * left.z();
+  }
   const PointLights& point_lights = impl_->point_lights;
 
   // One pixel from its ray's hit: depth, instance and (when asked) colour.
@@ -316,7 +324,6 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
     if (opt.rays == RayKernel::coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
-    Eigen::Vector3f dirs[16];
     // Embree writes only tfar and the hit: the rest of the packet is set once per slice.
     for (int k = 0; k < 16; ++k) {
       rh.ray.org_x[k] = origin.x();
@@ -328,36 +335,59 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
       rh.ray.id[k] = 0;
       rh.ray.flags[k] = 0;
     }
-    for (int v = v0; v < v1; ++v)
+    for (int v = v0; v < v1; ++v) {
+      // direction(u, v) = (fwd - a_u * left) - b_v * up, coefficient by coefficient as Eigen
+      // evaluates it (Vector3f is not vectorised), with the products taken once per column and
+      // row: the same floats, in the packet's arrays directly.
+      const float bx = row_b[v] * up.x(), by = row_b[v] * up.y(), bz = row_b[v] * up.z();
       for (int u0 = 0; u0 < cam.width; u0 += 16) {
         for (int k = 0; k < 16; ++k) {
-          const bool in = u0 + k < cam.width;
+          const int u = u0 + k;
+          const bool in = u < cam.width;
           valid[k] = in ? -1 : 0;
-          const Eigen::Vector3f d = in ? direction(u0 + k, v) : fwd;
-          dirs[k] = d;
-          rh.ray.dir_x[k] = d.x();
-          rh.ray.dir_y[k] = d.y();
-          rh.ray.dir_z[k] = d.z();
+          rh.ray.dir_x[k] = in ? (fwd.x() - left_x[u]) - bx : fwd.x();
+          rh.ray.dir_y[k] = in ? (fwd.y() - left_y[u]) - by : fwd.y();
+          rh.ray.dir_z[k] = in ? (fwd.z() - left_z[u]) - bz : fwd.z();
           rh.ray.tfar[k] = max_t;
           rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
           rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
           rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
         }
         rtcIntersect16(valid, impl_->scene, &ctx, &rh);
+        if (!rgb) {
+          // Depth and instance only (most frames): shade()'s first lines, without the call.
+          for (int k = 0; k < 16; ++k) {
+            if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;  // no return: +Inf depth
+            const float t = rh.ray.tfar[k];
+            if (t < min_t) {
+              if (depth) *depth->at(u0 + k, v) = 0.0f;
+              continue;
+            }
+            if (depth) *depth->at(u0 + k, v) = t;
+            if (ids) *ids->at(u0 + k, v) = mesh.triangle_instance.empty() ? -1 : mesh.triangle_instance[rh.hit.primID[k]];
+          }
+          continue;
+        }
         for (int k = 0; k < 16; ++k) {
           if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;  // no return: +Inf depth
-          shade(u0 + k, v, dirs[k], rh.ray.tfar[k], rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k],
-                Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
+          shade(u0 + k, v, Eigen::Vector3f(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]), rh.ray.tfar[k],
+                rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
         }
       }
+    }
   };
   const bool packets = opt.rays != RayKernel::single;
-  const int threads = std::max(1, std::min(impl_->threads, cam.height));
+  const int threads = frame_threads(cam.height);
   parallel_ranges(static_cast<size_t>(cam.height), threads,
                   [&](size_t a, size_t b) {
                     if (packets) rows16(static_cast<int>(a), static_cast<int>(b));
                     else rows(static_cast<int>(a), static_cast<int>(b));
                   });
+}
+
+int Renderer::frame_threads(int rows) const {
+  // More threads when the eval parent hands this worker the cores of idle ones.
+  return std::max(1, std::min(std::max(impl_->threads, thread_share()), rows));
 }
 
 float Renderer::distance(const Eigen::Vector3f& p, float max_distance) const {

@@ -2,14 +2,19 @@
 #include <gtest/gtest.h>
 
 #include <sched.h>
+#include <signal.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <memory>
 #include <random>
+#include <thread>
 
+#include "qnav/evaluation/thread_share.hpp"
 #include "qnav/sim/renderer.hpp"
 #include "../../mesh_util.hpp"
 
@@ -393,6 +398,58 @@ TEST(RenderThreads, EnvironmentOverridesAndTheAffinityMaskCaps) {
   EXPECT_EQ(render_threads_for(1), 1);
   if (before) ::setenv("QNAV_RENDER_THREADS", saved.c_str(), 1);
   else ::unsetenv("QNAV_RENDER_THREADS");
+}
+
+// The share of the cores a `qnav eval` parent gives a worker at the end of a run arrives as a
+// SIGUSR1 with a count (sigqueue); a plain SIGUSR1 or a count out of range changes nothing. It
+// raises the threads a frame renders on, never lowers them, and the frame stays the same.
+TEST_F(RendererTest, TheEvalParentsShareOfTheCoresArrivesBySignalAndChangesNoPixel) {
+  accept_thread_share_signal();
+  set_thread_share(0);
+  auto wait_for = [](int want) {
+    for (int i = 0; i < 200 && thread_share() != want; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return thread_share();
+  };
+  ASSERT_EQ(::kill(::getpid(), SIGUSR1), 0);  // no count: ignored (and not the default action, which ends the process)
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(thread_share(), 0);
+  ASSERT_TRUE(send_thread_share(::getpid(), 5000));  // out of range: ignored
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(thread_share(), 0);
+
+  RenderOptions one;
+  one.threads = 1;
+  const Pose pose = Pose::from_position_yaw(Eigen::Vector3d(0.3, 0.2, 1.1), 0.1);
+  ::setenv("QNAV_RENDER_THREADS", "1", 1);  // as the parent sets it for two workers on two cores
+  Renderer r(mesh_, {Eigen::Vector3f(1, 0, 2.5f)}, one);
+  ::unsetenv("QNAV_RENDER_THREADS");
+  EXPECT_EQ(r.frame_threads(cam_.height), 1);
+  ImageRGB rgb_ref, rgb;
+  DepthImage depth_ref, depth;
+  InstanceImage ids_ref, ids;
+  r.render(pose, cam_, &rgb_ref, &depth_ref, &ids_ref);
+
+  ASSERT_TRUE(send_thread_share(::getpid(), 3));
+  ASSERT_EQ(wait_for(3), 3);
+  EXPECT_EQ(r.frame_threads(cam_.height), 3);
+  EXPECT_EQ(r.frame_threads(2), 2);  // never more threads than rows
+  r.render(pose, cam_, &rgb, &depth, &ids);
+  EXPECT_EQ(rgb.data, rgb_ref.data);
+  EXPECT_EQ(ids.data, ids_ref.data);
+  EXPECT_EQ(0, std::memcmp(depth.data.data(), depth_ref.data.data(), depth.data.size() * sizeof(float)));
+
+  RenderOptions four;
+  four.threads = 4;
+  ::setenv("QNAV_RENDER_THREADS", "4", 1);
+  Renderer more(mesh_, {Eigen::Vector3f(1, 0, 2.5f)}, four);
+  ::unsetenv("QNAV_RENDER_THREADS");
+  set_thread_share(0);
+  const int own = more.frame_threads(cam_.height);
+  EXPECT_GE(own, 1);
+  set_thread_share(1);  // a share below a renderer's own count leaves it
+  EXPECT_EQ(more.frame_threads(cam_.height), own);
+  set_thread_share(0);
+  ::signal(SIGUSR1, SIG_DFL);
 }
 
 }  // namespace

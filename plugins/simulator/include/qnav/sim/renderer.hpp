@@ -68,6 +68,10 @@ class Renderer {
   // camera.max_depth and 0 where a surface is nearer than camera.min_depth; ids are instance
   // ids, -1 for structure and background.
   void render(const Pose& pose, const CameraModel& camera, ImageRGB* rgb, DepthImage* depth, InstanceImage* ids) const;
+  // The threads the next frame of `rows` rows renders on: the construction's count
+  // (render_threads_for), or more while a `qnav eval` parent has given this worker a larger
+  // share of the cores (qnav/evaluation/thread_share.hpp).
+  int frame_threads(int rows) const;
   // Distance from `p` to the nearest surface, or `max_distance` if none is nearer.
   float distance(const Eigen::Vector3f& p, float max_distance) const;
   // Distance along the unit direction `dir` to the first surface, or +inf beyond `max_t`.
