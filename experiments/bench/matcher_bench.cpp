@@ -7,6 +7,9 @@
 //       goal's features are found once)
 //   matcher/orb/reused       a second matcher of the same settings given the pair the first
 //       just matched (the memo of DetectorMatcher)
+//   matcher/knn/bfmatcher, matcher/knn/hamming_knn   the ORB descriptor search alone (both
+//       directions, as match_features runs it): OpenCV's BFMatcher, and the search the
+//       keypoint matchers use for binary descriptors
 //   encoder/wordnet          one label per iteration, cache off (the WordNet search every time)
 //   encoder/wordnet/cached   one label per iteration from a few repeated labels, cache on
 //   encoder/label_id         one label per iteration (a hash lookup), for scale
@@ -14,8 +17,11 @@
 
 #include <cmath>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "bench_scene.hpp"
+#include "hamming_knn.hpp"
 #include "qnav/config/settings.hpp"
 #include "qnav/plugin/registry.hpp"
 #include "qnav/stages/encoders.hpp"
@@ -96,6 +102,40 @@ void matcher_reused(benchmark::State& state) {
 // A fixed count: the untimed first match (22 ms) would otherwise run until the timed calls
 // add up to the minimum time.
 BENCHMARK(matcher_reused)->Name("matcher/orb/reused")->Iterations(40)->Unit(benchmark::kMillisecond);
+
+// The descriptor search alone, as match_features runs it for ORB (k = 2 from goal to view,
+// k = 1 back): OpenCV's BFMatcher against the keypoint matchers' own search (hamming_knn.hpp),
+// on the ORB descriptors of the first room's pair (about 850 each), one thread.
+void descriptor_knn(benchmark::State& state, bool opencv) {
+  cv::setNumThreads(1);
+  const auto orb = cv::ORB::create(1000);
+  const auto& pair = image_pairs().front();
+  auto descriptors = [&](const ImageRGB& rgb) {
+    const cv::Mat view(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data.data()));
+    cv::Mat grey, d;
+    cv::cvtColor(view, grey, cv::COLOR_RGB2GRAY);
+    std::vector<cv::KeyPoint> k;
+    orb->detectAndCompute(grey, cv::noArray(), k, d);
+    return d;
+  };
+  const cv::Mat a = descriptors(pair.goal), b = descriptors(pair.view);
+  for (auto _ : state) {
+    std::vector<std::vector<cv::DMatch>> ab, ba;
+    if (opencv) {
+      cv::BFMatcher bf(cv::NORM_HAMMING);
+      bf.knnMatch(a, b, ab, 2);
+      bf.knnMatch(b, a, ba, 1);
+    } else {
+      ab = matching::hamming_knn(a, b, 2);
+      ba = matching::hamming_knn(b, a, 1);
+    }
+    benchmark::DoNotOptimize(ab.data());
+    benchmark::DoNotOptimize(ba.data());
+  }
+  state.counters["descriptors"] = static_cast<double>(a.rows);
+}
+BENCHMARK_CAPTURE(descriptor_knn, bfmatcher, true)->Name("matcher/knn/bfmatcher")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(descriptor_knn, hamming_knn, false)->Name("matcher/knn/hamming_knn")->Unit(benchmark::kMillisecond);
 
 // Labels an indoor detector emits: single nouns, compounds, head-noun fallbacks.
 const std::vector<std::string> kLabels = {
