@@ -106,7 +106,10 @@ add_executable(qnav_exploration_tests
   exploration/pictures_test.cpp)
 target_link_libraries(qnav_exploration_tests PRIVATE qnav_exploration qnav_simulator qnav qnav_octomap qnav_warnings
   GTest::gtest_main)
-# The octomap plugin's ray walk is tested against OctoMap's computeRayKeys (octomap_ray_walk_test.cpp).
+# The octomap plugin's ray walk is tested against OctoMap's computeRayKeys (octomap_ray_walk_test.cpp),
+# built as the plugin is (no fused multiply-adds).
+set_source_files_properties(exploration/octomap_ray_walk_test.cpp PROPERTIES COMPILE_OPTIONS
+  "$<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-ffp-contract=off>")
 target_include_directories(qnav_exploration_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugins/octomap_map)
 target_compile_definitions(qnav_exploration_tests PRIVATE QNAV_BUILD_PLUGIN_DIR="${QNAV_PLUGIN_OUTPUT_DIR}")
 add_dependencies(qnav_exploration_tests qnav_plugin_octomap_map qnav_plugin_voxel_grid_map qnav_plugin_frontier_viewpoints

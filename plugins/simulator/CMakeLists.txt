@@ -28,3 +28,7 @@ target_link_libraries(qnav_simulator
           nlohmann_json::nlohmann_json Threads::Threads qnav_warnings)
 set_target_properties(qnav_simulator PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(TARGETS qnav_simulator LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The renderer's ray directions and shading repeat the Eigen expressions they replaced operation
+# for operation (renderer.cpp): no fused multiply-adds, whatever -march a user builds with.
+set_source_files_properties(src/renderer.cpp PROPERTIES COMPILE_OPTIONS
+  "$<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-ffp-contract=off>")

@@ -89,7 +89,8 @@ struct Worker {
   const Episode* episode = nullptr;
   std::string scene;  // of the last episode it was given (its scene cache holds it)
   Clock::time_point started;
-  int share = 0;  // render threads last sent to it (0: the QNAV_RENDER_THREADS it started with)
+  bool takes_share = false;  // it said "ready share": it accepts the share of the cores by SIGUSR1
+  int share = 0;             // render threads last sent to it (0: the QNAV_RENDER_THREADS it started with)
 };
 
 // Starts `command` with one end of a socket pair as kWorkerFd. fork + execv: the child runs
@@ -300,8 +301,9 @@ EvaluationReport evaluate_in_workers(const std::string& config_yaml, const Datas
       const bool open = read_some(w.fd, w.input);
       std::string line;
       while (w.pid > 0 && take_line(w.input, line)) {
-        if (line == "ready") {
+        if (line == "ready" || line == "ready share") {
           w.ready = true;
+          w.takes_share = line == "ready share";
           startup_deaths = 0;
           assign(w);
         } else if (line.rfind("record ", 0) == 0) {
@@ -361,7 +363,8 @@ EvaluationReport evaluate_in_workers(const std::string& config_yaml, const Datas
                                                       [](const Worker& w) { return w.pid > 0 && w.episode; }));
       const int share = busy > 0 ? std::max(1, available_cores() / busy) : 0;
       for (auto& w : pool.workers)
-        if (w.pid > 0 && w.episode && share > w.share && share > 1 && send_thread_share(w.pid, share)) w.share = share;
+        if (w.pid > 0 && w.episode && w.takes_share && share > w.share && share > 1 && send_thread_share(w.pid, share))
+          w.share = share;
     }
 
     // Everything handed out and answered: the idle workers are exiting; bound how long.
@@ -388,8 +391,10 @@ EvaluationReport evaluate_in_workers(const std::string& config_yaml, const Datas
 void serve_episodes(Pipeline& p, const Dataset& dataset, const EvaluationOptions& opt, int fd) {
   std::map<std::string, const Episode*> by_id;
   for (const auto& e : dataset.episodes) by_id.emplace(e.episode_id, &e);
-  accept_thread_share_signal();  // before "ready": the parent signals only workers it gave an episode
-  if (!send_all(fd, "ready\n")) return;  // the parent is gone
+  // "ready share": this worker takes the share of the cores (thread_share.hpp) by SIGUSR1, whose
+  // default action would end a worker program that does not; the parent signals only those.
+  accept_thread_share_signal();
+  if (!send_all(fd, "ready share\n")) return;  // the parent is gone
   std::string input, id;
   for (;;) {
     while (!take_line(input, id))

@@ -20,8 +20,10 @@ namespace qnav {
 int available_cores();
 
 // The file descriptor a worker talks to its parent on (a UNIX stream socket). The parent writes
-// one episode id per line; the worker answers "ready" once its pipeline is built, then one
-// "record <episode record JSON>" per episode, or "fatal <message>" when it cannot go on.
+// one episode id per line; the worker answers "ready" once its pipeline is built ("ready share"
+// if it also takes a share of the cores by SIGUSR1, qnav/evaluation/thread_share.hpp: only such
+// workers are signalled), then one "record <episode record JSON>" per episode, or
+// "fatal <message>" when it cannot go on.
 constexpr int kWorkerFd = 3;
 
 struct WorkerOptions {
@@ -44,7 +46,7 @@ EvaluationReport evaluate_in_workers(const std::string& config_yaml, const Datas
                                      const std::vector<OracleStage>& oracles, const EvaluationOptions& options,
                                      const WorkerOptions& workers);
 
-// The worker's side, on a built pipeline: says "ready", then runs each episode id read from
+// The worker's side, on a built pipeline: says "ready share", then runs each episode id read from
 // `fd` with run_episode() and sends its record, until the parent closes its end. Throws on an
 // unknown episode id or a ConfigError (the caller reports it with send_worker_fatal).
 void serve_episodes(Pipeline& pipeline, const Dataset& dataset, const EvaluationOptions& options, int fd);
