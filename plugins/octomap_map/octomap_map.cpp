@@ -208,8 +208,9 @@ class OctomapMap final : public qnav::OccupancyMap {
       tree_.updateNodeLogOdds(leaf, occupied ? tree_.getProbHitLog() : tree_.getProbMissLog());
       return leaf;
     }
+    // The block's first leaf: OctoMap's own update, then its parent is kept.
     octomap::OcTreeNode* leaf = tree_.updateNode(k, occupied, true);
-    if (!parent) parent = tree_.search(k, tree_.getTreeDepth() - 1);
+    parent = tree_.search(k, tree_.getTreeDepth() - 1);
     return leaf;
   }
   // The free keys of the ray from `origin` to the centre of voxel `end_key`, as
@@ -231,17 +232,11 @@ class OctomapMap final : public qnav::OccupancyMap {
             c[axis] += step;
             at += step * stride[axis];
           }
-          if (static_cast<unsigned>(c[0]) < static_cast<unsigned>(mirror_dims_.x()) &&
-              static_cast<unsigned>(c[1]) < static_cast<unsigned>(mirror_dims_.y()) &&
-              static_cast<unsigned>(c[2]) < static_cast<unsigned>(mirror_dims_.z())) {
-            std::uint32_t& s = stamp_[at];
-            if ((s >> kFlagBits) != tag_) s = tag_ << kFlagBits;
-            if (s & (kFree | kHit)) return;
-            s |= kFree;
+          const bool in_mirror = static_cast<unsigned>(c[0]) < static_cast<unsigned>(mirror_dims_.x()) &&
+                                 static_cast<unsigned>(c[1]) < static_cast<unsigned>(mirror_dims_.y()) &&
+                                 static_cast<unsigned>(c[2]) < static_cast<unsigned>(mirror_dims_.z());
+          if (in_mirror ? set_unless(this_frame(stamp_[at]), kFree, kHit) : mark_unless(f, kFree, kHit))
             free_keys_.push_back(f);
-          } else if (mark_unless(f, kFree, kHit)) {
-            free_keys_.push_back(f);
-          }
         });
     if (inside && include_end && mark(end_key, kFree)) free_keys_.push_back(end_key);
   }
@@ -259,9 +254,18 @@ class OctomapMap final : public qnav::OccupancyMap {
     const Eigen::Vector3i c(static_cast<int>(k[0]) - mirror_key0_[0], static_cast<int>(k[1]) - mirror_key0_[1],
                             static_cast<int>(k[2]) - mirror_key0_[2]);
     if ((c.array() < 0).any() || (c.array() >= mirror_dims_.array()).any()) return nullptr;
-    std::uint32_t& s = stamp_[index(c)];
+    return &this_frame(stamp_[index(c)]);
+  }
+  // A stamp with this frame's tag (flags of an earlier frame cleared).
+  std::uint32_t& this_frame(std::uint32_t& s) const {
     if ((s >> kFlagBits) != tag_) s = tag_ << kFlagBits;
-    return &s;
+    return s;
+  }
+  // Sets `flag` on a stamp of this frame unless it has `flag` or `unless`; true if it set it.
+  static bool set_unless(std::uint32_t& s, std::uint32_t flag, std::uint32_t unless) {
+    if (s & (flag | unless)) return false;
+    s |= flag;
+    return true;
   }
   KeySet& outside(std::uint32_t flag) { return outside_flags_[flag == kHit ? 0 : flag == kEnd ? 1 : 2]; }
   bool has(const octomap::OcTreeKey& k, std::uint32_t flag) {
@@ -270,20 +274,12 @@ class OctomapMap final : public qnav::OccupancyMap {
   }
   // Sets the flag; true if it was not set yet.
   bool mark(const octomap::OcTreeKey& k, std::uint32_t flag) {
-    if (std::uint32_t* s = stamp_of(k)) {
-      if (*s & flag) return false;
-      *s |= flag;
-      return true;
-    }
+    if (std::uint32_t* s = stamp_of(k)) return set_unless(*s, flag, 0);
     return outside(flag).insert(k).second;
   }
   // mark(k, flag) for a key without `unless`, with one look-up of its stamp: !has(k, unless) && mark(k, flag).
   bool mark_unless(const octomap::OcTreeKey& k, std::uint32_t flag, std::uint32_t unless) {
-    if (std::uint32_t* s = stamp_of(k)) {
-      if (*s & (flag | unless)) return false;
-      *s |= flag;
-      return true;
-    }
+    if (std::uint32_t* s = stamp_of(k)) return set_unless(*s, flag, unless);
     return outside(unless).count(k) == 0 && outside(flag).insert(k).second;
   }
   size_t index(const Eigen::Vector3i& c) const {

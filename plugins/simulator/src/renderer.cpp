@@ -261,25 +261,38 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
   std::vector<float> col_a(static_cast<size_t>(std::max(0, cam.width))), row_b(static_cast<size_t>(std::max(0, cam.height)));
   for (int u = 0; u < cam.width; ++u) col_a[u] = static_cast<float>((u - cam.cx) / cam.fx);
   for (int v = 0; v < cam.height; ++v) row_b[v] = static_cast<float>((v - cam.cy) / cam.fy);
-  // The column's term of direction(u, v), a_u * left, for the packet kernel.
+  // direction(u, v) = (fwd - a_u * left) - b_v * up, coefficient by coefficient as Eigen
+  // evaluated `fwd - col_a[u] * left - row_b[v] * up` (Vector3f is not vectorised): the products
+  // are taken once per column and row, the same floats.
   std::vector<float> left_x(col_a.size()), left_y(col_a.size()), left_z(col_a.size());
   for (size_t u = 0; u < col_a.size(); ++u) {
     left_x[u] = col_a[u] * left.x();
     left_y[u] = col_a[u] * left.y();
     left_z[u] = col_a[u] * left.z();
   }
+  std::vector<float> up_x(row_b.size()), up_y(row_b.size()), up_z(row_b.size());
+  for (size_t v = 0; v < row_b.size(); ++v) {
+    up_x[v] = row_b[v] * up.x();
+    up_y[v] = row_b[v] * up.y();
+    up_z[v] = row_b[v] * up.z();
+  }
   const PointLights& point_lights = impl_->point_lights;
 
   // One pixel from its ray's hit: depth, instance and (when asked) colour.
-  auto shade = [&](int u, int v, const Eigen::Vector3f& dir, float tfar, unsigned prim, float bu, float bv,
-                   const Eigen::Vector3f& ng) {
+  // A pixel's depth and instance from its hit; false for a surface too near to measure
+  // (depth 0, as RGB-D sensors report; no instance, no colour).
+  auto depth_and_instance = [&](int u, int v, float tfar, unsigned prim) {
     if (tfar < min_t) {
-      if (depth) *depth->at(u, v) = 0.0f;  // a surface too near to measure (as RGB-D sensors report)
-      return;
+      if (depth) *depth->at(u, v) = 0.0f;
+      return false;
     }
     if (depth) *depth->at(u, v) = tfar;
     if (ids) *ids->at(u, v) = mesh.triangle_instance.empty() ? -1 : mesh.triangle_instance[prim];
-    if (!rgb) return;
+    return true;
+  };
+  auto shade = [&](int u, int v, const Eigen::Vector3f& dir, float tfar, unsigned prim, float bu, float bv,
+                   const Eigen::Vector3f& ng) {
+    if (!depth_and_instance(u, v, tfar, prim) || !rgb) return;
     const Material& m = mesh.materials[mesh.triangle_material[prim]];
     Eigen::Vector3f albedo = m.diffuse;
     if (m.texture && m.texture->width > 0 && !mesh.uvs.empty()) {
@@ -299,7 +312,11 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
   };
   // Optical axis = body x; image right = -body y; image down = -body z. The forward component
   // of the direction is 1, so the hit distance t is the z-depth itself.
-  auto direction = [&](int u, int v) -> Eigen::Vector3f { return fwd - col_a[u] * left - row_b[v] * up; };
+  // b = b_v * up of the ray's row (the packet kernel reads it once per row).
+  auto direction_in_row = [&](int u, float bx, float by, float bz) {
+    return Eigen::Vector3f((fwd.x() - left_x[u]) - bx, (fwd.y() - left_y[u]) - by, (fwd.z() - left_z[u]) - bz);
+  };
+  auto direction = [&](int u, int v) { return direction_in_row(u, up_x[v], up_y[v], up_z[v]); };
 
   auto rows = [&](int v0, int v1) {
     RTCIntersectContext ctx;
@@ -336,40 +353,28 @@ void Renderer::render(const Pose& pose, const CameraModel& cam, ImageRGB* rgb, D
       rh.ray.flags[k] = 0;
     }
     for (int v = v0; v < v1; ++v) {
-      // direction(u, v) = (fwd - a_u * left) - b_v * up, coefficient by coefficient as Eigen
-      // evaluates it (Vector3f is not vectorised), with the products taken once per column and
-      // row: the same floats, in the packet's arrays directly.
-      const float bx = row_b[v] * up.x(), by = row_b[v] * up.y(), bz = row_b[v] * up.z();
+      const float bx = up_x[v], by = up_y[v], bz = up_z[v];
       for (int u0 = 0; u0 < cam.width; u0 += 16) {
         for (int k = 0; k < 16; ++k) {
-          const int u = u0 + k;
-          const bool in = u < cam.width;
+          const bool in = u0 + k < cam.width;
           valid[k] = in ? -1 : 0;
-          rh.ray.dir_x[k] = in ? (fwd.x() - left_x[u]) - bx : fwd.x();
-          rh.ray.dir_y[k] = in ? (fwd.y() - left_y[u]) - by : fwd.y();
-          rh.ray.dir_z[k] = in ? (fwd.z() - left_z[u]) - bz : fwd.z();
+          const Eigen::Vector3f d = in ? direction_in_row(u0 + k, bx, by, bz) : fwd;
+          rh.ray.dir_x[k] = d.x();
+          rh.ray.dir_y[k] = d.y();
+          rh.ray.dir_z[k] = d.z();
           rh.ray.tfar[k] = max_t;
           rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
           rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
           rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
         }
         rtcIntersect16(valid, impl_->scene, &ctx, &rh);
-        if (!rgb) {
-          // Depth and instance only (most frames): shade()'s first lines, without the call.
-          for (int k = 0; k < 16; ++k) {
-            if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;  // no return: +Inf depth
-            const float t = rh.ray.tfar[k];
-            if (t < min_t) {
-              if (depth) *depth->at(u0 + k, v) = 0.0f;
-              continue;
-            }
-            if (depth) *depth->at(u0 + k, v) = t;
-            if (ids) *ids->at(u0 + k, v) = mesh.triangle_instance.empty() ? -1 : mesh.triangle_instance[rh.hit.primID[k]];
-          }
-          continue;
-        }
         for (int k = 0; k < 16; ++k) {
           if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;  // no return: +Inf depth
+          // Depth and instance only (most frames) without the shading call.
+          if (!rgb) {
+            depth_and_instance(u0 + k, v, rh.ray.tfar[k], rh.hit.primID[k]);
+            continue;
+          }
           shade(u0 + k, v, Eigen::Vector3f(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]), rh.ray.tfar[k],
                 rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], Eigen::Vector3f(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
         }
