@@ -28,6 +28,7 @@ class ScriptedEnvironment final : public Environment {
   ExecutionResult execute(const Trajectory& t, const FrameHandler& on_frame) override {
     ++executions;
     targets.push_back(t.samples.back().position);
+    final_yaws.push_back(t.samples.back().yaw);
     ExecutionResult r;
     const Eigen::Vector3d a = t.samples.front().position, b = t.samples.back().position;
     for (int i = 0; i < frames_per_flight; ++i) {
@@ -64,6 +65,7 @@ class ScriptedEnvironment final : public Environment {
   int frames_per_flight = 1;
   bool hand_frames = true;
   std::vector<Eigen::Vector3d> targets;
+  std::vector<double> final_yaws;  // of each executed reference
 };
 
 // Offers the same nodes at every decision (or none); records what it was given.

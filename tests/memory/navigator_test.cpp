@@ -2,6 +2,8 @@
 // nodes, collisions, and the perception path (memory graph, shortcut suspects) it feeds.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "loop_doubles.hpp"
 
 using namespace qnav;
@@ -90,6 +92,45 @@ TEST(Navigator, StopAtStepZeroFliesNothing) {
   EXPECT_DOUBLE_EQ(o.path_length, 0.0);
   EXPECT_EQ(l.gen->calls, 0);
   EXPECT_EQ(l.env->executions, 0);
+}
+
+TEST(Navigator, TheInitialScanTurnsInPlaceBeforeTheFirstDecisionWithoutSpendingOne) {
+  Loop plain;
+  plain.gen->nodes = {Loop::node(1, 1)};
+  plain.options.step_limit = 1;
+  const NavigationOutcome without = plain.run();
+
+  Loop l;
+  l.gen->nodes = {Loop::node(1, 1)};
+  l.options.step_limit = 1;
+  l.p.settings.task.initial_scan_deg = 360;
+  l.p.settings.agent.yaw_rate_max_deg = 90;
+  const NavigationOutcome o = l.run();
+  // Three turns of 120 degrees at the start, then the one decision's flight.
+  ASSERT_EQ(l.env->executions, 4);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR((l.env->targets[k] - Eigen::Vector3d(0, 0, 1)).norm(), 0.0, 1e-12) << "turn " << k << " moved";
+    const double want = std::remainder((k + 1) * 2.0 * M_PI / 3.0, 2.0 * M_PI);
+    EXPECT_NEAR(std::remainder(l.env->final_yaws[k] - want, 2.0 * M_PI), 0.0, 1e-9) << "turn " << k;
+  }
+  EXPECT_DOUBLE_EQ(l.env->targets[3].x(), 1.0);
+  EXPECT_EQ(l.planner->calls, 1) << "the scan is not planned by the trajectory planner";
+  EXPECT_EQ(o.steps, 1) << "no decision spent";
+  EXPECT_EQ(o.frames, without.frames + 3);
+  EXPECT_NEAR(o.path_length, without.path_length, 1e-12);
+  // 360 degrees at 90 degrees/s: four seconds of flight more.
+  EXPECT_NEAR(o.flight.flight_time - without.flight.flight_time, 4.0, 1e-9);
+
+  Loop quarter;  // a quarter turn is one turn; the stop then sees the turned view at step 0
+  quarter.gen->nodes = {Loop::node(1, 1)};
+  quarter.stop->at = 0;
+  quarter.p.settings.task.initial_scan_deg = 90;
+  const NavigationOutcome q = quarter.run();
+  EXPECT_EQ(q.termination, Termination::stopped);
+  EXPECT_EQ(q.steps, 0);
+  ASSERT_EQ(quarter.env->executions, 1);
+  EXPECT_NEAR(quarter.env->final_yaws[0], M_PI / 2, 1e-9);
+  EXPECT_NEAR(q.final_observation.pose.yaw(), M_PI / 2, 1e-9);
 }
 
 TEST(Navigator, NoActionNodesEndsTheEpisode) {

@@ -26,7 +26,11 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
                       "budget that is the same for planners whose decisions cover different flight times")
             .at_least(0),
         param<double>("success_distance", 1.5, "success radius around the goal instance, metres (paper: 1.5)")
-            .range(0.1, 20)}},
+            .range(0.1, 20),
+        param<double>("initial_scan_deg", 0.0,
+                      "before the first decision the drone turns in place by this many degrees (in turns of at "
+                      "most 120), looking around its start; no decision is spent, only flight time. 0 = off")
+            .range(0, 1080)}},
       {"agent",
        {param<double>("body_radius", 0.2, "collision radius of the quadrotor, metres").range(0.01, 2),
         param<double>("v_max", 2.0, "velocity limit, m/s (paper: 2)").range(0.05, 20),
@@ -233,6 +237,7 @@ Settings Settings::from_config(const Config& config) {
   s.task.step_limit = task.get_int("step_limit");
   s.task.success_distance = task.get_double("success_distance");
   s.task.max_flight_time = task.get_double("max_flight_time");
+  s.task.initial_scan_deg = task.get_double("initial_scan_deg");
   const Params agent = section("agent");
   s.agent.body_radius = agent.get_double("body_radius");
   s.agent.v_max = agent.get_double("v_max");

@@ -1,10 +1,12 @@
 #include "qnav/navigation/navigator.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 
 #include "qnav/error.hpp"
 #include "qnav/memory/perception.hpp"
+#include "qnav/planning/time_parametrization.hpp"
 
 namespace qnav {
 
@@ -102,6 +104,56 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
   double yaw_rate = 0.0;
   int planning_failures = 0;
   FramePerception frame;
+
+  // The environment executes a reference; each frame is integrated as it is made, and (when
+  // `replan`) the planner may take control back when the map puts a new obstacle on the rest of
+  // the reference. Frames before the last are perceived on the memory's stride; the last one (and
+  // a frame that takes control back, which becomes the next decision's o_t) at the next decision.
+  auto fly = [&](const Trajectory& traj, int step, bool replan) {
+    const double before = out.path_length;
+    size_t handed = 0;
+    auto on_stride = [&](const Observation& o, int index) {
+      if (has_memory && stride > 0 && (index + 1) % stride == 0) perception.observe(o, step);
+    };
+    const ExecutionResult res = p.environment->execute(traj, [&](const FlightFrame& f) {
+      out.path_length = before + f.path_length;  // distance along the flight, for observers' curves
+      integrate(*f.observation);
+      ++handed;
+      const bool go_on =
+          f.last || !replan || p.trajectory_planner->still_clear(traj, f.elapsed, p.occupancy_map.get());
+      if (go_on && !f.last) on_stride(*f.observation, f.index);
+      return go_on;
+    });
+    // An environment that returned frames without handing them on: they are integrated now.
+    for (size_t i = handed; i < res.frames.size(); ++i) {
+      out.path_length = before + res.path_length * static_cast<double>(i + 1) / static_cast<double>(res.frames.size());
+      integrate(res.frames[i]);
+      if (i + 1 < res.frames.size()) on_stride(res.frames[i], static_cast<int>(i));
+    }
+    out.path_length = before + res.path_length;
+    record_flight(out.flight, traj, res);
+    velocity = res.velocity;
+    acceleration = res.acceleration;
+    yaw_rate = res.yaw_rate;
+    if (!res.frames.empty()) obs = res.frames.back();
+    return res;
+  };
+
+  // task.initial_scan_deg: before the first decision the drone turns in place, looking around the
+  // start room (at most 120 degrees a turn, so each interpolated yaw turns the intended way).
+  // No node is chosen and no decision is spent; the turn costs flight time only.
+  if (p.settings.task.initial_scan_deg > 0) {
+    TimeParametrizationOptions turn;
+    turn.yaw_rate_max = p.settings.agent.yaw_rate_max_deg * M_PI / 180.0;
+    const double total = p.settings.task.initial_scan_deg * M_PI / 180.0;
+    const int parts = static_cast<int>(std::ceil(total / (2.0 * M_PI / 3.0) - 1e-9));
+    for (int k = 0; k < parts; ++k) {
+      const Trajectory traj = time_parametrize({obs.pose.position}, obs.pose.yaw(), obs.pose.yaw() + total / parts, turn);
+      if (traj.samples.size() < 2) break;
+      const ExecutionResult res = fly(traj, 0, false);
+      if (res.collided) return finish(Termination::collision, "collision", 0);
+    }
+  }
 
   // The last resort (StopCriterion::last_resort): once no action node is left, the object
   // node the stop would choose (the loop then offers only its inspection nodes and stops when a
@@ -218,35 +270,7 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       continue;
     }
     planning_failures = 0;
-    // Environment executes; each frame is integrated as it is made, and the planner may take
-    // control back when the map puts a new obstacle on the rest of the reference.
-    const double before = out.path_length;
-    size_t handed = 0;
-    // Frames before the last are perceived on the stride; the last one (and a frame that takes
-    // control back, which becomes the next decision's o_t) at the next decision.
-    auto on_stride = [&](const Observation& o, int index) {
-      if (has_memory && stride > 0 && (index + 1) % stride == 0) perception.observe(o, step);
-    };
-    const ExecutionResult res = p.environment->execute(traj, [&](const FlightFrame& f) {
-      out.path_length = before + f.path_length;  // distance along the flight, for observers' curves
-      integrate(*f.observation);
-      ++handed;
-      const bool go_on = f.last || p.trajectory_planner->still_clear(traj, f.elapsed, p.occupancy_map.get());
-      if (go_on && !f.last) on_stride(*f.observation, f.index);
-      return go_on;
-    });
-    // An environment that returned frames without handing them on: they are integrated now.
-    for (size_t i = handed; i < res.frames.size(); ++i) {
-      out.path_length = before + res.path_length * static_cast<double>(i + 1) / static_cast<double>(res.frames.size());
-      integrate(res.frames[i]);
-      if (i + 1 < res.frames.size()) on_stride(res.frames[i], static_cast<int>(i));
-    }
-    out.path_length = before + res.path_length;
-    record_flight(out.flight, traj, res);
-    velocity = res.velocity;
-    acceleration = res.acceleration;
-    yaw_rate = res.yaw_rate;
-    if (!res.frames.empty()) obs = res.frames.back();
+    const ExecutionResult res = fly(traj, step, true);
     if (res.collided) return finish(Termination::collision, "collision", step + 1);
     // A suspect was inspected when an uninterrupted flight towards its inspection viewpoint
     // ended on the viewpoint or within task.success_distance of the object's box: the drone

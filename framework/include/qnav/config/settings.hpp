@@ -29,6 +29,7 @@ struct TaskSettings {
   int step_limit = 150;           // decisions per episode
   double success_distance = 1.5;  // epsilon of the success condition, metres
   double max_flight_time = 0.0;   // seconds of flight per episode, 0 = no limit
+  double initial_scan_deg = 0.0;  // turn in place by this much before the first decision, 0 = off
 };
 
 struct AgentSettings {
