@@ -33,6 +33,7 @@ add_executable(qnav_tests
   table_cli_test.cpp
   perception_report_test.cpp
   success_test.cpp
+  oracle_recognition_test.cpp
   memory/memory_graph_test.cpp
   memory/navigator_test.cpp
   memory/perception_plugins_test.cpp
@@ -48,7 +49,7 @@ target_compile_definitions(qnav_tests PRIVATE
   QNAV_CLI="$<TARGET_FILE:qnav_cli>")
 add_dependencies(qnav_tests ${QNAV_TEST_PLUGINS} qnav_cli qnav_plugin_orb_matcher qnav_plugin_feature_match_stop qnav_plugin_wordnet_label qnav_plugin_label_id
   qnav_plugin_simulated_detector qnav_plugin_histogram_encoders qnav_plugin_memory_greedy qnav_plugin_goal_object_stop
-  qnav_plugin_centernet)
+  qnav_plugin_centernet qnav_plugin_oracle)
 gtest_discover_tests(qnav_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 
 # The out-of-tree plugin: install qnav into a scratch prefix, build examples/step_budget_stop

@@ -4,6 +4,7 @@
 #include "qnav/ground_truth.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/node_generator.hpp"
+#include "success_node.hpp"
 
 namespace {
 
@@ -14,14 +15,9 @@ class OracleGoal final : public qnav::NodeGenerator {
     if (!truth_) throw qnav::Error("oracle_goal needs an environment with ground truth");
   }
   std::vector<qnav::ActionNode> generate(const qnav::NodeGenerationInput& in) override {
-    const auto path = truth_->optimal_path(in.observation->pose.position);
-    if (path.empty()) return {};
-    qnav::ActionNode node;
-    node.kind = qnav::ActionNode::Kind::shortcut;
-    node.viewpoint.position = path.back();
-    node.viewpoint.yaw = truth_->success_yaw(path.back());
-    node.viewpoint.score = 1.0;
-    return {node};
+    const auto node = qnav::oracle::success_node(*truth_, in.observation->pose.position);
+    if (!node) return {};
+    return {*node};
   }
 
  private:
