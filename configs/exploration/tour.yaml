@@ -3,7 +3,8 @@
 # times), refined locally over the next clusters' viewpoints. Two departures from FUEL's rules,
 # chosen on this benchmark (docs/exploration.md, "The turn in place in the tour"): the turn in
 # place is a stop of the tour, and only the clusters that see at least 70% of the best
-# cluster's IG are toured (AUC 0.662 against 0.413 with FUEL's rules).
+# cluster's IG are toured (AUC 0.662 against 0.413 with FUEL's rules at stop 29's base; 0.754 with
+# this base's initial scan and 1.5 m flights).
 defaults: [base.yaml]
 pipeline:
   node_generators:
