@@ -7,7 +7,6 @@
 // exploration leaves for recognition (docs/exploration.md). Only decision frames are read; a
 // goal glimpsed in the middle of a flight is recognised at the next decision that sees it.
 #include <algorithm>
-#include <string>
 
 #include "qnav/error.hpp"
 #include "qnav/ground_truth.hpp"

@@ -121,6 +121,18 @@ TEST(Navigator, TheInitialScanTurnsInPlaceBeforeTheFirstDecisionWithoutSpendingO
   // 360 degrees at 90 degrees/s: four seconds of flight more.
   EXPECT_NEAR(o.flight.flight_time - without.flight.flight_time, 4.0, 1e-9);
 
+  Loop short_budget;  // a flight-time budget the scan spends ends the episode before any decision
+  short_budget.gen->nodes = {Loop::node(1, 1)};
+  short_budget.p.settings.task.initial_scan_deg = 360;
+  short_budget.p.settings.agent.yaw_rate_max_deg = 90;
+  short_budget.options.max_flight_time = 2.0;
+  const NavigationOutcome b = short_budget.run();
+  EXPECT_EQ(b.termination, Termination::step_limit);
+  EXPECT_EQ(b.reason, "flight-time budget reached");
+  EXPECT_EQ(b.steps, 0);
+  EXPECT_EQ(short_budget.env->executions, 2) << "two 120-degree turns of 1.33 s pass the 2 s budget";
+  EXPECT_EQ(short_budget.planner->calls, 0);
+
   Loop quarter;  // a quarter turn is one turn; the stop then sees the turned view at step 0
   quarter.gen->nodes = {Loop::node(1, 1)};
   quarter.stop->at = 0;

@@ -139,6 +139,14 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     return res;
   };
 
+  // The episode's flight-time and distance budgets: the reason one is spent, or null.
+  auto budget_spent = [&]() -> const char* {
+    if (options.max_flight_time > 0 && out.flight.flight_time >= options.max_flight_time)
+      return "flight-time budget reached";
+    if (options.max_path_length > 0 && out.path_length >= options.max_path_length) return "distance budget reached";
+    return nullptr;
+  };
+
   // task.initial_scan_deg: before the first decision the drone turns in place, looking around the
   // start room (at most 120 degrees a turn, so each interpolated yaw turns the intended way).
   // No node is chosen and no decision is spent; the turn costs flight time only.
@@ -152,6 +160,7 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
       if (traj.samples.size() < 2) break;
       const ExecutionResult res = fly(traj, 0, false);
       if (res.collided) return finish(Termination::collision, "collision", 0);
+      if (const char* spent = budget_spent()) return finish(Termination::step_limit, spent, 0);
     }
   }
 
@@ -291,10 +300,7 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
                                      : last_resort.observation_node >= 0 && on_viewpoint &&
                                            flown_node.observation_node == last_resort.observation_node)
       last_resort_reached = true;
-    if (options.max_flight_time > 0 && out.flight.flight_time >= options.max_flight_time)
-      return finish(Termination::step_limit, "flight-time budget reached", step + 1);
-    if (options.max_path_length > 0 && out.path_length >= options.max_path_length)
-      return finish(Termination::step_limit, "distance budget reached", step + 1);
+    if (const char* spent = budget_spent()) return finish(Termination::step_limit, spent, step + 1);
   }
   // The last decision's flight may have ended with the goal in view.
   frame = perception.observe(obs, options.step_limit);
