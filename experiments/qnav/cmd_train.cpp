@@ -22,7 +22,8 @@ void help_train() {
       << "usage: qnav train CONFIG [--out DIR] [--fresh] [--scenes N] [--dagger-iterations N]\n"
          "                  [--episodes-per-iteration N] [--ppo-iterations N] [--ppo-episodes N]\n"
          "                  [--imitation-epochs N] [--validation-episodes N] [--step-limit N]\n"
-         "                  [--validation-step-limit N] [--temperature M] [--expert E] [key.path=value ...]\n\n"
+         "                  [--validation-step-limit N] [--temperature M] [--expert E] [--explorer-label L]\n"
+         "                  [key.path=value ...]\n\n"
          "Trains the learned action-node policy (selection_policy type 'gnn_pointer') for the config's\n"
          "perception and node generators, on the TRAIN split only (generated first when missing). The\n"
          "network's sizes come from the config's policy: section (policy.cross_layer=false trains the\n"
@@ -50,7 +51,10 @@ void help_train() {
       << d.temperature << "; lower teaches the expert's own choice)\n"
       << "  --expert E                 true_path (default): the true shortest-path expert at every decision;\n"
          "                             observable: memory_greedy's choice until the goal has been in view at a\n"
-         "                             decision, the true-path expert after (docs/learned_policy.md)\n\n"
+         "                             decision, the true-path expert after (docs/learned_policy.md)\n"
+         "  --explorer-label L         with --expert observable: committed (default), memory_greedy's choice with\n"
+         "                             its commitment; raw: its highest value at the decision, while the\n"
+         "                             committed explorer still flies the expert's decisions\n\n"
       << "Writes DIR/gnn_pointer.pt (set pipeline.selection_policy.checkpoint to it), curves.csv,\n"
          "learning_curve.png, summary.md, every iteration's weights (iteration_N.pt), validation_episodes.txt (the\n"
          "held-out episodes, to compare iterations with qnav eval: summary.md gives the command) and the\n"
@@ -95,6 +99,12 @@ int run_train(const Args& args) {
         if (o.expert != "true_path" && o.expert != "observable")
           return usage_error("train: --expert is true_path or observable (got '" + o.expert + "')", help_train);
       }
+      else if (a == "--explorer-label") {
+        if (i + 1 >= args.size()) return usage_error("train: --explorer-label needs committed or raw", help_train);
+        o.explorer_label = args[++i];
+        if (o.explorer_label != "committed" && o.explorer_label != "raw")
+          return usage_error("train: --explorer-label is committed or raw (got '" + o.explorer_label + "')", help_train);
+      }
       else rest.push_back(a);
     }
   } catch (const std::logic_error&) {
@@ -108,6 +118,8 @@ int run_train(const Args& args) {
     return usage_error("train: --scenes must be at least 2, the iterations at least 1 in all, and the episode "
                        "counts and --step-limit at least 1",
                        help_train);
+  if (o.explorer_label != "committed" && o.expert != "observable")
+    return usage_error("train: --explorer-label " + o.explorer_label + " needs --expert observable", help_train);
   TrainingSetup setup;
   if (const int rc = prepare_training("train", rest, "pipeline.selection_policy={type: nearest}", help_train, setup))
     return rc;

@@ -469,6 +469,39 @@ TEST(Rollout, TheObservableExpertLabelsTheExplorersChoiceUntilTheGoalIsInView) {
   EXPECT_EQ(std::max_element(e.begin(), e.end()) - e.begin(), 2);
 }
 
+// With a label explorer (`--explorer-label raw`), the label before the goal is seen is its
+// choice, while a decision the expert controls flies the (committed) explorer's; both are
+// asked at every decision and reset with the episode. After the goal is seen the true-path
+// expert labels and flies as before.
+TEST(Rollout, ARawExplorerLabelsWhileTheCommittedExplorerFliesTheExpertsDecisions) {
+  const auto d = hand_decision(3);
+  PointGoalTruth truth(d->nodes[2].viewpoint.position);  // node 2 stands on the goal
+  SameNode flying, labelling;
+  flying.node = 4;
+  labelling.node = 1;
+  RolloutOptions ro;
+  ro.exploration_expert = &flying;
+  ro.exploration_label = &labelling;
+  ro.beta = 1.0;  // the expert controls every decision
+  const PolicyNet net(small_shape(), 0);
+  RolloutPolicy policy(net, truth, ro, 1);
+  policy.reset();
+  EXPECT_EQ(flying.resets, 1);
+  EXPECT_EQ(labelling.resets, 1);
+  SelectionInput in = d->input();
+  EXPECT_EQ(policy.select(in), 4);  // flown: the committed explorer's node
+  EXPECT_EQ(policy.samples().back().expert[1], 1.0f);  // labelled: the raw explorer's node
+  EXPECT_EQ(policy.samples().back().expert[4], 0.0f);
+  EXPECT_EQ(policy.samples().back().action, 4);
+  in.step = 8;
+  truth.visible = 400;
+  EXPECT_EQ(policy.select(in), 2);  // goal seen: the true-path expert flies and labels
+  const std::vector<float>& e = policy.samples().back().expert;
+  EXPECT_EQ(std::max_element(e.begin(), e.end()) - e.begin(), 2);
+  EXPECT_EQ(flying.calls, 2);
+  EXPECT_EQ(labelling.calls, 2);
+}
+
 // A synthetic decision problem: the reward of choosing node i is its IG column, so the
 // expected reward under π must rise with PPO, and imitation must learn to point at the expert.
 TEST(PolicyTraining, PpoRaisesTheExpectedReturnAndImitationFollowsTheExpert) {

@@ -114,6 +114,17 @@ TEST(TrainPolicyCommand, WritesResumesAndRepeats) {
     EXPECT_NE(r.output.find("temperature"), std::string::npos) << bad << ": " << r.output;
   }
 
+  // The explorer's label is committed or raw, and only the observable expert has one.
+  for (const std::string bad : {"--explorer-label held", "--explorer-label raw", "--expert observable --explorer-label"}) {
+    const auto r = test::run_command(qnav + " " + bad + " --out " + a.string());
+    EXPECT_NE(r.exit_code, 0) << bad;
+    EXPECT_NE(r.output.find("explorer-label"), std::string::npos) << bad << ": " << r.output;
+  }
+  // A raw-label run is another run than the committed one in the same folder.
+  const auto raw = test::run_command(qnav + " --expert observable --explorer-label raw --out " + a.string());
+  EXPECT_NE(raw.exit_code, 0);
+  EXPECT_NE(raw.output.find("explorer_label=raw"), std::string::npos) << raw.output;
+
   // Test scenes are never trained on.
   const auto refused = test::run_command(qnav + " --out " + a.string() + " dataset.split=test");
   EXPECT_NE(refused.exit_code, 0);

@@ -227,6 +227,7 @@ std::string fingerprint(const PolicyTrainingOptions& o, const NetShape& shape) {
     << " step_limit=" << o.step_limit << " dagger=" << o.dagger_iterations << "x" << o.episodes_per_iteration
     << " beta_decay=" << o.beta_decay << " epochs=" << o.imitation_epochs << " lr=" << o.imitation_learning_rate
     << " temperature=" << o.temperature << (o.expert == "true_path" ? "" : " expert=" + o.expert)
+    << (o.explorer_label == "committed" ? "" : " explorer_label=" + o.explorer_label)
     << " ppo_episodes=" << o.ppo_episodes << " ppo_epochs=" << o.ppo_epochs
     << " ppo_lr=" << o.ppo_learning_rate << " clip=" << o.ppo.clip << " gamma=" << o.gamma << " lambda=" << o.lambda
     << " batch=" << o.batch_size << " reward=" << o.reward.omega_d << "/" << o.reward.omega_s << "/"
@@ -341,13 +342,22 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
   RolloutOptions ro;
   ro.temperature = o.temperature;
   // The observable expert's explorer: memory_greedy with the pipeline's settings.
-  std::unique_ptr<SelectionPolicy> explorer;
+  std::unique_ptr<SelectionPolicy> explorer, explorer_label;
+  if (o.explorer_label != "committed" && o.explorer_label != "raw")
+    throw Error("train: --explorer-label is committed or raw (got '" + o.explorer_label + "')");
   if (o.expert == "observable") {
-    const Config c = Config::parse("explorer: {type: memory_greedy}\n", "qnav train --expert observable");
+    const Config c = Config::parse("explorer: {type: memory_greedy}\nlabel: {type: memory_greedy, commit: false}\n",
+                                   "qnav train --expert observable");
     explorer = PluginRegistry::global().create<SelectionPolicy>(c.stage("explorer"), pipeline.settings);
     ro.exploration_expert = explorer.get();
+    if (o.explorer_label == "raw") {
+      explorer_label = PluginRegistry::global().create<SelectionPolicy>(c.stage("label"), pipeline.settings);
+      ro.exploration_label = explorer_label.get();
+    }
   } else if (o.expert != "true_path") {
     throw Error("train: --expert is true_path or observable (got '" + o.expert + "')");
+  } else if (o.explorer_label != "committed") {
+    throw Error("train: --explorer-label raw needs --expert observable");
   }
   ro.step_limit = o.step_limit;
   ro.reward = o.reward;
@@ -374,7 +384,7 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
       r.beta = l.beta;
       r.behaviour = imitation ? Behaviour::argmax : Behaviour::sample;
       r.label = imitation;
-      if (!r.label) r.exploration_expert = nullptr;  // PPO: no labels, no explorer to ask
+      if (!r.label) r.exploration_expert = r.exploration_label = nullptr;  // PPO: no labels, no explorer to ask
       EpisodeRollout out = run_rollout(pipeline, ep, dataset_dir, net, r, mix(o.seed, 2, it * 1000003ull + k));
       returns += out.episode_return;
       successes += out.success ? 1 : 0;
@@ -438,7 +448,7 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
       r.beta = 0.0;
       r.behaviour = Behaviour::argmax;
       r.label = false;  // the deployed policy alone: no expert label needed
-      r.exploration_expert = nullptr;
+      r.exploration_expert = r.exploration_label = nullptr;
       r.step_limit = o.validation_step_limit > 0 ? o.validation_step_limit : pipeline.settings.task.step_limit;
       const EpisodeRollout out = run_rollout(pipeline, *val_eps[k], dataset_dir, net, r, mix(o.seed, 4, k));
       sr += out.success ? 1 : 0;

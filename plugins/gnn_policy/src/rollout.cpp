@@ -23,6 +23,7 @@ void RolloutPolicy::reset() {
   expert_decisions_ = 0;
   goal_seen_ = false;
   if (options_.exploration_expert) options_.exploration_expert->reset();
+  if (options_.exploration_label) options_.exploration_label->reset();
 }
 
 int RolloutPolicy::select(const SelectionInput& in) {
@@ -45,15 +46,18 @@ int RolloutPolicy::select(const SelectionInput& in) {
   for (float p : out.probabilities)
     if (!std::isfinite(p)) throw Error("gnn policy: the network gave a probability that is not finite");
   // The explorer sees every decision (its commitment follows its own choices), labelled or not.
-  int explorer = -1;
+  int explorer = -1, explorer_label = -1;
   if (options_.exploration_expert) {
     goal_seen_ = goal_seen_ || truth_.visible_pixels(truth_.goal_instance(), in.pose) >= truth_.min_visible_pixels();
     explorer = options_.exploration_expert->select(in);
+    explorer_label = options_.exploration_label ? options_.exploration_label->select(in) : explorer;
   }
+  const int offered = static_cast<int>(in.nodes->size());
+  const bool explorer_labels = options_.exploration_expert && !goal_seen_ && explorer_label >= 0 && explorer_label < offered;
   if (options_.label) {
-    if (options_.exploration_expert && !goal_seen_ && explorer >= 0 && explorer < static_cast<int>(in.nodes->size())) {
+    if (explorer_labels) {
       s.expert.assign(in.nodes->size(), 0.0f);
-      s.expert[explorer] = 1.0f;
+      s.expert[explorer_label] = 1.0f;
     } else {
       s.expert = expert_distribution(expert_costs(*in.nodes, in.pose, truth_), options_.temperature);
     }
@@ -63,7 +67,10 @@ int RolloutPolicy::select(const SelectionInput& in) {
   const bool expert = !s.expert.empty() && unit(rng_) < options_.beta;
   int choice = 0;
   if (expert) {
-    choice = static_cast<int>(std::max_element(s.expert.begin(), s.expert.end()) - s.expert.begin());
+    // The explorer flies its own (committed) choice even where the label is its preference.
+    choice = explorer_labels && explorer >= 0 && explorer < offered
+                 ? explorer
+                 : static_cast<int>(std::max_element(s.expert.begin(), s.expert.end()) - s.expert.begin());
   } else if (options_.behaviour == Behaviour::sample) {
     std::discrete_distribution<int> pick(out.probabilities.begin(), out.probabilities.end());
     choice = pick(rng_);

@@ -56,6 +56,10 @@ struct PolicyTrainingOptions {
   // (memory_greedy's choice until the goal has been in view at a decision, the true-path expert
   // after; rollout.hpp).
   std::string expert = "true_path";
+  // With expert "observable": "committed" labels memory_greedy's choice, commitment included
+  // (stop 26); "raw" labels its highest value at the decision (commit off) while the committed
+  // explorer flies the decisions the expert controls (rollout.hpp, exploration_label).
+  std::string explorer_label = "committed";
   // PPO.
   int ppo_iterations = 1;
   int ppo_episodes = 8;

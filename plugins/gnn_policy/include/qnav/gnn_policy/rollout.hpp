@@ -42,6 +42,13 @@ struct RolloutOptions {
   // between directions; a hand-written explorer's choice is a function of what the policy reads.
   // Not owned; reset with each episode; it sees every decision, so its own commitment holds.
   SelectionPolicy* exploration_expert = nullptr;
+  // Not null (with exploration_expert): before the goal is seen the label is this policy's
+  // choice instead, while exploration_expert still flies the decisions the expert controls.
+  // The trainer's `--explorer-label raw` puts memory_greedy without its commitment here: a
+  // committed explorer keeps its last node in about half of its decisions, a choice that
+  // depends on its own history, which nothing the policy reads shows; the preference at this
+  // decision is a function of the graph, and the deployed plugin commits by itself.
+  SelectionPolicy* exploration_label = nullptr;
 };
 
 struct EpisodeRollout {
