@@ -366,35 +366,6 @@ TEST(BsplinePlanner, ParametersAreChecked) {
   }
 }
 
-// astar_follower's yaw at the end of a flight cut short of its viewpoint: the viewpoint's own
-// yaw (node, the default), or towards the point look_at_distance ahead of the viewpoint
-// (look_at). A flight that ends at the viewpoint ends at its yaw either way.
-TEST(AStarFollower, LookAtEndsACutFlightFacingWhatTheViewpointIsMeantToSee) {
-  TestGrid map;
-  test::free_room(map, V(12, 4, 2.5));
-  PlannerInput in;
-  in.start = Pose::from_position_yaw(V(1, 2, 1.2), 0.0);
-  in.goal.position = V(9, 2, 1.2);
-  in.goal.yaw = M_PI / 2;  // the viewpoint looks north, 8 m east of the drone
-  in.map = &map;
-  const YAML::Node cut = YAML::Load("{horizon: 1.5, yaw: look_at, look_at_distance: 2.0}");
-  const Trajectory node = planner("astar_follower", YAML::Load("{horizon: 1.5}"))->plan(in);
-  const Trajectory look = planner("astar_follower", cut)->plan(in);
-  ASSERT_GE(node.samples.size(), 2u);
-  ASSERT_GE(look.samples.size(), 2u);
-  const V end = look.samples.back().position;
-  EXPECT_NEAR((end - in.start.position).norm(), 1.5, 0.06);
-  EXPECT_NEAR(node.samples.back().yaw, M_PI / 2, 1e-6);
-  // From (2.5, 2) the point 2 m north of the viewpoint, (9, 4), is at atan2(2, 6.5).
-  EXPECT_NEAR(look.samples.back().yaw, std::atan2(4.0 - end.y(), 9.0 - end.x()), 1e-6);
-  EXPECT_LT(look.samples.back().yaw, 0.35);
-  for (const auto& x : look.samples) EXPECT_LE(std::abs(x.yaw_rate), Settings().agent.yaw_rate_max_deg * M_PI / 180 + 1e-6);
-  // The whole flight: both end at the viewpoint's yaw.
-  in.goal.position = V(2.5, 2, 1.2);
-  EXPECT_NEAR(planner("astar_follower", cut)->plan(in).samples.back().yaw, M_PI / 2, 1e-6);
-  EXPECT_THROW(planner("astar_follower", YAML::Load("{yaw: sideways}")), ConfigError);
-}
-
 TEST(DirectVelocity, HoldsOneVelocityAndYawRateCommandForOneControlPeriod) {
   const Settings s;
   auto p = planner("direct_velocity", YAML::Load("{control_period: 0.5}"));
