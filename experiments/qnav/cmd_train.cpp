@@ -145,4 +145,33 @@ int run_train(const Args& args) {
   return 0;
 }
 
+void help_average_policy() {
+  std::cout << "usage: qnav average-policy OUT.pt IN.pt IN.pt [IN.pt ...]\n\n"
+               "Writes the element-wise mean of the weights of gnn_pointer checkpoints of one shape (for instance\n"
+               "the iteration_N.pt of one 'qnav train' run: an average over iterations, as stochastic weight\n"
+               "averaging takes it). Refuses checkpoints of different shapes, naming both.\n";
+}
+
+int run_average_policy(const Args& args) {
+  if (wants_help(args)) return help_average_policy(), 0;
+  if (args.size() < 3) return usage_error("average-policy: an output file and at least two checkpoints", help_average_policy);
+  std::vector<fs::path> in(args.begin() + 1, args.end());
+  const fs::path out = args.front();
+  for (const auto& f : in)
+    if (fs::exists(out) && fs::exists(f) && fs::equivalent(out, f))
+      return usage_error("average-policy: the output " + out.string() + " is one of the inputs", help_average_policy);
+  std::string error;
+  const auto* entry = open_trainer_entry<gnn::TrainerEntry>(
+      "average-policy", gnn::kTrainerLibrary, gnn::kTrainerEntrySymbol,
+      [](const gnn::TrainerEntry& e) { return e.average_policies != nullptr; }, error);
+  if (!entry) return fail(error);
+  try {
+    entry->average_policies(in, out);
+  } catch (const Error& e) {
+    return fail(std::string("average-policy: ") + e.what());
+  }
+  std::cout << "average of " << in.size() << " checkpoints: " << out.string() << "\n";
+  return 0;
+}
+
 }  // namespace qnav::cli

@@ -55,6 +55,8 @@ void help_train_stop();
 int run_train_stop(const Args& args);
 void help_train();
 int run_train(const Args& args);
+void help_average_policy();
+int run_average_policy(const Args& args);
 
 // Helpers shared by the subcommands.
 bool wants_help(const Args& args);

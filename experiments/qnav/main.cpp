@@ -33,6 +33,8 @@ const Command kCommands[] = {
      qnav::cli::run_train_stop, qnav::cli::help_train_stop},
     {"train", "train the learned action-node policy (gnn_pointer): DAgger imitation, then PPO, on the train split",
      qnav::cli::run_train, qnav::cli::help_train},
+    {"average-policy", "average the weights of gnn_pointer checkpoints of one shape (iterations of one run)",
+     qnav::cli::run_average_policy, qnav::cli::help_average_policy},
     {"docs", "generate reference documentation from the parameter declarations", qnav::cli::run_docs,
      qnav::cli::help_docs},
 };

@@ -361,6 +361,49 @@ TEST(PolicyNet, CheckpointRoundTripAndRefusals) {
   EXPECT_THROW(other.evaluate(g), Error);
 }
 
+// The mean of checkpoints' weights: of one net with itself it is that net, it does not depend
+// on the order, doubling every input changes nothing, and the mean of two different nets is
+// neither of them. Checkpoints of another shape, a missing file and an empty list are refused.
+TEST(PolicyNet, AveragingCheckpointsIsTheMeanOfTheirWeights) {
+  const auto dir = temp_dir("average");
+  const auto d = hand_decision(41);
+  const PolicyGraph g = build_policy_graph(d->input(), {});
+  PolicyNet(small_shape(), 5).save(dir / "a.pt");
+  PolicyNet(small_shape(), 6).save(dir / "b.pt");
+  const auto probabilities = [&](const PolicyNet& n) { return n.evaluate(g).probabilities; };
+  const auto near = [](const std::vector<float>& x, const std::vector<float>& y, double tol) {
+    if (x.size() != y.size()) return false;
+    for (size_t i = 0; i < x.size(); ++i)
+      if (std::abs(x[i] - y[i]) > tol) return false;
+    return true;
+  };
+  const auto a = probabilities(PolicyNet::load(dir / "a.pt")), b = probabilities(PolicyNet::load(dir / "b.pt"));
+  ASSERT_FALSE(near(a, b, 1e-3));
+  EXPECT_TRUE(near(probabilities(PolicyNet::average({dir / "a.pt", dir / "a.pt"})), a, 1e-6));
+  const auto ab = probabilities(PolicyNet::average({dir / "a.pt", dir / "b.pt"}));
+  EXPECT_TRUE(near(probabilities(PolicyNet::average({dir / "b.pt", dir / "a.pt"})), ab, 1e-6));
+  EXPECT_TRUE(near(probabilities(PolicyNet::average({dir / "a.pt", dir / "b.pt", dir / "b.pt", dir / "a.pt"})), ab, 1e-6));
+  EXPECT_FALSE(near(ab, a, 1e-3));
+  EXPECT_FALSE(near(ab, b, 1e-3));
+  const PolicyNet mean = PolicyNet::average({dir / "a.pt", dir / "b.pt"});
+  EXPECT_EQ(describe(mean.shape()), describe(small_shape()));
+  mean.save(dir / "ab.pt");
+  EXPECT_TRUE(near(probabilities(PolicyNet::load(dir / "ab.pt")), ab, 1e-7));
+
+  PolicyNet(small_shape(false), 5).save(dir / "fused_off.pt");
+  try {
+    PolicyNet::average({dir / "a.pt", dir / "fused_off.pt"});
+    FAIL() << "checkpoints of two shapes were averaged";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("fused_off.pt"), std::string::npos) << m;
+    EXPECT_NE(m.find("cross-layer off"), std::string::npos) << m;
+    EXPECT_NE(m.find("cross-layer on"), std::string::npos) << m;
+  }
+  EXPECT_THROW(PolicyNet::average({dir / "a.pt", dir / "missing.pt"}), Error);
+  EXPECT_THROW(PolicyNet::average({}), Error);
+}
+
 TEST(Expert, PrefersTheNodeOnTheWayAndSoftensByTemperature) {
   const std::vector<double> costs = {5.0, 3.0, std::numeric_limits<double>::infinity(), 4.0};
   const auto p = expert_distribution(costs, 1.0);

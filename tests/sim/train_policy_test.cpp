@@ -98,6 +98,21 @@ TEST(TrainPolicyCommand, WritesResumesAndRepeats) {
                                        " pipeline.selection_policy.checkpoint=" + (a / "gnn_pointer.pt").string());
   EXPECT_EQ(check.exit_code, 0) << check.output;
 
+  // The run's iterations averaged (qnav average-policy) drive the pipeline too; one input, or
+  // the output among the inputs, is a usage error.
+  const std::string average = std::string(QNAV_CLI) + " average-policy ";
+  const fs::path mean = scratch.path() / "mean.pt";
+  const auto averaged = test::run_command(average + mean.string() + " " + (a / "iteration_1.pt").string() + " " +
+                                          (a / "iteration_2.pt").string());
+  ASSERT_EQ(averaged.exit_code, 0) << averaged.output;
+  const auto drives = test::run_command(std::string(QNAV_CLI) + " pipeline " + config.string() +
+                                        " pipeline.selection_policy.checkpoint=" + mean.string());
+  EXPECT_EQ(drives.exit_code, 0) << drives.output;
+  EXPECT_EQ(test::run_command(average + mean.string() + " " + (a / "iteration_1.pt").string()).exit_code, 2);
+  EXPECT_EQ(test::run_command(average + mean.string() + " " + mean.string() + " " + (a / "iteration_1.pt").string())
+                .exit_code,
+            2);
+
   // Other settings in a folder with a run: refused, naming both.
   const auto mixed = test::run_command(qnav + " --ppo-iterations 2 --step-limit 4 --out " + a.string());
   EXPECT_NE(mixed.exit_code, 0);

@@ -383,6 +383,24 @@ PolicyNet PolicyNet::load(const std::filesystem::path& file) {
   return net;
 }
 
+PolicyNet PolicyNet::average(const std::vector<std::filesystem::path>& files) {
+  if (files.empty()) throw Error("gnn policy: no checkpoints to average");
+  PolicyNet mean = load(files.front());
+  const std::string shape = describe(mean.shape());
+  torch::NoGradGuard no_grad;
+  auto sum = mean.impl_->net->named_parameters();
+  for (size_t i = 1; i < files.size(); ++i) {
+    const PolicyNet other = load(files[i]);
+    if (describe(other.shape()) != shape)
+      throw Error(files[i].string() + ": a policy of shape " + describe(other.shape()) + ", not " + shape + " as " +
+                  files.front().string() + "; only checkpoints of one shape can be averaged");
+    const auto add = other.impl_->net->named_parameters();
+    for (auto& p : sum) p.value().add_(add[p.key()]);
+  }
+  for (auto& p : sum) p.value().div_(static_cast<double>(files.size()));
+  return mean;
+}
+
 PolicyOutput PolicyNet::evaluate(const PolicyGraph& graph) const {
   c10::InferenceMode inference;  // no autograd bookkeeping at all (cheaper than NoGradGuard)
   PolicyOutput out;

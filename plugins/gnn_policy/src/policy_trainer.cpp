@@ -518,6 +518,9 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
 }  // namespace qnav::gnn
 
 extern "C" const qnav::gnn::TrainerEntry* qnav_gnn_trainer_entry() {
-  static const qnav::gnn::TrainerEntry entry{&qnav::gnn::train_policy};
+  static const qnav::gnn::TrainerEntry entry{
+      &qnav::gnn::train_policy, [](const std::vector<std::filesystem::path>& in, const std::filesystem::path& out) {
+        qnav::gnn::PolicyNet::average(in).save(out);
+      }};
   return &entry;
 }

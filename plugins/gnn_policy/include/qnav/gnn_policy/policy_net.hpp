@@ -80,6 +80,10 @@ class PolicyNet {
   // its weights disagree with its recorded shape.
   static PolicyNet load(const std::filesystem::path& file);
   void save(const std::filesystem::path& file) const;
+  // The element-wise mean of the checkpoints' weights (an average over training iterations, as
+  // stochastic weight averaging takes it). Throws qnav::Error naming the file that cannot be
+  // loaded or whose shape differs from the first's (both shapes named), or on an empty list.
+  static PolicyNet average(const std::vector<std::filesystem::path>& files);
   const NetShape& shape() const;
 
   // Inference on one graph (no gradients, one thread is enough: see the policy benchmark).

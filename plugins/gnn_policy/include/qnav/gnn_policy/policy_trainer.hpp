@@ -107,6 +107,8 @@ std::vector<std::string> pick_validation_scenes(const std::vector<std::string>& 
 struct TrainerEntry {
   PolicyTrainingReport (*train_policy)(Pipeline&, const Dataset&, const std::filesystem::path&,
                                        const PolicyTrainingOptions&, std::ostream&) = nullptr;
+  // `qnav average-policy`: PolicyNet::average of `in`, saved to `out`.
+  void (*average_policies)(const std::vector<std::filesystem::path>& in, const std::filesystem::path& out) = nullptr;
 };
 constexpr const char* kTrainerLibrary = "libqnav_gnn.so";
 constexpr const char* kTrainerEntrySymbol = "qnav_gnn_trainer_entry";
