@@ -118,6 +118,21 @@ TEST(TrainPolicyCommand, WritesResumesAndRepeats) {
   EXPECT_NE(mixed.exit_code, 0);
   EXPECT_NE(mixed.output.find("other settings"), std::string::npos) << mixed.output;
 
+  // More imitation iterations continue a run that has not started PPO, not one that has.
+  const auto after_ppo = test::run_command(qnav + " --dagger-iterations 2 --ppo-iterations 2 --out " + a.string());
+  EXPECT_NE(after_ppo.exit_code, 0);
+  EXPECT_NE(after_ppo.output.find("other settings"), std::string::npos) << after_ppo.output;
+  const fs::path c = scratch.path() / "c";
+  ASSERT_EQ(test::run_command(qnav + " --ppo-iterations 0 --out " + c.string()).exit_code, 0);
+  const auto imitated = curve_rows(c / "curves.csv");
+  const auto longer = test::run_command(qnav + " --dagger-iterations 2 --ppo-iterations 0 --out " + c.string());
+  ASSERT_EQ(longer.exit_code, 0) << longer.output;
+  EXPECT_NE(longer.output.find("resuming after iteration 1"), std::string::npos) << longer.output;
+  const auto extended = curve_rows(c / "curves.csv");
+  ASSERT_EQ(extended.size(), 3u);
+  EXPECT_EQ(extended[1], imitated[1]);
+  EXPECT_EQ(extended[2].rfind("imitation,1,", 0), 0u) << extended[2];
+
   // Another label temperature is another run too; a temperature that is not a positive number
   // of metres is refused before anything runs.
   const auto warmer = test::run_command(qnav + " --temperature 0.25 --out " + a.string());

@@ -13,6 +13,9 @@
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "qnav/config/config.hpp"
 #include "qnav/error.hpp"
@@ -218,8 +221,32 @@ void write_state(const fs::path& file, const State& s) {
   fs::rename(file.string() + ".tmp", file);
 }
 
+// The number after "dagger=" in a fingerprint, and the fingerprint with it blanked.
+std::pair<int, std::string> split_dagger(const std::string& f) {
+  const size_t at = f.find(" dagger=");
+  if (at == std::string::npos) return {-1, f};
+  const size_t from = at + 8, to = f.find('x', from);
+  if (to == std::string::npos) return {-1, f};
+  try {
+    return {std::stoi(f.substr(from, to - from)), f.substr(0, from) + "*" + f.substr(to)};
+  } catch (const std::logic_error&) {
+    return {-1, f};
+  }
+}
+
+// Whether a run with settings `now` continues the one recorded as `there` after `done`
+// iterations: the same settings, or more imitation iterations where no PPO iteration has run
+// yet (imitation comes first, so its count may grow only until PPO starts).
+bool continues(const std::string& there, const std::string& now, int done) {
+  if (there == now) return true;
+  const auto [was, there_rest] = split_dagger(there);
+  const auto [is, now_rest] = split_dagger(now);
+  return was >= 0 && is > was && done <= was && there_rest == now_rest;
+}
+
 // The settings a resumed run must share with the run it continues (the iteration counts may
-// grow: a finished run can be extended by more PPO iterations).
+// grow: a finished run can be extended by more PPO iterations, and by more imitation
+// iterations until its first PPO iteration; `continues` above).
 std::string fingerprint(const PolicyTrainingOptions& o, const NetShape& shape) {
   std::ostringstream s;
   s << std::setprecision(9) << "seed=" << o.seed << " net=[" << describe(shape) << "] scenes=" << o.max_scenes
@@ -306,7 +333,7 @@ PolicyTrainingReport train_policy(Pipeline& pipeline, const Dataset& dataset, co
   const std::string settings = fingerprint(o, shape);
   if (o.resume && fs::exists(state_file)) {
     state = read_state(state_file);
-    if (state.options != settings)
+    if (!continues(state.options, settings, state.iterations_done))
       throw Error(state_file.string() + ": the run there used other settings; rerun with --fresh (or another --out) "
                   "to start again.\n  there: " + state.options + "\n  now:   " + settings);
     if (state.iterations_done > 0) {
