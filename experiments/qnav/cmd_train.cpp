@@ -1,7 +1,9 @@
 // qnav train CONFIG [options] [key.path=value ...]: trains the learned action-node policy
 // (selection_policy type 'gnn_pointer') on the train split: DAgger imitation of a privileged
-// expert, then PPO (libqnav_gnn does the work; this file parses and wires).
+// expert, then PPO (libqnav_gnn does the work; this file parses and wires); and qnav
+// average-policy OUT IN...: the mean of such checkpoints' weights.
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -167,7 +169,7 @@ int run_average_policy(const Args& args) {
   if (!entry) return fail(error);
   try {
     entry->average_policies(in, out);
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {  // qnav::Error naming the file, or a filesystem error writing OUT
     return fail(std::string("average-policy: ") + e.what());
   }
   std::cout << "average of " << in.size() << " checkpoints: " << out.string() << "\n";
