@@ -15,6 +15,7 @@ add_library(qnav SHARED
   src/progress.cpp
   src/navigation/navigator.cpp
   src/navigation/node_commitment.cpp
+  src/navigation/semantic_value.cpp
   src/memory/memory_graph.cpp
   src/memory/object_box.cpp
   src/memory/perception.cpp

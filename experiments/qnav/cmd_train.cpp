@@ -29,7 +29,8 @@ void help_train() {
          "Trains the learned action-node policy (selection_policy type 'gnn_pointer') for the config's\n"
          "perception and node generators, on the TRAIN split only (generated first when missing). The\n"
          "network's sizes come from the config's policy: section (policy.cross_layer=false trains the\n"
-         "w/o Obj-to-Obs Feature Fusion ablation), the rewards from reward: (Eq. 2). Phase 1 imitates a\n"
+         "w/o Obj-to-Obs Feature Fusion ablation; policy.score_prior=true a residual on memory_greedy's\n"
+         "preference), the rewards from reward: (Eq. 2). Phase 1 imitates a\n"
          "privileged expert with DAgger (its label: a softmax over each node's flight D_i plus the true\n"
          "shortest path from it to the goal's success region); phase 2\n"
          "fine-tunes with PPO. A fifth of the used train scenes is held out for validation; the\n"
@@ -135,6 +136,7 @@ int run_train(const Args& args) {
   o.shape.heads = s.policy.heads;
   o.shape.decoder_layers = s.policy.decoder_layers;
   o.shape.cross_layer = s.policy.cross_layer;
+  o.shape.score_prior = s.policy.score_prior;
   o.reward = s.reward;
   std::string error;
   const auto* entry = open_trainer_entry<gnn::TrainerEntry>(

@@ -3,7 +3,8 @@
 // leak into each other, gradients reaching every layer, the cross-layer switch), checkpoints
 // (round trip; missing files, files that are not checkpoints and graphs of another g^obs
 // width refused), the expert's label, GAE, PPO and imitation
-// steps on a synthetic decision problem, and the `gnn_pointer` plugin.
+// steps on a synthetic decision problem, the score prior (a residual on memory_greedy), and
+// the `gnn_pointer` plugin.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include "qnav/config/config.hpp"
 #include "qnav/config/settings.hpp"
 #include "qnav/error.hpp"
+#include "qnav/gnn_policy/checkpoint_path.hpp"
 #include "qnav/gnn_policy/expert.hpp"
 #include "qnav/ground_truth.hpp"
 #include "qnav/gnn_policy/policy_graph.hpp"
@@ -153,6 +155,12 @@ std::unique_ptr<SelectionPolicy> make_policy(const std::string& checkpoint) {
   return product_registry().create<SelectionPolicy>(c.stage("s"), Settings{});
 }
 
+NetShape prior_shape() {
+  NetShape s = small_shape();
+  s.score_prior = true;
+  return s;
+}
+
 }  // namespace
 
 TEST(PolicyGraph, ReadsTheMemoryGraphAndTheNodes) {
@@ -223,6 +231,7 @@ TEST(PolicyGraph, BinaryRoundTripAndCorruptRecords) {
   const PolicyGraph b = read_graph(bytes, at);
   EXPECT_EQ(at, bytes.size());
   EXPECT_EQ(a.action_features, g.action_features);
+  EXPECT_EQ(a.prior, g.prior);
   EXPECT_EQ(b.object_edges.size(), g.object_edges.size());
   std::string cut = bytes.substr(0, bytes.size() * 3 / 4);  // the first record whole, the second cut
   at = 0;
@@ -332,6 +341,97 @@ TEST(PolicyNet, CrossLayerPassingCarriesTheObjectLayer) {
       EXPECT_EQ(norm, 0.0) << name;
     }
   }
+}
+
+// The score prior (PolicyGraph::prior) is memory_greedy's raw preference as a number: 0 for the
+// node the plugin itself picks, below 0 for the rest, and exploration nodes at least 1 below
+// while a shortcut node is offered (its shortcut priority).
+TEST(PolicyGraph, TheScorePriorIsMemoryGreedysPreference) {
+  const Config c = Config::parse("s: {type: memory_greedy, commit: false}\n", "inline.yaml");
+  int bonus_decided = 0;  // decisions where the semantic bonus, not S(V_i), made the pick
+  for (const bool with_shortcut : {true, false}) {
+    for (std::uint64_t seed : {60u, 61u, 62u}) {
+      // No objects but one like the goal, seen from observation node 2 only: the action node
+      // linked to it (node 2) gets the semantic bonus, and its score is just below the best.
+      auto d = hand_decision(seed, 5, 0, 6);
+      if (!with_shortcut) d->nodes.pop_back();  // the last node is the shortcut node
+      ObjectEvidence like_goal;
+      like_goal.detection.label = "armchair";
+      like_goal.detection.score = 0.9f;
+      like_goal.visual = d->memory.goal().object_visual;
+      like_goal.box = Eigen::AlignedBox3d(Eigen::Vector3d(2, 3, 0), Eigen::Vector3d(2.5, 3.5, 0.8));
+      d->memory.add_objects({like_goal}, d->memory.observations()[2].id, 5);
+      for (size_t i = 0; i < d->nodes.size(); ++i) d->nodes[i].viewpoint.score = 10.0 + 0.3 * ((i * 7 + seed) % 5);
+      double top = 0.0;
+      for (const auto& n : d->nodes)
+        if (n.kind == ActionNode::Kind::exploration) top = std::max(top, n.viewpoint.score);
+      d->nodes[2].viewpoint.score = top - 0.1;
+      auto greedy = product_registry().create<SelectionPolicy>(c.stage("s"), Settings{});
+      const SelectionInput in = d->input();
+      const int pick = greedy->select(in);
+      const PolicyGraph g = build_policy_graph(in, {});
+      ASSERT_EQ(g.prior.size(), d->nodes.size());
+      EXPECT_EQ(static_cast<int>(std::max_element(g.prior.begin(), g.prior.end()) - g.prior.begin()), pick)
+          << "seed " << seed;
+      EXPECT_FLOAT_EQ(g.prior[pick], 0.0f);
+      int top_score = -1;
+      for (int i = 0; i < static_cast<int>(d->nodes.size()); ++i)
+        if (d->nodes[i].kind == d->nodes[pick].kind &&
+            (top_score < 0 || d->nodes[i].viewpoint.score > d->nodes[top_score].viewpoint.score))
+          top_score = i;
+      bonus_decided += top_score != pick;
+      for (size_t i = 0; i < g.prior.size(); ++i) {
+        EXPECT_LE(g.prior[i], 0.0f);
+        EXPECT_GE(g.prior[i], -3.0f);
+        if (with_shortcut && d->nodes[i].kind == ActionNode::Kind::exploration) EXPECT_LE(g.prior[i], -1.0f);
+      }
+    }
+  }
+  EXPECT_GT(bonus_decided, 0) << "the cases never test the semantic bonus";
+}
+
+// With NetShape::score_prior the logits move by exactly exp(s) times a change of the prior
+// (exp(s) = 4 at initialisation); without it the prior is not read. The scale learns, the
+// flag survives a checkpoint, a graph without a prior is refused, and a checkpoint from before
+// the option (the committed ours.pt) loads without it.
+TEST(PolicyNet, TheScorePriorIsAResidualOnTheHandWrittenRule) {
+  const auto d = hand_decision(63);
+  const PolicyGraph g = build_policy_graph(d->input(), {});
+  PolicyGraph lowered = g;
+  lowered.prior[2] -= 1.0f;
+  const PolicyNet with(prior_shape(), 9), without(small_shape(), 9);
+  const auto a = with.evaluate(g).probabilities, b = with.evaluate(lowered).probabilities;
+  EXPECT_NEAR(std::log(a[2] / a[0]) - std::log(b[2] / b[0]), 4.0, 1e-3);
+  EXPECT_NEAR(std::log(a[3] / a[0]), std::log(b[3] / b[0]), 1e-4);  // other nodes keep their ratios
+  const auto c = without.evaluate(g).probabilities, e = without.evaluate(lowered).probabilities;
+  for (size_t i = 0; i < c.size(); ++i) EXPECT_FLOAT_EQ(c[i], e[i]);
+  EXPECT_NE(describe(with.shape()), describe(without.shape()));
+
+  PolicyNet learner(prior_shape(), 9);
+  Sample s;
+  s.graph = g;
+  s.expert.assign(g.actions, 0.0f);
+  s.expert[1] = 1.0f;
+  bool scale_learns = false;
+  for (const auto& [name, norm] : learner.gradient_norms({&s})) scale_learns |= name == "prior_scale" && norm > 0.0;
+  EXPECT_TRUE(scale_learns);
+
+  const auto dir = temp_dir("prior");
+  with.save(dir / "p.pt");
+  const PolicyNet back = PolicyNet::load(dir / "p.pt");
+  EXPECT_TRUE(back.shape().score_prior);
+  const auto f = back.evaluate(g).probabilities;
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_FLOAT_EQ(a[i], f[i]);
+  PolicyGraph bare = g;
+  bare.prior.clear();
+  try {
+    with.evaluate(bare);
+    FAIL() << "a graph without the score prior went through a network that reads it";
+  } catch (const Error& err) {
+    EXPECT_NE(std::string(err.what()).find("score prior"), std::string::npos) << err.what();
+  }
+  EXPECT_NO_THROW(without.evaluate(bare));
+  EXPECT_FALSE(PolicyNet::load(resolve_checkpoint("ours.pt")).shape().score_prior);
 }
 
 TEST(PolicyNet, CheckpointRoundTripAndRefusals) {

@@ -62,7 +62,10 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<int>("heads", 4, "attention heads (paper: 4)").range(1, 64),
         param<int>("decoder_layers", 2, "MLP layers of the pointer-network decoder (paper: 2)").range(1, 16),
         param<bool>("cross_layer", true,
-                    "object-to-observation passing (Eq. 7); false trains the w/o Obj-to-Obs Feature Fusion ablation")}},
+                    "object-to-observation passing (Eq. 7); false trains the w/o Obj-to-Obs Feature Fusion ablation"),
+        param<bool>("score_prior", false,
+                    "train a residual on memory_greedy: the pointer's logits add a learned scale times its preference "
+                    "(not in the paper)")}},
       {"dataset",
        {param<std::string>("split", "test", "benchmark split (paper: 80 train / 10 test scenes)").one_of({"train", "test"}),
         param<int>("episodes_per_difficulty", 10, "episodes per difficulty, balanced Easy / Medium / Hard").range(1, 100000),
@@ -265,6 +268,7 @@ Settings Settings::from_config(const Config& config) {
   s.policy.heads = pol.get_int("heads");
   s.policy.decoder_layers = pol.get_int("decoder_layers");
   s.policy.cross_layer = pol.get<bool>("cross_layer");
+  s.policy.score_prior = pol.get<bool>("score_prior");
   const Params ds = section("dataset");
   s.dataset.split = ds.get<std::string>("split");
   s.dataset.episodes_per_difficulty = ds.get_int("episodes_per_difficulty");

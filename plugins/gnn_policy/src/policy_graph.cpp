@@ -123,6 +123,19 @@ PolicyGraph build_policy_graph(const SelectionInput& in, const GraphOptions& opt
     g.action_observation.push_back(link);
     ++g.actions;
   }
+  // The score prior: memory_greedy's preference, 0 for its pick (see policy_graph.hpp).
+  const SemanticValues sv = semantic_values(nodes, memory, options.prior);
+  double best[2] = {-1e300, -1e300};
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const int k = nodes[i].kind == ActionNode::Kind::shortcut;
+    best[k] = std::max(best[k], sv.value[i]);
+  }
+  const bool shortcut_offered = best[1] > -1e300;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const int k = nodes[i].kind == ActionNode::Kind::shortcut;
+    const double within = std::max(-2.0, (sv.value[i] - best[k]) / sv.spread);
+    g.prior.push_back(f(within - (!k && shortcut_offered ? 1.0 : 0.0)));
+  }
 
   // ---- x_t: [velocity in the drone frame (3, / 2 m/s), height / 3 m, step / step_limit,
   // offered nodes / 50].
@@ -187,7 +200,8 @@ std::vector<T> get_vector(const std::string& in, size_t& at, size_t expected = S
   at += size_t(n) * sizeof(T);
   return v;
 }
-constexpr std::uint32_t kGraphMagic = 0x71676e31;  // "qgn1"
+constexpr std::uint32_t kGraphMagicV1 = 0x71676e31;  // "qgn1": before the score prior
+constexpr std::uint32_t kGraphMagic = 0x71676e32;    // "qgn2"
 
 }  // namespace
 
@@ -204,10 +218,12 @@ void write_graph(std::string& out, const PolicyGraph& g) {
   put_vector(out, g.object_edges);
   put_vector(out, g.state);
   put_vector(out, g.goal);
+  put_vector(out, g.prior);
 }
 
 PolicyGraph read_graph(const std::string& in, size_t& at) {
-  if (get<std::uint32_t>(in, at) != kGraphMagic) throw Error("policy graph record is corrupt (bad magic)");
+  const auto magic = get<std::uint32_t>(in, at);
+  if (magic != kGraphMagic && magic != kGraphMagicV1) throw Error("policy graph record is corrupt (bad magic)");
   PolicyGraph g;
   g.observations = get<std::int32_t>(in, at);
   g.objects = get<std::int32_t>(in, at);
@@ -222,6 +238,8 @@ PolicyGraph read_graph(const std::string& in, size_t& at) {
   g.state = get_vector<float>(in, at, kStateFeatures);
   g.goal = get_vector<float>(in, at);
   if (g.goal.size() < size_t(kGoalScalars)) throw Error("policy graph record is corrupt (goal)");
+  // A record from before the score prior (a resumed run's store) reads as no preference.
+  g.prior = magic == kGraphMagic ? get_vector<float>(in, at, size_t(g.actions)) : std::vector<float>(g.actions, 0.0f);
   for (int a : g.action_observation)
     if (a < -1 || a >= g.observations) throw Error("policy graph record is corrupt (action link)");
   for (const auto& e : g.observation_edges)

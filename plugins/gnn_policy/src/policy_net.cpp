@@ -15,7 +15,8 @@ namespace qnav::gnn {
 
 namespace {
 
-constexpr std::int64_t kCheckpointVersion = 1;
+constexpr std::int64_t kCheckpointVersion = 2;  // 2: the score prior's flag (version 1 had none)
+constexpr double kInitialPriorScale = 4.0;     // nats per unit of the prior at initialisation
 constexpr const char* kShapeKey = "qnav_gnn_policy_shape";
 
 using torch::Tensor;
@@ -31,6 +32,7 @@ struct Batch {
   Tensor obs_src, obs_dst, obs_edge;     // [Eo] [Eo] [Eo,2] (self loops included; feature: length, is-self)
   Tensor cross_src, cross_dst, cross_edge;  // object -> observation: [Ec] [Ec] [Ec,1]
   Tensor act_obs, act_linked, act_graph;    // [Na] long, [Na,1], [Na] long
+  Tensor act_prior;                         // [Na,1] (the score prior; zeros when not read)
   Tensor obs_graph;                         // [No] long
   Tensor state, goal;                       // [B,Fs] [B,Fg]
   std::vector<std::int64_t> act_offset;     // first action row of each graph
@@ -43,10 +45,10 @@ Tensor floats(const std::vector<float>& v, std::int64_t cols) {
       .clone();
 }
 
-Batch collate(const std::vector<const PolicyGraph*>& graphs, int goal_width) {
+Batch collate(const std::vector<const PolicyGraph*>& graphs, int goal_width, bool score_prior) {
   Batch b;
   b.graphs = static_cast<std::int64_t>(graphs.size());
-  std::vector<float> obs, obj, act, obs_edge, cross_edge, state, goal, linked;
+  std::vector<float> obs, obj, act, obs_edge, cross_edge, state, goal, linked, prior;
   std::vector<std::int64_t> obs_src, obs_dst, cross_src, cross_dst, act_obs, act_graph, obs_graph;
   std::int64_t no = 0, nj = 0, na = 0;
   for (std::int64_t gi = 0; gi < b.graphs; ++gi) {
@@ -59,6 +61,9 @@ Batch collate(const std::vector<const PolicyGraph*>& graphs, int goal_width) {
         g.action_features.size() != size_t(g.actions) * kActionFeatures ||
         g.action_observation.size() != size_t(g.actions) || g.state.size() != size_t(kStateFeatures))
       throw bad("feature rows");
+    if (score_prior && g.prior.size() != size_t(g.actions))
+      throw bad("the network reads a score prior per action node, the graph has " + std::to_string(g.prior.size()) +
+                " for " + std::to_string(g.actions) + " nodes");
     for (int link : g.action_observation)
       if (link < -1 || link >= g.observations) throw bad("an action node's observation link");
     for (const GraphEdge& e : g.observation_edges)
@@ -90,6 +95,7 @@ Batch collate(const std::vector<const PolicyGraph*>& graphs, int goal_width) {
       act_obs.push_back(link >= 0 ? no + link : 0);
       linked.push_back(link >= 0 ? 1.0f : 0.0f);
       act_graph.push_back(gi);
+      prior.push_back(score_prior ? g.prior[n] : 0.0f);
     }
     state.insert(state.end(), g.state.begin(), g.state.end());
     goal.insert(goal.end(), g.goal.begin(), g.goal.end());
@@ -101,6 +107,7 @@ Batch collate(const std::vector<const PolicyGraph*>& graphs, int goal_width) {
   b.obs_src = longs(obs_src), b.obs_dst = longs(obs_dst), b.obs_edge = floats(obs_edge, 2);
   b.cross_src = longs(cross_src), b.cross_dst = longs(cross_dst), b.cross_edge = floats(cross_edge, 1);
   b.act_obs = longs(act_obs), b.act_linked = floats(linked, 1), b.act_graph = longs(act_graph);
+  b.act_prior = floats(prior, 1);
   b.obs_graph = longs(obs_graph);
   b.state = floats(state, kStateFeatures);
   b.goal = floats(goal, goal_width + kGoalScalars);
@@ -229,6 +236,8 @@ struct PolicyModuleImpl : torch::nn::Module {
     // No bias on the score: a constant shifts all of a graph's logits alike.
     pointer_mlp->push_back(torch::nn::Linear(torch::nn::LinearOptions(H, 1).bias(false)));
     value_head = register_module("value_head", mlp(4 * H, H, 1));
+    if (s.score_prior)
+      prior_scale = register_parameter("prior_scale", torch::full({1}, std::log(kInitialPriorScale)));
   }
 
   // log π over each graph's action nodes [Na] (normalised per graph) and the values [B].
@@ -246,8 +255,9 @@ struct PolicyModuleImpl : torch::nn::Module {
                         1);
     const Tensor q = torch::cat({state_mlp->forward(b.state), goal_mlp->forward(goal)}, 1);  // [B,2H]
     // Pointer: u_i = v^T tanh(W_h h_i + W_q q), normalised over the graph's action nodes.
-    const Tensor u =
-        pointer_mlp->forward(torch::tanh(pointer_key(h_a) + pointer_query(q).index_select(0, b.act_graph)));
+    Tensor u = pointer_mlp->forward(torch::tanh(pointer_key(h_a) + pointer_query(q).index_select(0, b.act_graph)));
+    // The score prior: the hand-written rule's preference, scaled by a learned exp(s) > 0.
+    if (shape.score_prior) u = u + prior_scale.exp() * b.act_prior;
     const Tensor log_p = segment_log_softmax(u, b.act_graph, b.graphs).squeeze(-1);
     // Value: q with the mean action node and the mean observation node.
     const Tensor act_mean = segment_mean(h_a, b.act_graph, b.graphs);
@@ -262,6 +272,7 @@ struct PolicyModuleImpl : torch::nn::Module {
   torch::nn::Sequential state_mlp{nullptr}, goal_mlp{nullptr};
   torch::nn::Linear pointer_key{nullptr}, pointer_query{nullptr};
   torch::nn::Sequential pointer_mlp{nullptr}, value_head{nullptr};
+  Tensor prior_scale;  // log of the score prior's scale (NetShape::score_prior only)
 };
 TORCH_MODULE(PolicyModule);
 
@@ -304,7 +315,9 @@ Tensor mean_entropy(const Tensor& log_p, const Batch& b) {
 std::string describe(const NetShape& s) {
   return "goal embedding " + std::to_string(s.goal_embedding) + ", hidden " + std::to_string(s.hidden) + ", layers " +
          std::to_string(s.layers) + ", heads " + std::to_string(s.heads) + ", decoder layers " +
-         std::to_string(s.decoder_layers) + ", cross-layer " + (s.cross_layer ? "on" : "off");
+         std::to_string(s.decoder_layers) + ", cross-layer " + (s.cross_layer ? "on" : "off") +
+         // Only when on, so the training fingerprints of runs from before the option still match.
+         (s.score_prior ? ", score prior on" : "");
 }
 
 struct PolicyNet::Impl {
@@ -331,7 +344,8 @@ void PolicyNet::save(const std::filesystem::path& file) const {
                                           std::int64_t(s.layers), std::int64_t(s.heads), std::int64_t(s.decoder_layers),
                                           std::int64_t(s.cross_layer ? 1 : 0), std::int64_t(kObservationFeatures),
                                           std::int64_t(kObjectFeatures), std::int64_t(kActionFeatures),
-                                          std::int64_t(kStateFeatures), std::int64_t(kGoalScalars)},
+                                          std::int64_t(kStateFeatures), std::int64_t(kGoalScalars),
+                                          std::int64_t(s.score_prior ? 1 : 0)},
                                          torch::kInt64));
   save_archive(archive, file);
 }
@@ -346,7 +360,9 @@ PolicyNet PolicyNet::load(const std::filesystem::path& file) {
   } catch (const c10::Error&) {
     throw Error(file.string() + ": not a gnn policy checkpoint (no recorded shape; train one with 'qnav train')");
   }
-  if (meta.dim() != 1 || meta.size(0) != 12 || meta[0].item<std::int64_t>() != kCheckpointVersion)
+  // Version 1 (12 entries) is version 2 without the score prior's flag.
+  const std::int64_t version = meta.dim() == 1 && meta.size(0) > 0 ? meta[0].item<std::int64_t>() : -1;
+  if (!((version == 1 && meta.size(0) == 12) || (version == kCheckpointVersion && meta.size(0) == 13)))
     throw Error(file.string() + ": a gnn policy checkpoint of another version");
   auto m = [&](int i) { return static_cast<int>(meta[i].item<std::int64_t>()); };
   if (m(7) != kObservationFeatures || m(8) != kObjectFeatures || m(9) != kActionFeatures || m(10) != kStateFeatures ||
@@ -364,6 +380,7 @@ PolicyNet PolicyNet::load(const std::filesystem::path& file) {
   s.heads = m(4);
   s.decoder_layers = m(5);
   s.cross_layer = m(6) != 0;
+  s.score_prior = version >= 2 && m(12) != 0;
   PolicyNet net(s, 0);
   // What the recorded shape implies, before the archive's tensors replace the fresh ones.
   std::vector<std::pair<std::string, std::vector<std::int64_t>>> want;
@@ -405,7 +422,7 @@ PolicyOutput PolicyNet::evaluate(const PolicyGraph& graph) const {
   c10::InferenceMode inference;  // no autograd bookkeeping at all (cheaper than NoGradGuard)
   PolicyOutput out;
   if (graph.actions == 0) return out;
-  const Batch b = collate({&graph}, impl_->shape.goal_embedding);
+  const Batch b = collate({&graph}, impl_->shape.goal_embedding, impl_->shape.score_prior);
   auto [log_p, value] = impl_->net->forward(b);
   const Tensor p = log_p.exp().contiguous();
   out.probabilities.assign(p.data_ptr<float>(), p.data_ptr<float>() + graph.actions);
@@ -418,7 +435,7 @@ namespace {
 // Soft cross-entropy to the expert and the value error.
 std::pair<Tensor, Tensor> imitation_terms(PolicyModule& net, const std::vector<const Sample*>& batch, int goal_width,
                                           Tensor* entropy = nullptr) {
-  const Batch b = collate(graphs_of(batch), goal_width);
+  const Batch b = collate(graphs_of(batch), goal_width, net->shape.score_prior);
   auto [log_p, value] = net->forward(b);
   const Tensor ce = -(expert_rows(batch) * log_p).sum() / static_cast<double>(batch.size());
   const Tensor v = (value - column(batch, &Sample::ret)).pow(2).mean();
@@ -487,7 +504,7 @@ Losses PolicyOptimizer::ppo_step(const std::vector<const Sample*>& batch, const 
   PolicyModule& net = impl_->net->impl_->net;
   net->train();
   impl_->adam->zero_grad();
-  const Batch b = collate(graphs_of(batch), impl_->net->shape().goal_embedding);
+  const Batch b = collate(graphs_of(batch), impl_->net->shape().goal_embedding, impl_->net->shape().score_prior);
   auto [log_p, value] = net->forward(b);
   std::vector<std::int64_t> rows;
   for (size_t i = 0; i < batch.size(); ++i) {

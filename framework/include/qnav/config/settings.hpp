@@ -64,6 +64,7 @@ struct RewardSettings {
 struct PolicySettings {
   int hidden_size = 128, layers = 2, heads = 4, decoder_layers = 2;
   bool cross_layer = true;  // Eq. 7 (false: the "w/o Obj-to-Obs Feature Fusion" ablation)
+  bool score_prior = false; // a residual on memory_greedy's preference (docs/learned_policy.md)
 };
 
 // `qnav dataset`: which split to generate and where datasets live.

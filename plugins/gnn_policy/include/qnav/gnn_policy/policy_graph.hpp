@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "qnav/navigation/semantic_value.hpp"
 #include "qnav/stages/selection_policy.hpp"
 
 namespace qnav::gnn {
@@ -49,12 +50,19 @@ struct PolicyGraph {
   std::vector<GraphEdge> object_edges;       // from = object row, to = observation row
   std::vector<float> state;                  // x_t: kStateFeatures
   std::vector<float> goal;                   // f_g: goal_width() = g^obs width + kGoalScalars
+  // Per action node: the hand-written rule's preference, memory_greedy's raw choice as a
+  // number (qnav/navigation/semantic_value.hpp): (value_i - the best value of its kind) /
+  // spread, at least -2, and 1 less for an exploration node while a shortcut node is offered
+  // (memory_greedy's shortcut priority). 0 for the node memory_greedy would pick. The network
+  // reads it only with NetShape::score_prior (a residual on the hand-written rule).
+  std::vector<float> prior;
   int goal_embedding() const { return static_cast<int>(goal.size()) - kGoalScalars; }
 };
 
 struct GraphOptions {
   int step_limit = 150;       // decisions per episode: the step feature is step / step_limit
   int goal_embedding = -1;    // g^obs width expected (-1: whatever the memory has; 0: none)
+  SemanticValueOptions prior; // the rule behind PolicyGraph::prior (memory_greedy's defaults)
 };
 
 // Reads one decision. Without a memory graph the observation and object layers are empty and

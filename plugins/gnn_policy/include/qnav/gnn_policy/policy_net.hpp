@@ -12,7 +12,10 @@
 // then a pointer-network decoder whose query is [MLP(x_t), MLP(f_g)], attending over the
 // action nodes: π(v_i | o_t) = softmax_i(MLP(tanh(W_h h_i + W_q q))), the MLP of
 // decoder_layers linear layers (1: the classic v^T of Vinyals et al.); and a value head (MLP)
-// on the shared encoder. Graphs of any size go in batches (the graphs stacked, edges as index lists). LibTorch stays
+// on the shared encoder. With NetShape::score_prior the pointer's logits also get
+// exp(s)·prior_i, a learned scale s times the hand-written rule's preference
+// (PolicyGraph::prior): a residual on memory_greedy, which the network starts from and learns
+// to correct (not in the paper; docs/learned_policy.md). Graphs of any size go in batches (the graphs stacked, edges as index lists). LibTorch stays
 // in policy_net.cpp; this header is plain C++.
 #include <cstdint>
 #include <filesystem>
@@ -32,6 +35,7 @@ struct NetShape {
   int heads = 4;            // attention heads; hidden must be a multiple
   int decoder_layers = 2;   // layers of the pointer's scoring MLP ("a two-layer MLP")
   bool cross_layer = true;  // Eq. 7; false: the "w/o Obj-to-Obs Feature Fusion" ablation
+  bool score_prior = false; // logits += exp(s)·PolicyGraph::prior (a residual on memory_greedy)
 };
 std::string describe(const NetShape& s);
 
