@@ -237,6 +237,13 @@ TEST(PolicyGraph, BinaryRoundTripAndCorruptRecords) {
   at = 0;
   read_graph(cut, at);
   EXPECT_THROW(read_graph(cut, at), Error);
+  // A graph without a score prior (built by hand) reads back as no preference.
+  PolicyGraph bare = g;
+  bare.prior.clear();
+  std::string bare_bytes;
+  write_graph(bare_bytes, bare);
+  at = 0;
+  EXPECT_EQ(read_graph(bare_bytes, at).prior, std::vector<float>(g.actions, 0.0f));
   std::string bad = bytes;
   bad[0] ^= 0x55;
   at = 0;

@@ -238,8 +238,11 @@ PolicyGraph read_graph(const std::string& in, size_t& at) {
   g.state = get_vector<float>(in, at, kStateFeatures);
   g.goal = get_vector<float>(in, at);
   if (g.goal.size() < size_t(kGoalScalars)) throw Error("policy graph record is corrupt (goal)");
-  // A record from before the score prior (a resumed run's store) reads as no preference.
-  g.prior = magic == kGraphMagic ? get_vector<float>(in, at, size_t(g.actions)) : std::vector<float>(g.actions, 0.0f);
+  // A record from before the score prior (a resumed run's store), or of a graph built without
+  // one, reads as no preference.
+  if (magic == kGraphMagic) g.prior = get_vector<float>(in, at);
+  if (g.prior.empty()) g.prior.assign(g.actions, 0.0f);
+  if (g.prior.size() != size_t(g.actions)) throw Error("policy graph record is corrupt (score prior)");
   for (int a : g.action_observation)
     if (a < -1 || a >= g.observations) throw Error("policy graph record is corrupt (action link)");
   for (const auto& e : g.observation_edges)
