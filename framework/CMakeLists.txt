@@ -36,6 +36,7 @@ add_library(qnav SHARED
   src/evaluation/perception_report.cpp
   src/evaluation/paper_tables.cpp
   src/evaluation/results_table.cpp
+  src/evaluation/paired_comparison.cpp
   src/planning/grid_search.cpp
   src/planning/time_parametrization.cpp
   src/planning/map_safety.cpp

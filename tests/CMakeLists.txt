@@ -31,6 +31,7 @@ add_executable(qnav_tests
   results_folder_test.cpp
   results_table_test.cpp
   table_cli_test.cpp
+  paired_comparison_test.cpp
   perception_report_test.cpp
   success_test.cpp
   oracle_recognition_test.cpp

@@ -1,5 +1,5 @@
 # The `qnav` command. It links libqnav only: every stage comes from a plugin at run time.
-add_executable(qnav_cli main.cpp cmd_plugins.cpp cmd_config.cpp cmd_docs.cpp cmd_run.cpp cmd_merge.cpp cmd_table.cpp cmd_perception.cpp cmd_train_stop.cpp cmd_train.cpp training_setup.cpp cli_util.cpp)
+add_executable(qnav_cli main.cpp cmd_plugins.cpp cmd_config.cpp cmd_docs.cpp cmd_run.cpp cmd_merge.cpp cmd_compare.cpp cmd_table.cpp cmd_perception.cpp cmd_train_stop.cpp cmd_train.cpp training_setup.cpp cli_util.cpp)
 set_target_properties(qnav_cli PROPERTIES OUTPUT_NAME qnav INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(qnav_cli PRIVATE qnav qnav_warnings)
 # `qnav table` reads the paper's numbers from the source tree unless --paper names a file.

@@ -46,6 +46,8 @@ void help_table();
 int run_table(const Args& args);
 void help_merge();
 int run_merge(const Args& args);
+void help_compare();
+int run_compare(const Args& args);
 void help_explore();
 int run_explore(const Args& args);
 void help_perception();

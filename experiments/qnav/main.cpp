@@ -23,6 +23,8 @@ const Command kCommands[] = {
      qnav::cli::help_eval},
     {"merge", "join the shard folders of 'qnav eval --shard K/N' into one results folder and summary",
      qnav::cli::run_merge, qnav::cli::help_merge},
+    {"compare", "two results folders episode by episode: wins, losses, McNemar's test, the SPL difference",
+     qnav::cli::run_compare, qnav::cli::help_compare},
     {"table", "run 'qnav eval' for several configs and tabulate them beside the paper's numbers",
      qnav::cli::run_table, qnav::cli::help_table},
     {"explore", "exploration benchmark: explored fraction against distance flown, AUC", qnav::cli::run_explore,

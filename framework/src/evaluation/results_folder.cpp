@@ -193,33 +193,45 @@ void ResultsFolder::check_dataset(const DatasetStamp& dataset) const {
     write_atomic(file, stamp_json(dataset).dump(1) + "\n");
 }
 
-std::uintmax_t ResultsFolder::read_finished(const fs::path& jsonl) {
-  if (!fs::exists(jsonl)) return 0;
+RecordsFile read_records_file(const fs::path& jsonl) {
+  RecordsFile out;
+  if (!fs::exists(jsonl)) return out;
   std::ifstream in(jsonl);
   std::string line;
-  std::uintmax_t good_bytes = 0, offset = 0;
+  std::set<std::string> ids;
+  std::uintmax_t offset = 0;
+  size_t lines = 0;
   while (std::getline(in, line)) {
     const bool complete_line = !in.eof();  // getline hit '\n'
     offset += line.size() + (complete_line ? 1 : 0);
     if (line.empty()) {
-      good_bytes = offset;
+      out.good_bytes = offset;
       continue;
     }
+    ++lines;
     if (!complete_line) {
-      ++dropped_;  // the record a killed run was writing: drop it, the episode runs again
+      ++out.dropped;  // the record a killed run was writing: not a finished episode
       break;
     }
     try {
       EpisodeRecord r = record_from_json_line(line);
-      if (finished_ids_.insert(r.episode_id).second) finished_.push_back(std::move(r));
-      good_bytes = offset;
+      if (ids.insert(r.episode_id).second) out.records.push_back(std::move(r));
+      out.good_bytes = offset;
     } catch (const Error& e) {
       // A complete line that does not parse is not a torn write: never delete finished results.
-      throw Error(jsonl.string() + ":" + std::to_string(finished_.size() + dropped_ + 1) + ": " + e.what() +
+      throw Error(jsonl.string() + ":" + std::to_string(lines) + ": " + e.what() +
                   " (written by another qnav version? move the folder aside or use another --out)");
     }
   }
-  return good_bytes;
+  return out;
+}
+
+std::uintmax_t ResultsFolder::read_finished(const fs::path& jsonl) {
+  RecordsFile file = read_records_file(jsonl);
+  dropped_ += file.dropped;
+  for (auto& r : file.records)
+    if (finished_ids_.insert(r.episode_id).second) finished_.push_back(std::move(r));
+  return file.good_bytes;
 }
 
 void ResultsFolder::append(const EpisodeRecord& record) {

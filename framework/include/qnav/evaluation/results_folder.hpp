@@ -38,6 +38,16 @@ std::string describe_dataset(const DatasetStamp& dataset);
 // A folder's summary.json, read back (summary_from_json). Throws Error naming the folder when
 // it does not exist, and summary.json when it is missing or not a summary.
 Summary read_summary(const std::filesystem::path& dir);
+// The finished records of an episodes.jsonl, read without changing it: each episode's first
+// record, in file order; a torn last line (a run killed mid-write, no newline) is not a record
+// and is counted in `dropped`. Throws Error naming the file and line when a complete line is
+// not a record. A missing file has no records.
+struct RecordsFile {
+  std::vector<EpisodeRecord> records;
+  std::uintmax_t good_bytes = 0;  // the length of the file's complete records
+  size_t dropped = 0;
+};
+RecordsFile read_records_file(const std::filesystem::path& jsonl);
 // The config text without its `eval` section: which episodes run, pictures, workers and the
 // output folder do not change a result, so records of configs with equal identities belong
 // together (a resume, the shards of one run).
