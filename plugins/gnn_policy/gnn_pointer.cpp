@@ -63,6 +63,7 @@ class GnnPointer final : public qnav::SelectionPolicy {
     qnav::gnn::GraphOptions go;
     go.step_limit = step_limit_;
     go.goal_embedding = net_->shape().goal_embedding;
+    go.score_prior = net_->shape().score_prior;
     qnav::gnn::PolicyGraph graph;
     try {
       graph = qnav::gnn::build_policy_graph(in, go);

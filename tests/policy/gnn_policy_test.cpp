@@ -390,11 +390,17 @@ TEST(PolicyGraph, TheScorePriorIsMemoryGreedysPreference) {
       for (size_t i = 0; i < g.prior.size(); ++i) {
         EXPECT_LE(g.prior[i], 0.0f);
         EXPECT_GE(g.prior[i], -3.0f);
-        if (with_shortcut && d->nodes[i].kind == ActionNode::Kind::exploration) EXPECT_LE(g.prior[i], -1.0f);
+        if (with_shortcut && d->nodes[i].kind == ActionNode::Kind::exploration) {
+          EXPECT_LE(g.prior[i], -1.0f);
+        }
       }
     }
   }
   EXPECT_GT(bonus_decided, 0) << "the cases never test the semantic bonus";
+  // Asked not to, the graph has no prior (a network that does not read it pays nothing for it).
+  GraphOptions without;
+  without.score_prior = false;
+  EXPECT_TRUE(build_policy_graph(hand_decision(64)->input(), without).prior.empty());
 }
 
 // With NetShape::score_prior the logits move by exactly exp(s) times a change of the prior
@@ -439,6 +445,9 @@ TEST(PolicyNet, TheScorePriorIsAResidualOnTheHandWrittenRule) {
   }
   EXPECT_NO_THROW(without.evaluate(bare));
   EXPECT_FALSE(PolicyNet::load(resolve_checkpoint("ours.pt")).shape().score_prior);
+  // The plugin gives a checkpoint that reads the prior its prior.
+  auto plugin = make_policy((dir / "p.pt").string());
+  EXPECT_EQ(plugin->select(d->input()), static_cast<int>(std::max_element(a.begin(), a.end()) - a.begin()));
 }
 
 TEST(PolicyNet, CheckpointRoundTripAndRefusals) {

@@ -123,15 +123,17 @@ PolicyGraph build_policy_graph(const SelectionInput& in, const GraphOptions& opt
     g.action_observation.push_back(link);
     ++g.actions;
   }
-  // The score prior: memory_greedy's preference, 0 for its pick (see policy_graph.hpp).
-  const SemanticValues sv = semantic_values(nodes, memory, options.prior);
+  // The score prior: memory_greedy's preference, 0 for its pick (see policy_graph.hpp). Its
+  // semantic bonus reads every object edge per node, so it is computed only when asked for.
+  const SemanticValues sv =
+      options.score_prior ? semantic_values(nodes, memory, options.prior) : SemanticValues{};
   double best[2] = {-1e300, -1e300};
-  for (size_t i = 0; i < nodes.size(); ++i) {
+  for (size_t i = 0; i < sv.value.size(); ++i) {
     const int k = nodes[i].kind == ActionNode::Kind::shortcut;
     best[k] = std::max(best[k], sv.value[i]);
   }
   const bool shortcut_offered = best[1] > -1e300;
-  for (size_t i = 0; i < nodes.size(); ++i) {
+  for (size_t i = 0; i < sv.value.size(); ++i) {
     const int k = nodes[i].kind == ActionNode::Kind::shortcut;
     const double within = std::max(-2.0, (sv.value[i] - best[k]) / sv.spread);
     g.prior.push_back(f(within - (!k && shortcut_offered ? 1.0 : 0.0)));

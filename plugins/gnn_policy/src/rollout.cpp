@@ -40,6 +40,7 @@ int RolloutPolicy::select(const SelectionInput& in) {
   GraphOptions go;
   go.step_limit = options_.graph_step_limit;
   go.goal_embedding = net_.shape().goal_embedding;
+  go.score_prior = net_.shape().score_prior;
   Sample s;
   s.graph = build_policy_graph(in, go);
   const PolicyOutput out = net_.evaluate(s.graph);

@@ -63,6 +63,7 @@ struct GraphOptions {
   int step_limit = 150;       // decisions per episode: the step feature is step / step_limit
   int goal_embedding = -1;    // g^obs width expected (-1: whatever the memory has; 0: none)
   SemanticValueOptions prior; // the rule behind PolicyGraph::prior (memory_greedy's defaults)
+  bool score_prior = true;    // false: PolicyGraph::prior is left empty (a network that does not read it)
 };
 
 // Reads one decision. Without a memory graph the observation and object layers are empty and
