@@ -5,7 +5,9 @@
 //       node linked to one), the paper's sizes (128-d, L = 2, 4 heads) and a 360-d g^obs (the
 //       colour-histogram encoder's), on one core (LibTorch's intra-op threads set to 1). The
 //       goal is 5 ms; median_ms is a counter.
-//   policy/graph     build_policy_graph() on a memory graph of the same size (plain C++).
+//   policy/graph     build_policy_graph() on a memory graph of the same size (plain C++);
+//       score_prior:1 adds the score prior (memory_greedy's value of every node), which only a
+//       network trained with policy.score_prior reads; score_prior:0 is what ours.pt costs.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -113,12 +115,14 @@ BENCHMARK(BM_PolicyForward)->Name("policy/forward")->Unit(benchmark::kMillisecon
 
 void BM_PolicyGraph(benchmark::State& state) {
   const auto d = make_decision();
+  gnn::GraphOptions options;
+  options.score_prior = state.range(0) != 0;
   for (auto _ : state) {
-    const gnn::PolicyGraph g = gnn::build_policy_graph(d->input, {});
+    const gnn::PolicyGraph g = gnn::build_policy_graph(d->input, options);
     benchmark::DoNotOptimize(g.actions);
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_PolicyGraph)->Name("policy/graph")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PolicyGraph)->Name("policy/graph")->ArgName("score_prior")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
