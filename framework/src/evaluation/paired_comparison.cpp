@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 
 namespace qnav {
@@ -74,10 +75,10 @@ PairedComparison compare_paired(const std::vector<EpisodeRecord>& a, const std::
   c.seed = seed;
   std::map<std::string, const EpisodeRecord*> by_id;
   for (const auto& r : b) by_id.emplace(r.episode_id, &r);
-  std::map<std::string, bool> in_a;
+  std::set<std::string> in_a;
   std::vector<Pair> all, per[3];
   for (const auto& r : a) {
-    if (!in_a.emplace(r.episode_id, true).second) continue;
+    if (!in_a.insert(r.episode_id).second) continue;
     const auto it = by_id.find(r.episode_id);
     if (it == by_id.end()) {
       c.only_a.push_back(r.episode_id);
@@ -87,7 +88,7 @@ PairedComparison compare_paired(const std::vector<EpisodeRecord>& a, const std::
     all.push_back(p);
     per[static_cast<int>(r.difficulty)].push_back(p);
     if (r.success != it->second->success)
-      c.discordant.push_back({r.episode_id, r.difficulty, r.success, end_of(r), end_of(*it->second), r.path_length,
+      c.discordant.push_back({r.episode_id, r.success, end_of(r), end_of(*it->second), r.path_length,
                               it->second->path_length});
   }
   for (const auto& r : b)

@@ -28,7 +28,6 @@ struct PairedSplit {
 
 struct DiscordantEpisode {
   std::string episode_id;
-  Difficulty difficulty = Difficulty::easy;
   bool a_succeeded = false;       // else B did
   std::string a_end, b_end;       // termination and reason of each
   double a_path = 0.0, b_path = 0.0;
@@ -40,7 +39,6 @@ struct PairedComparison {
   std::vector<std::string> only_a, only_b;    // episode ids in one folder only (not compared)
   int resamples = 0;
   std::uint64_t seed = 0;
-  const PairedSplit& of(Difficulty d) const { return d == Difficulty::easy ? easy : d == Difficulty::medium ? medium : hard; }
 };
 
 // The exact two-sided sign test: the probability, with each discordant episode going either
