@@ -7,9 +7,12 @@
 //   viewpoint_generation          one frontier_viewpoints decision (frontiers + viewpoints + scoring)
 //   safe_astar/field              the Dijkstra field that gives D for every candidate
 //   safe_astar/pair               one bounded A* (an action-node -> observation-node edge)
-//   tour_update/warm:0|1          one fuel_tour decision over 30 clusters x 3 viewpoints: cold
-//                                 (every length computed) or warm (one cluster new, as between decisions)
+//   tour_update/warm:0|1/latency:0|1
+//                                 one fuel_tour decision over 30 clusters x 3 viewpoints: cold
+//                                 (every length computed) or warm (one cluster new, as between
+//                                 decisions); the tour's objective time (0) or latency (1)
 //   tour_atsp/clusters:N          the open ATSP alone on N clusters
+//   tour_latency/clusters:N       the open minimum-latency tour alone on N clusters
 // Per-decision timings also report the median ("median_ms"), the goal's statistic.
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
@@ -243,7 +246,9 @@ exploration::ExplorationTourOptions tour_options() {
 void tour_update(benchmark::State& state) {
   const TourScene& t = tour_scene();
   const bool warm = state.range(0) != 0;
-  exploration::ExplorationTour tour(tour_options());
+  exploration::ExplorationTourOptions o = tour_options();
+  if (state.range(1) != 0) o.objective = exploration::TourObjective::latency;
+  exploration::ExplorationTour tour(o);
   std::vector<ActionNode> nodes = t.nodes;
   tour.plan(*t.map, t.pose, Eigen::Vector3d::Zero(), nodes);
   std::vector<double> ms;
@@ -269,7 +274,12 @@ void tour_update(benchmark::State& state) {
   state.counters["median_ms"] = median(ms);
   state.counters["clusters"] = clusters;
 }
-BENCHMARK(tour_update)->Name("tour_update")->ArgName("warm")->Arg(0)->Arg(1)->Iterations(30)->Unit(benchmark::kMillisecond);
+BENCHMARK(tour_update)
+    ->Name("tour_update")
+    ->ArgNames({"warm", "latency"})
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Iterations(30)
+    ->Unit(benchmark::kMillisecond);
 
 void tour_atsp(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -289,5 +299,27 @@ void tour_atsp(benchmark::State& state) {
   state.counters["tour_s"] = cost;
 }
 BENCHMARK(tour_atsp)->Name("tour_atsp")->ArgName("clusters")->Arg(10)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
+
+void tour_latency(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 12.0), gain(5.0, 200.0);
+  std::vector<Eigen::Vector3d> p(n + 1);
+  for (auto& q : p) q = {u(rng), u(rng), 1.0};
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(n + 1);
+  for (int i = 0; i <= n; ++i) {
+    if (i > 0) w[i] = gain(rng);
+    for (int j = 1; j <= n; ++j)
+      if (i != j) c(i, j) = (p[i] - p[j]).norm() / 2.0 + 0.3 * ((i * 7 + j * 3) % 5);
+  }
+  double latency = 0;
+  for (auto _ : state) {
+    latency = exploration::solve_open_latency_tour(c, w).cost;
+    benchmark::DoNotOptimize(latency);
+  }
+  state.counters["latency"] = latency;
+}
+BENCHMARK(tour_latency)->Name("tour_latency")->ArgName("clusters")->Arg(10)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -53,6 +53,10 @@ class FuelTour final : public qnav::SelectionPolicy {
                              "clusters whose best viewpoint's IG is below this share of the best cluster's stay out of "
                              "the tour while others remain (0: all toured, as FUEL does; docs/exploration.md)")
                    .range(0.0, 1.0),
+               param<std::string>("objective", "time",
+                                  "what the global tour minimises: time (its length in seconds, FUEL) or latency (the "
+                                  "clusters' IG-weighted arrival times: see most soonest; docs/exploration.md)")
+                   .one_of({"time", "latency"}),
                param<int>("exact_max", 12, "the tour is solved exactly (Held-Karp) up to this many clusters").range(1, 16),
                param<int>("restarts", 8, "local-search restarts of the tour beyond exact_max").range(0, 1000),
                param<int>("max_expansions", 20000, "bounded A* between two viewpoints, cells").range(100, 10000000),
@@ -139,6 +143,7 @@ class FuelTour final : public qnav::SelectionPolicy {
     o.min_gain_ratio = p.get_double("min_gain_ratio");
     o.commit = p.get<bool>("commit");
     o.tour_turn_in_place = p.get<bool>("tour_turn_in_place");
+    o.objective = p.get<std::string>("objective") == "latency" ? TourObjective::latency : TourObjective::time;
     o.atsp.exact_max = p.get_int("exact_max");
     o.atsp.restarts = p.get_int("restarts");
     o.max_expansions = static_cast<size_t>(p.get_int("max_expansions"));

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -125,6 +127,104 @@ TEST(Atsp, AvoidsUnflyableLegsAndRejectsABadMatrix) {
   EXPECT_THROW(solve_open_atsp(Eigen::MatrixXd::Zero(3, 4)), std::invalid_argument);
 }
 
+namespace {
+
+double brute_force_latency(const Eigen::MatrixXd& c, const Eigen::VectorXd& w) {
+  std::vector<int> rest(c.rows() - 1);
+  std::iota(rest.begin(), rest.end(), 1);
+  double best = std::numeric_limits<double>::infinity();
+  do {
+    std::vector<int> t{0};
+    t.insert(t.end(), rest.begin(), rest.end());
+    best = std::min(best, open_tour_latency(c, w, t));
+  } while (std::next_permutation(rest.begin(), rest.end()));
+  return best;
+}
+
+Eigen::VectorXd random_weights(int n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 100.0);
+  Eigen::VectorXd w(n);
+  for (int i = 0; i < n; ++i) w[i] = u(rng);
+  return w;
+}
+
+}  // namespace
+
+TEST(AtspLatency, TheLatencyIsTheWeightedArrivalTime) {
+  // 0 -> 1 (2 s) -> 2 (3 s): node 1 is reached at 2 s, node 2 at 5 s.
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(3, 3);
+  c(0, 1) = 2;
+  c(1, 2) = 3;
+  c(0, 2) = 4;
+  c(2, 1) = 1;
+  const Eigen::Vector3d w(7.0, 10.0, 1.0);  // the start's weight is never used
+  EXPECT_DOUBLE_EQ(open_tour_latency(c, w, {0, 1, 2}), 10 * 2.0 + 1 * 5.0);
+  EXPECT_DOUBLE_EQ(open_tour_latency(c, w, {0, 2, 1}), 1 * 4.0 + 10 * 5.0);
+  // Both orders take 5 s; reaching the heavy node first is the lower latency.
+  EXPECT_EQ(solve_open_latency_tour(c, w).order, (std::vector<int>{0, 1, 2}));
+}
+
+TEST(AtspLatency, HeldKarpMatchesBruteForce) {
+  std::mt19937_64 rng(5);
+  for (int n = 1; n <= 8; ++n)
+    for (int trial = 0; trial < 4; ++trial) {
+      const Eigen::MatrixXd c = random_costs(n, rng);
+      const Eigen::VectorXd w = random_weights(n, rng);
+      const AtspTour t = solve_open_latency_tour(c, w);
+      ASSERT_TRUE(t.exact);
+      ASSERT_TRUE(is_permutation_from_start(t.order, n)) << "n=" << n;
+      EXPECT_NEAR(t.cost, brute_force_latency(c, w), 1e-6) << "n=" << n << " trial " << trial;
+      EXPECT_NEAR(t.cost, open_tour_latency(c, w, t.order), 1e-6);
+    }
+}
+
+TEST(AtspLatency, LocalSearchIsNearOptimalOnSmallInstances) {
+  std::mt19937_64 rng(13);
+  AtspOptions local;
+  local.exact_max = 0;  // force the local search
+  double worst = 0.0, sum = 0.0;
+  const int trials = 20;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Eigen::MatrixXd c = random_costs(9, rng);
+    const Eigen::VectorXd w = random_weights(9, rng);
+    const AtspTour t = solve_open_latency_tour(c, w, local);
+    ASSERT_FALSE(t.exact);
+    ASSERT_TRUE(is_permutation_from_start(t.order, 9));
+    EXPECT_NEAR(t.cost, open_tour_latency(c, w, t.order), 1e-6);
+    const double ratio = t.cost / brute_force_latency(c, w);
+    EXPECT_GE(ratio, 1.0 - 1e-9);
+    worst = std::max(worst, ratio);
+    sum += ratio;
+  }
+  EXPECT_LE(sum / trials, 1.02);
+  EXPECT_LE(worst, 1.10);
+}
+
+TEST(AtspLatency, NeverWorseThanTheShortestTourOrTheRatioOrder) {
+  // 30 clusters: the latency tour against the length-optimal tour, scored by latency.
+  std::mt19937_64 rng(17);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::MatrixXd c = random_costs(31, rng);
+    const Eigen::VectorXd w = random_weights(31, rng);
+    const AtspTour t = solve_open_latency_tour(c, w);
+    ASSERT_TRUE(is_permutation_from_start(t.order, 31));
+    EXPECT_LE(t.cost, open_tour_latency(c, w, solve_open_atsp(c).order) + 1e-6);
+    std::vector<int> by_weight(30);
+    std::iota(by_weight.begin(), by_weight.end(), 1);
+    std::sort(by_weight.begin(), by_weight.end(), [&](int a, int b) { return w[a] > w[b]; });
+    by_weight.insert(by_weight.begin(), 0);
+    EXPECT_LE(t.cost, open_tour_latency(c, w, by_weight) + 1e-6);
+  }
+}
+
+TEST(AtspLatency, RejectsBadWeights) {
+  const Eigen::MatrixXd c = Eigen::MatrixXd::Ones(3, 3);
+  EXPECT_THROW(solve_open_latency_tour(c, Eigen::VectorXd::Ones(2)), std::invalid_argument);
+  EXPECT_THROW(solve_open_latency_tour(c, Eigen::Vector3d(0, -1, 1)), std::invalid_argument);
+  EXPECT_THROW(solve_open_latency_tour(c, Eigen::Vector3d(0, std::nan(""), 1)), std::invalid_argument);
+  EXPECT_THROW(solve_open_latency_tour(Eigen::MatrixXd::Ones(2, 3), Eigen::Vector3d::Ones()), std::invalid_argument);
+}
+
 TEST(TourCosts, TimeIsTheLargerOfFlyingAndTurning) {
   TourCostOptions o;  // 2 m/s, 90°/s
   EXPECT_NEAR(leg_time(4.0, 0.0, 0.0, o), 2.0, 1e-12);
@@ -203,6 +303,25 @@ TEST(ExplorationTour, VisitsClustersAlongTheRoomNotBackAndForth) {
   EXPECT_EQ(plan.chosen, 1);
   EXPECT_EQ(plan.tour, (std::vector<int>{1, 2, 0}));
   EXPECT_NEAR(plan.cost, 8.0 / 2.0, 1e-6);  // 8 m of straight flight at 2 m/s, no turning
+}
+
+TEST(ExplorationTour, TheLatencyObjectiveSeesMostFirst) {
+  test::TestGrid g;
+  free_room(g);
+  // From x = 5: a cluster 1 m behind that sees little, and one 3 m ahead that sees much. The
+  // shortest tour takes the near one first (1 + 4 m against 3 + 4 m); by latency the far one
+  // goes first (sees 200 at 1.5 s and 10 at 3.5 s, against 10 at 0.5 s and 200 at 2.5 s).
+  std::vector<ActionNode> nodes{node(1, {4.1, 2.1, 1.3}, 0.0, 10), node(2, {8.1, 2.1, 1.3}, 0.0, 200)};
+  ExplorationTour by_time(tour_options());
+  const TourPlan t = by_time.plan(g, pose_at({5.1, 2.1, 1.3}), Eigen::Vector3d::Zero(), nodes);
+  EXPECT_EQ(t.chosen, 0);
+  ExplorationTourOptions o = tour_options();
+  o.objective = TourObjective::latency;
+  ExplorationTour by_latency(o);
+  const TourPlan l = by_latency.plan(g, pose_at({5.1, 2.1, 1.3}), Eigen::Vector3d::Zero(), nodes);
+  EXPECT_EQ(l.chosen, 1);
+  EXPECT_EQ(l.tour, (std::vector<int>{1, 0}));
+  EXPECT_NEAR(l.cost, (3.0 + 4.0) / 2.0, 1e-6);  // still the tour's time in seconds
 }
 
 TEST(ExplorationTour, RefinementPicksTheViewpointOnTheWay) {

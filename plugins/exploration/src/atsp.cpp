@@ -167,7 +167,229 @@ std::vector<int> double_bridge(const std::vector<int>& t, std::mt19937_64& rng) 
   return out;
 }
 
+// ---- Weighted latency (solve_open_latency_tour) ----
+
+double latency_of(const Legs& c, const std::vector<double>& w, const std::vector<int>& t) {
+  double clock = 0.0, sum = 0.0;
+  for (size_t k = 1; k < t.size(); ++k) {
+    clock += c(t[k - 1], t[k]);
+    sum += w[t[k]] * clock;
+  }
+  return sum;
+}
+
+// Held-Karp on the latency: a leg flown after reaching exactly `mask` delays every node not in
+// it, so it adds its time × the weight still unreached, which depends on the mask only; the
+// recursion over (mask, last node) stays exact.
+AtspTour held_karp_latency(const Legs& c, const std::vector<double>& w) {
+  const int m = c.size() - 1;
+  AtspTour out;
+  out.exact = true;
+  if (m <= 0) {
+    out.order = {0};
+    return out;
+  }
+  const size_t subsets = size_t{1} << m;
+  std::vector<double> reached(subsets, 0.0);
+  for (size_t mask = 1; mask < subsets; ++mask)
+    reached[mask] = reached[mask & (mask - 1)] + w[__builtin_ctzll(mask) + 1];
+  const double total = reached[subsets - 1];
+  std::vector<double> best(subsets * m, std::numeric_limits<double>::infinity());
+  std::vector<std::int8_t> parent(subsets * m, -1);
+  for (int j = 0; j < m; ++j) best[(size_t{1} << j) * m + j] = c(0, j + 1) * total;
+  for (size_t mask = 1; mask < subsets; ++mask) {
+    const double unreached = total - reached[mask];
+    for (int j = 0; j < m; ++j) {
+      if (!(mask >> j & 1)) continue;
+      const double here = best[mask * m + j];
+      if (!std::isfinite(here)) continue;
+      for (int k = 0; k < m; ++k) {
+        if (mask >> k & 1) continue;
+        const size_t next = mask | (size_t{1} << k);
+        const double v = here + c(j + 1, k + 1) * unreached;
+        if (v < best[next * m + k] - kEps) {
+          best[next * m + k] = v;
+          parent[next * m + k] = static_cast<std::int8_t>(j);
+        }
+      }
+    }
+  }
+  const size_t full = subsets - 1;
+  int end = 0;
+  for (int j = 1; j < m; ++j)
+    if (best[full * m + j] < best[full * m + end] - kEps) end = j;
+  std::vector<int> rev;
+  size_t mask = full;
+  for (int j = end; j >= 0;) {
+    rev.push_back(j + 1);
+    const int p = parent[mask * m + j];
+    mask &= ~(size_t{1} << j);
+    j = p;
+  }
+  out.order.push_back(0);
+  out.order.insert(out.order.end(), rev.rbegin(), rev.rend());
+  out.cost = latency_of(c, w, out.order);
+  return out;
+}
+
+// The ratio rule: next, the node with the largest weight per second of its leg (Smith's rule
+// for weighted completion times, made greedy); ties to the nearer.
+std::vector<int> ratio_start(const Legs& c, const std::vector<double>& w) {
+  const int n = c.size();
+  std::vector<int> t{0};
+  std::vector<char> used(n, 0);
+  used[0] = 1;
+  for (int step = 1; step < n; ++step) {
+    int best = -1;
+    double best_ratio = -1.0;
+    for (int j = 1; j < n; ++j) {
+      if (used[j]) continue;
+      const double leg = c(t.back(), j);
+      const double ratio = w[j] / std::max(leg, 1e-9);
+      if (best < 0 || ratio > best_ratio + kEps || (ratio > best_ratio - kEps && leg < c(t.back(), best) - kEps)) {
+        best = j;
+        best_ratio = ratio;
+      }
+    }
+    used[best] = 1;
+    t.push_back(best);
+  }
+  return t;
+}
+
+// Arrival times along a path, the latency of its first k+1 positions, and the weight from
+// position k on: what a move that changes only a window of positions needs.
+struct PathTimes {
+  std::vector<double> arrive, prefix, weight_from;
+  void of(const Legs& c, const std::vector<double>& w, const std::vector<int>& t) {
+    const size_t n = t.size();
+    arrive.assign(n, 0.0);
+    prefix.assign(n, 0.0);
+    weight_from.assign(n + 1, 0.0);
+    for (size_t k = 1; k < n; ++k) {
+      arrive[k] = arrive[k - 1] + c(t[k - 1], t[k]);
+      prefix[k] = prefix[k - 1] + w[t[k]] * arrive[k];
+    }
+    for (size_t k = n; k-- > 0;) weight_from[k] = weight_from[k + 1] + w[t[k]];
+  }
+};
+
+// The latency of t with positions lo..hi (lo >= 1) replaced by `window`, a reordering of the
+// same nodes: the prefix is unchanged, the window is walked, and every node after it arrives
+// later (or sooner) by the same shift.
+double latency_with_window(const Legs& c, const std::vector<double>& w, const std::vector<int>& t, const PathTimes& pt,
+                           int lo, int hi, const std::vector<int>& window) {
+  double clock = pt.arrive[lo - 1], sum = pt.prefix[lo - 1];
+  int prev = t[lo - 1];
+  for (int v : window) {
+    clock += c(prev, v);
+    sum += w[v] * clock;
+    prev = v;
+  }
+  const int n = static_cast<int>(t.size());
+  if (hi + 1 < n) {
+    const double shift = clock + c(prev, t[hi + 1]) - pt.arrive[hi + 1];
+    sum += (pt.prefix[n - 1] - pt.prefix[hi]) + shift * pt.weight_from[hi + 1];
+  }
+  return sum;
+}
+
+// Or-opt segment moves (1-3 nodes, orientation kept) and 2-opt reversals. A move changes the
+// arrival time of every node after it, so there is no constant-time delta as for the length;
+// each is costed over the window of positions it reorders (latency_with_window). Every
+// improving move found in a sweep is taken; sweeps repeat until none improves.
+void latency_local_search(const Legs& c, const std::vector<double>& w, std::vector<int>& t, double& value) {
+  const int n = static_cast<int>(t.size());
+  PathTimes pt;
+  pt.of(c, w, t);
+  std::vector<int> window;
+  window.reserve(n);
+  auto take = [&](int lo, double v) {
+    std::copy(window.begin(), window.end(), t.begin() + lo);
+    value = v;
+    pt.of(c, w, t);
+  };
+  for (bool improved = true; improved;) {
+    improved = false;
+    for (int len = 1; len <= 3; ++len)
+      for (int i = 1; i + len - 1 < n; ++i) {
+        const int j = i + len - 1;
+        for (int k = 0; k < n; ++k) {
+          if (k >= i - 1 && k <= j) continue;
+          window.clear();
+          int lo, hi;
+          if (k > j) {  // the segment moves forward, behind t[k]
+            lo = i;
+            hi = k;
+            window.insert(window.end(), t.begin() + j + 1, t.begin() + k + 1);
+            window.insert(window.end(), t.begin() + i, t.begin() + j + 1);
+          } else {  // backward, behind t[k]
+            lo = k + 1;
+            hi = j;
+            window.insert(window.end(), t.begin() + i, t.begin() + j + 1);
+            window.insert(window.end(), t.begin() + k + 1, t.begin() + i);
+          }
+          const double v = latency_with_window(c, w, t, pt, lo, hi, window);
+          if (v < value - kEps) {
+            take(lo, v);
+            improved = true;
+          }
+        }
+      }
+    for (int i = 1; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        window.assign(t.rbegin() + (n - 1 - j), t.rbegin() + (n - i));
+        const double v = latency_with_window(c, w, t, pt, i, j, window);
+        if (v < value - kEps) {
+          take(i, v);
+          improved = true;
+        }
+      }
+  }
+  value = latency_of(c, w, t);  // the sum in one pass, free of the updates' rounding
+}
+
 }  // namespace
+
+double open_tour_latency(const Eigen::MatrixXd& cost, const Eigen::VectorXd& weight, const std::vector<int>& order) {
+  const std::vector<double> w(weight.data(), weight.data() + weight.size());
+  return latency_of(Legs(cost), w, order);
+}
+
+AtspTour solve_open_latency_tour(const Eigen::MatrixXd& cost, const Eigen::VectorXd& weight, const AtspOptions& options) {
+  if (cost.rows() != cost.cols() || cost.rows() == 0)
+    throw std::invalid_argument("solve_open_latency_tour: the cost matrix is " + std::to_string(cost.rows()) + "x" +
+                                std::to_string(cost.cols()) + ", expected square and non-empty");
+  if (weight.size() != cost.rows())
+    throw std::invalid_argument("solve_open_latency_tour: " + std::to_string(weight.size()) + " weights for " +
+                                std::to_string(cost.rows()) + " nodes");
+  for (Eigen::Index i = 1; i < weight.size(); ++i)
+    if (!std::isfinite(weight[i]) || weight[i] < 0)
+      throw std::invalid_argument("solve_open_latency_tour: weight " + std::to_string(i) + " is " +
+                                  std::to_string(weight[i]) + ", expected finite and >= 0");
+  const Legs c(cost);
+  std::vector<double> w(weight.data(), weight.data() + weight.size());
+  w[0] = 0.0;
+  const int n = c.size();
+  if (n - 1 <= std::min(options.exact_max, 16)) return held_karp_latency(c, w);
+  std::vector<int> best = ratio_start(c, w);
+  double best_value = latency_of(c, w, best);
+  latency_local_search(c, w, best, best_value);
+  std::mt19937_64 rng(options.seed);
+  for (int r = 0; r < options.restarts && n >= 5; ++r) {
+    std::vector<int> t = double_bridge(best, rng);
+    double v = latency_of(c, w, t);
+    latency_local_search(c, w, t, v);
+    if (v < best_value - kEps) {
+      best = std::move(t);
+      best_value = v;
+    }
+  }
+  AtspTour out;
+  out.order = std::move(best);
+  out.cost = best_value;
+  return out;
+}
 
 double open_tour_cost(const Eigen::MatrixXd& cost, const std::vector<int>& order) {
   return tour_cost(Legs(cost), order);

@@ -226,7 +226,14 @@ TourPlan ExplorationTour::plan(const OccupancyMap& map, const Pose& pose, const 
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       if (i != j) cost(i + 1, j + 1) = leg(clusters[i].representative, clusters[j].representative);
-  const AtspTour tour = solve_open_atsp(cost, options_.atsp);
+  AtspTour tour;
+  if (options_.objective == TourObjective::latency) {
+    Eigen::VectorXd weight = Eigen::VectorXd::Zero(n + 1);
+    for (int j = 0; j < n; ++j) weight[j + 1] = std::max(0.0, nodes[clusters[j].representative].information);
+    tour = solve_open_latency_tour(cost, weight, options_.atsp);
+  } else {
+    tour = solve_open_atsp(cost, options_.atsp);
+  }
   plan.clusters = n;
 
   // Local refinement over the first clusters of the tour (near ones only, the first always),

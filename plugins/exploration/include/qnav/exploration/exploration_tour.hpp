@@ -61,12 +61,19 @@ struct LayeredPath {
 LayeredPath cheapest_layered_path(const std::vector<int>& sizes, const std::function<double(int j)>& start_cost,
                                   const std::function<double(int layer, int from, int to)>& edge_cost);
 
+// What the global tour minimises. time: its length in seconds (FUEL: the exploration ends
+// soonest). latency: the clusters' IG-weighted arrival times (atsp.hpp: open_tour_latency),
+// so a near cluster that sees much goes before a nearer one that sees little; the area under
+// the explored-volume curve is what this objective maximises.
+enum class TourObjective { time, latency };
+
 // The defaults are FUEL's rules, as the fuel_tour plugin's; configs/exploration/tour.yaml turns
 // on the turn in place and a gain ratio of 0.7 (docs/exploration.md).
 struct ExplorationTourOptions {
   SafePathOptions path;             // the lattice (and its unknown-space cost) for lengths between viewpoints
   TourCostOptions cost;
   AtspOptions atsp;
+  TourObjective objective = TourObjective::time;
   int refine_clusters = 3;          // clusters of the tour whose viewpoints are refined locally
   double refine_radius = 5.0;       // ... only those whose tour viewpoint is this close, m (the first always)
   double min_candidate_distance = 0.75;  // viewpoints closer to the drone only when a cluster has no other, m
