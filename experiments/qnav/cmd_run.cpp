@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "commands.hpp"
@@ -159,12 +160,15 @@ std::string load_matching_dataset(const fs::path& dir, const std::string& file, 
 void help_explore() {
   std::cout << "usage: qnav explore CONFIG [CONFIG ...] [--out DIR] [key.path=value ...]\n\n"
                "The exploration benchmark. For each config, from the first episode's start of every\n"
-               "scene of the dataset split, the pipeline flies with no goal (stop_criterion may be\n"
+               "scene of the dataset split (the first explore.starts_per_scene episodes' starts), the\n"
+               "pipeline flies with no goal (stop_criterion may be\n"
                "null) until explore.max_path_length metres are flown, and the fraction of the scene's\n"
                "reachable free space that its occupancy map knows is recorded after every frame.\n"
-               "Writes DIR/curves.csv (config, scene, metres, fraction), DIR/exploration.png (mean\n"
-               "curves) and DIR/summary.md (normalised area under each mean curve, fractions at a\n"
-               "quarter, half and all of the distance, how the runs ended). Overrides apply to every config.\n"
+               "Writes DIR/curves.csv (config, scene, start, metres, fraction), DIR/exploration.png\n"
+               "(mean curves) and DIR/summary.md (normalised area under each mean curve with a 95%\n"
+               "interval from resampling scenes, fractions at a quarter, half and all of the distance,\n"
+               "each config's paired AUC difference from the first, how the runs ended). Overrides\n"
+               "apply to every config.\n"
                "Default folder: explore.out, else results/explore_<config names>.\n";
 }
 
@@ -180,8 +184,16 @@ int run_explore(const Args& args) {
   std::ostringstream table;
   bool header = false;
   std::ostringstream csv;
-  csv << "config,scene,metres,fraction\n";
+  csv << "config,scene,start,metres,fraction\n";
   std::ostringstream endings, oracles;
+  int resamples = 0;
+  std::uint64_t seed = 0;
+  auto interval = [](double value, double low, double high, int resamples_used, bool sign = false) {
+    std::ostringstream os;
+    os << std::fixed << std::setprecision(3) << (sign ? std::showpos : std::noshowpos) << value << std::noshowpos;
+    if (resamples_used > 0) os << " [" << low << ", " << high << "]";
+    return os.str();
+  };
   for (const auto& file : files) {
     const Config config = Config::load(file, overrides);
     const auto owned = Pipeline::build(config, PluginRegistry::global());
@@ -197,7 +209,10 @@ int run_explore(const Args& args) {
     eo.max_path_length = s.explore.max_path_length;
     eo.max_decisions = s.explore.max_decisions;
     eo.max_scenes = s.explore.max_scenes;
+    eo.starts_per_scene = s.explore.starts_per_scene;
     eo.pictures = s.explore.pictures;
+    resamples = s.explore.bootstrap_resamples;
+    seed = static_cast<std::uint64_t>(s.seed);
     if (max_distance > 0 && max_distance != eo.max_path_length)
       return fail(file + ": explore.max_path_length differs between the configs; curves must share one axis");
     max_distance = eo.max_path_length;
@@ -211,21 +226,39 @@ int run_explore(const Args& args) {
     for (const auto& c : m.curves) {
       collisions += c.termination.rfind("collision", 0) == 0;
       errors += c.termination.rfind("error", 0) == 0;
-      for (const auto& [d, f] : c.points) csv << label << "," << c.scene_id << "," << d << "," << f << "\n";
-      endings << "- " << label << " / " << c.scene_id << ": " << c.termination << " (" << c.explorable_voxels
+      for (const auto& [d, f] : c.points)
+        csv << label << "," << c.scene_id << "," << c.episode_id << "," << d << "," << f << "\n";
+      endings << "- " << label << " / " << c.scene_id << " from " << c.episode_id << ": " << c.termination << " ("
+              << c.explorable_voxels
               << " free voxels, " << std::fixed << std::setprecision(1) << c.wall_seconds << " s)\n";
     }
     if (!header) {
-      table << "| config | scenes | AUC | explored at " << max_distance / 4 << " m | at " << max_distance / 2 << " m | at "
-            << max_distance << " m | collisions | errors |\n|---|---|---|---|---|---|---|---|\n";
+      table << "| config | scenes | runs | AUC [95% CI, scenes resampled] | explored at " << max_distance / 4
+            << " m | at " << max_distance / 2 << " m | at " << max_distance
+            << " m | collisions | errors |\n|---|---|---|---|---|---|---|---|---|\n";
       header = true;
     }
     auto at = [&](double d) { return mean.empty() ? 0.0 : mean[std::min(mean.size() - 1, static_cast<size_t>(std::lround(d / 0.1)))]; };
-    table << "| " << label << " | " << m.curves.size() << " | " << std::fixed << std::setprecision(3)
-          << area_under_curve(mean, 0.1) << " | " << at(max_distance / 4) << " | " << at(max_distance / 2) << " | "
-          << at(max_distance) << " | "
-          << collisions << " | " << errors << " |\n";
+    const AreaInterval auc = scene_bootstrap_area(m.curves, max_distance, 0.1, resamples, seed);
+    table << "| " << label << " | " << auc.scenes << " | " << m.curves.size() << " | "
+          << interval(area_under_curve(mean, 0.1), auc.low, auc.high, resamples) << " | " << std::fixed
+          << std::setprecision(3) << at(max_distance / 4) << " | " << at(max_distance / 2) << " | " << at(max_distance)
+          << " | " << collisions << " | " << errors << " |\n";
     methods.push_back(std::move(m));
+  }
+  // Every config against the first, over the same starts: the differences between configs are
+  // far narrower than each AUC's own interval, since a scene's layout moves both alike.
+  std::ostringstream paired;
+  if (methods.size() > 1) {
+    paired << "\n## Against " << methods.front().label
+           << " (the same starts; per scene the mean AUC difference, scenes resampled)\n\n"
+              "| config | AUC difference [95% CI] | scenes better / worse |\n|---|---|---|\n";
+    for (size_t k = 1; k < methods.size(); ++k) {
+      const PairedAreaInterval d =
+          paired_scene_bootstrap_area(methods[k].curves, methods.front().curves, max_distance, 0.1, resamples, seed);
+      paired << "| " << methods[k].label << " | " << interval(d.value, d.low, d.high, resamples, true) << " | "
+             << d.better << " / " << d.worse << " |\n";
+    }
   }
   if (out.empty()) {
     std::string name = "explore";
@@ -234,21 +267,26 @@ int run_explore(const Args& args) {
   }
   fs::create_directories(out);
   write_text(fs::path(out) / "curves.csv", csv.str());
-  for (const auto& m : methods)
+  for (const auto& m : methods) {
+    std::set<std::string> drawn;  // scenes: the first start keeps the one-start name, further ones add their episode
     for (const auto& c : m.curves)
       if (!c.picture.empty()) {
         fs::create_directories(fs::path(out) / "pictures");
-        write_png(fs::path(out) / "pictures" / (m.label + "_" + c.scene_id + ".png"), c.picture);
+        const bool first = drawn.insert(c.scene_id).second;
+        write_png(fs::path(out) / "pictures" /
+                      (m.label + "_" + c.scene_id + (first ? "" : "_" + c.episode_id) + ".png"),
+                  c.picture);
       }
+  }
   write_png(fs::path(out) / "exploration.png", plot_exploration(methods, max_distance));
   std::ostringstream md;
   md << "# qnav explore\n\nExplored fraction of each scene's reachable free space (ground truth voxels at the map\n"
         "resolution) known to the online map, against metres flown; AUC: normalised area under the mean\n"
         "curve over [0, " << max_distance << "] m (a run that ended early keeps its last value).\n\n"
-     << table.str() << (oracles.str().empty() ? "" : "\n" + oracles.str())
+     << table.str() << (oracles.str().empty() ? "" : "\n" + oracles.str()) << paired.str()
      << "\n## How the runs ended\n\n" << endings.str();
   write_text(fs::path(out) / "summary.md", md.str());
-  std::cout << table.str() << (oracles.str().empty() ? "" : "\n" + oracles.str()) << "\nresults: " << out
+  std::cout << table.str() << (oracles.str().empty() ? "" : "\n" + oracles.str()) << paired.str() << "\nresults: " << out
             << "/summary.md, " << out << "/curves.csv, " << out << "/exploration.png\n";
   return 0;
 }

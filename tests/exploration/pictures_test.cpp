@@ -73,9 +73,10 @@ TEST(MapPicture, DrawsThePolicysTourInOrder) {
   EXPECT_EQ(count_pixels(draw_map_picture(map, nodes, 0, {}, pose, o, nullptr, &empty), orange), 0);
 }
 
-ExplorationCurve curve(std::vector<std::pair<double, double>> pts) {
+ExplorationCurve curve(std::vector<std::pair<double, double>> pts, std::string scene = "s") {
   ExplorationCurve c;
   c.points = std::move(pts);
+  c.scene_id = std::move(scene);
   return c;
 }
 
@@ -93,9 +94,43 @@ TEST(ExplorationCurves, StepwiseFractionsMeansAndArea) {
   // Trapezoids over [0, 2]: (0.2 + 0.3) / 2 + (0.3 + 0.6) / 2 = 0.7, normalised by 2 m.
   EXPECT_DOUBLE_EQ(area_under_curve(mean, 1.0), 0.35);
   EXPECT_DOUBLE_EQ(area_under_curve(std::vector<double>(5, 1.0), 0.5), 1.0);
+  // The mean curve's area is the mean of the runs' areas.
+  EXPECT_NEAR(run_area(a, 2.0, 1.0), (0.2 + 0.4) / 2.0, 1e-12);
+  EXPECT_NEAR(0.5 * (run_area(a, 2.0, 1.0) + run_area(b, 2.0, 1.0)), area_under_curve(mean, 1.0), 1e-12);
   const ImageRGB plot = plot_exploration({{"a", {a}}, {"b", {b}}}, 2.0);
   EXPECT_EQ(plot.width, 800);
   EXPECT_GT(count_pixels(plot, reddish), 100);  // the first method's curve and label
+}
+
+TEST(ExplorationCurves, TheIntervalsResampleScenesWithTheirRuns) {
+  // Flat curves: a run's area is its fraction. Scene s0 has two runs (0.2, 0.4), s1 one (0.9).
+  auto flat = [](double f, const char* scene) { return curve({{0.0, f}, {2.0, f}}, scene); };
+  const std::vector<ExplorationCurve> runs{flat(0.2, "s0"), flat(0.4, "s0"), flat(0.9, "s1")};
+  const AreaInterval one = scene_bootstrap_area(runs, 2.0, 0.5, 4000, 3);
+  EXPECT_EQ(one.scenes, 2);
+  EXPECT_NEAR(one.value, 0.5, 1e-12);  // the mean over the three runs
+  // The resampled means are 0.3 (s0 twice), 0.9 (s1 twice) or 0.5 (one of each): the interval
+  // spans the extremes, and a scene's runs are never split (0.2 or 0.4 alone never appear).
+  EXPECT_NEAR(one.low, 0.3, 1e-12);
+  EXPECT_NEAR(one.high, 0.9, 1e-12);
+  EXPECT_EQ(scene_bootstrap_area(runs, 2.0, 0.5, 4000, 3).low, one.low);  // seeded
+  // Paired: a config 0.1 better on s0 and 0.3 worse on s1; a scene only b has is left out.
+  const std::vector<ExplorationCurve> better{flat(0.4, "s0"), flat(0.6, "s1")};
+  const std::vector<ExplorationCurve> base{flat(0.3, "s0"), flat(0.9, "s1"), flat(0.5, "s2")};
+  const PairedAreaInterval d = paired_scene_bootstrap_area(better, base, 2.0, 0.5, 4000, 3);
+  EXPECT_EQ(d.scenes, 2);
+  EXPECT_EQ(d.better, 1);
+  EXPECT_EQ(d.worse, 1);
+  EXPECT_NEAR(d.value, (0.1 - 0.3) / 2.0, 1e-12);
+  EXPECT_NEAR(d.low, -0.3, 1e-12);
+  EXPECT_NEAR(d.high, 0.1, 1e-12);
+  // Identical configs differ by exactly nothing.
+  const PairedAreaInterval same = paired_scene_bootstrap_area(base, base, 2.0, 0.5, 100, 1);
+  EXPECT_EQ(same.value, 0.0);
+  EXPECT_EQ(same.low, 0.0);
+  EXPECT_EQ(same.high, 0.0);
+  EXPECT_EQ(same.better + same.worse, 0);
+  EXPECT_EQ(scene_bootstrap_area({}, 2.0, 0.5, 100, 1).scenes, 0);
 }
 
 }  // namespace

@@ -311,6 +311,24 @@ TEST(Exploration, CurvesGrowWithDistanceAndRepeat) {
   EXPECT_GT(unseen, 1000u);
 }
 
+TEST(Exploration, FliesFromTheFirstStartsOfEachScene) {
+  TinyDataset& t = tiny();
+  ASSERT_GE(t.dataset.episodes.size(), 2u);
+  ASSERT_EQ(t.dataset.episodes[0].scene_id, t.dataset.episodes[1].scene_id);
+  ExplorationOptions o;
+  o.max_path_length = 1.0;
+  o.progress = false;
+  o.starts_per_scene = 2;
+  Built b(compose("exploration/viewpoints.yaml", t.root));
+  const std::vector<ExplorationCurve> runs = run_exploration(*b.pipeline, t.dataset, o);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].episode_id, t.dataset.episodes[0].episode_id);
+  EXPECT_EQ(runs[1].episode_id, t.dataset.episodes[1].episode_id);
+  EXPECT_EQ(runs[1].scene_id, runs[0].scene_id);
+  o.starts_per_scene = 0;
+  EXPECT_THROW(run_exploration(*b.pipeline, t.dataset, o), ConfigError);
+}
+
 TEST(Evaluation, EnvironmentErrorIsRecordedAndTheRestFinish) {
   TinyDataset& t = tiny();
   ASSERT_GE(t.dataset.episodes.size(), 2u);

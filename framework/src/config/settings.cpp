@@ -101,8 +101,16 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<double>("max_path_length", 40.0, "each exploration run ends once this far has been flown, m").range(0.5, 10000),
         param<int>("max_decisions", 300, "... or after this many decisions").range(1, 100000),
         param<int>("max_scenes", 0, "explore at most this many scenes (0 = every scene of the split)").at_least(0),
+        param<int>("starts_per_scene", 1,
+                   "fly from the starts of the first this many episodes of each scene (more runs, a narrower "
+                   "interval on the AUC)")
+            .range(1, 1000),
+        param<int>("bootstrap_resamples", 2000,
+                   "resamples of the scenes for the AUC's 95% interval and the paired differences (0: none)")
+            .range(0, 1000000),
         param<bool>("pictures", true,
-                    "write pictures/<config>_<scene>.png: the flown path over the plan and the free space never observed")}},
+                    "write pictures/<config>_<scene>.png (and <config>_<scene>_<episode>.png for further starts): "
+                    "the flown path over the plan and the free space never observed")}},
       {"memory",
        {param<int>("frame_stride", MemoryOptions{}.frame_stride,
                    "also perceive every n-th frame along a flight (0: only the frame of each decision)")
@@ -291,6 +299,8 @@ Settings Settings::from_config(const Config& config) {
   s.explore.max_path_length = ex.get_double("max_path_length");
   s.explore.max_decisions = ex.get_int("max_decisions");
   s.explore.max_scenes = ex.get_int("max_scenes");
+  s.explore.starts_per_scene = ex.get_int("starts_per_scene");
+  s.explore.bootstrap_resamples = ex.get_int("bootstrap_resamples");
   const Params mem = section("memory");
   s.memory.frame_stride = mem.get_int("frame_stride");
   s.memory.observation_similarity = mem.get_double("observation_similarity");

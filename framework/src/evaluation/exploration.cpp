@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cstring>
 #include <map>
+#include <random>
+#include <tuple>
 #include <set>
 #include <opencv2/imgproc.hpp>
 
@@ -61,15 +63,19 @@ class ExplorationRecorder final : public NavigationObserver {
 std::vector<ExplorationCurve> run_exploration(Pipeline& p, const Dataset& dataset, const ExplorationOptions& opt) {
   if (!p.environment) throw ConfigError("pipeline.environment: exploration needs an environment");
   if (!p.occupancy_map) throw ConfigError("pipeline.occupancy_map: exploration is measured on the map");
-  // The first episode of each scene gives the start.
+  if (opt.starts_per_scene < 1)
+    throw ConfigError("explore.starts_per_scene: " + std::to_string(opt.starts_per_scene) + ", expected at least 1");
+  // The first episodes of each scene give the starts, scene by scene in the dataset's order.
+  std::vector<std::string> scenes;
+  std::map<std::string, std::vector<const Episode*>> by_scene;
+  for (const auto& e : dataset.episodes) {
+    auto& list = by_scene[e.scene_id];
+    if (list.empty()) scenes.push_back(e.scene_id);
+    if (static_cast<int>(list.size()) < opt.starts_per_scene) list.push_back(&e);
+  }
+  if (opt.max_scenes > 0 && static_cast<int>(scenes.size()) > opt.max_scenes) scenes.resize(opt.max_scenes);
   std::vector<const Episode*> starts;
-  std::map<std::string, bool> seen;
-  for (const auto& e : dataset.episodes)
-    if (!seen[e.scene_id]) {
-      seen[e.scene_id] = true;
-      starts.push_back(&e);
-    }
-  if (opt.max_scenes > 0 && static_cast<int>(starts.size()) > opt.max_scenes) starts.resize(opt.max_scenes);
+  for (const auto& scene : scenes) starts.insert(starts.end(), by_scene[scene].begin(), by_scene[scene].end());
   NavigatorOptions nav;
   nav.step_limit = opt.max_decisions;
   nav.max_path_length = opt.max_path_length;
@@ -80,6 +86,7 @@ std::vector<ExplorationCurve> run_exploration(Pipeline& p, const Dataset& datase
   for (const Episode* e : starts) {
     ExplorationCurve curve;
     curve.scene_id = e->scene_id;
+    curve.episode_id = e->episode_id;
     const auto t0 = std::chrono::steady_clock::now();
     ExplorationRecorder recorder(*p.environment, curve);
     Pose final_pose = e->start;
@@ -104,7 +111,7 @@ std::vector<ExplorationCurve> run_exploration(Pipeline& p, const Dataset& datase
       }
     }
     curve.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (opt.progress) progress.tick(e->scene_id + ": " + curve.termination);
+    if (opt.progress) progress.tick(e->scene_id + " from " + e->episode_id + ": " + curve.termination);
     out.push_back(std::move(curve));
   }
   if (opt.progress) progress.finish();
@@ -136,6 +143,102 @@ double area_under_curve(const std::vector<double>& mean, double step) {
   double area = 0.0;
   for (size_t i = 1; i < mean.size(); ++i) area += 0.5 * (mean[i - 1] + mean[i]) * step;
   return area / (step * static_cast<double>(mean.size() - 1));
+}
+
+double run_area(const ExplorationCurve& c, double max_distance, double step) {
+  return area_under_curve(mean_curve({c}, max_distance, step), step);
+}
+
+namespace {
+
+// Per scene (first-seen order): the AUCs of its runs.
+std::vector<std::pair<std::string, std::vector<double>>> areas_by_scene(const std::vector<ExplorationCurve>& runs,
+                                                                        double max_distance, double step) {
+  std::vector<std::pair<std::string, std::vector<double>>> out;
+  std::map<std::string, size_t> index;
+  for (const auto& c : runs) {
+    auto [it, fresh] = index.emplace(c.scene_id, out.size());
+    if (fresh) out.push_back({c.scene_id, {}});
+    out[it->second].second.push_back(run_area(c, max_distance, step));
+  }
+  return out;
+}
+
+double mean_of(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+// The 2.5 and 97.5 percentiles of `samples` (sorted in place).
+std::pair<double, double> percentile_95(std::vector<double>& samples) {
+  if (samples.empty()) return {0.0, 0.0};
+  std::sort(samples.begin(), samples.end());
+  auto at = [&](double q) {
+    const double pos = q * static_cast<double>(samples.size() - 1);
+    const size_t i = static_cast<size_t>(pos);
+    const double f = pos - static_cast<double>(i);
+    return i + 1 < samples.size() ? samples[i] * (1 - f) + samples[i + 1] * f : samples[i];
+  };
+  return {at(0.025), at(0.975)};
+}
+
+}  // namespace
+
+AreaInterval scene_bootstrap_area(const std::vector<ExplorationCurve>& runs, double max_distance, double step,
+                                  int resamples, std::uint64_t seed) {
+  const auto scenes = areas_by_scene(runs, max_distance, step);
+  AreaInterval out;
+  out.scenes = static_cast<int>(scenes.size());
+  if (scenes.empty()) return out;
+  std::vector<double> all;
+  for (const auto& [id, areas] : scenes) all.insert(all.end(), areas.begin(), areas.end());
+  out.value = mean_of(all);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, scenes.size() - 1);
+  std::vector<double> samples;
+  for (int r = 0; r < resamples; ++r) {
+    double sum = 0.0;
+    size_t count = 0;
+    for (size_t k = 0; k < scenes.size(); ++k) {
+      const auto& areas = scenes[pick(rng)].second;
+      for (double a : areas) sum += a;
+      count += areas.size();
+    }
+    samples.push_back(sum / static_cast<double>(count));
+  }
+  std::tie(out.low, out.high) = percentile_95(samples);
+  return out;
+}
+
+PairedAreaInterval paired_scene_bootstrap_area(const std::vector<ExplorationCurve>& a,
+                                               const std::vector<ExplorationCurve>& b, double max_distance,
+                                               double step, int resamples, std::uint64_t seed) {
+  std::map<std::string, double> mean_b;
+  for (const auto& [id, areas] : areas_by_scene(b, max_distance, step)) mean_b[id] = mean_of(areas);
+  std::vector<double> diffs;
+  PairedAreaInterval out;
+  for (const auto& [id, areas] : areas_by_scene(a, max_distance, step)) {
+    const auto it = mean_b.find(id);
+    if (it == mean_b.end()) continue;
+    const double d = mean_of(areas) - it->second;
+    diffs.push_back(d);
+    out.better += d > 0;
+    out.worse += d < 0;
+  }
+  out.scenes = static_cast<int>(diffs.size());
+  if (diffs.empty()) return out;
+  out.value = mean_of(diffs);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, diffs.size() - 1);
+  std::vector<double> samples;
+  for (int r = 0; r < resamples; ++r) {
+    double sum = 0.0;
+    for (size_t k = 0; k < diffs.size(); ++k) sum += diffs[pick(rng)];
+    samples.push_back(sum / static_cast<double>(diffs.size()));
+  }
+  std::tie(out.low, out.high) = percentile_95(samples);
+  return out;
 }
 
 ImageRGB plot_exploration(const std::vector<LabelledCurves>& methods, double max_distance) {

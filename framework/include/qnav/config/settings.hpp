@@ -95,6 +95,8 @@ struct ExploreSettings {
   double max_path_length = 40.0;
   int max_decisions = 300;
   int max_scenes = 0;
+  int starts_per_scene = 1;
+  int bootstrap_resamples = 2000;
   bool pictures = true;  // pictures/<config>_<scene>.png
 };
 
