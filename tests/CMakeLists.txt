@@ -35,6 +35,7 @@ add_executable(qnav_tests
   perception_report_test.cpp
   success_test.cpp
   oracle_recognition_test.cpp
+  oracle_gain_test.cpp
   memory/memory_graph_test.cpp
   memory/navigator_test.cpp
   memory/perception_plugins_test.cpp

@@ -1,11 +1,14 @@
-// Docs that cannot go stale: the config reference is regenerated and compared, and the
-// "write a plugin" walkthrough must quote the out-of-tree example that the slow test builds.
+// Docs that cannot go stale: the config reference is regenerated and compared, the
+// "write a plugin" walkthrough must quote the out-of-tree example that the slow test builds,
+// and every shipped config composes and passes the parameter checks.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <regex>
 #include <set>
 
+#include "qnav/config/config.hpp"
+#include "qnav/pipeline.hpp"
 #include "qnav/plugin/registry.hpp"
 #include "qnav/reference.hpp"
 #include "test_util.hpp"
@@ -26,6 +29,25 @@ TEST(Docs, ConfigReferenceMatchesTheDeclarations) {
                                      "docs/config_reference.md";
   // Every plugin in the product folder is documented.
   for (const auto* p : reg.list()) EXPECT_NE(committed.find("`" + p->type + "`"), std::string::npos) << p->type;
+}
+
+TEST(Docs, EveryShippedConfigComposesAndPassesTheChecks) {
+  // What `qnav config show` checks for each: the defaults chain, every section's keys and every
+  // stage's parameters against their declarations. A renamed key or plugin breaks here, not in
+  // a user's run.
+  qnav::PluginRegistry reg({QNAV_BUILD_PLUGIN_DIR});
+  int checked = 0;
+  for (const auto& e : fs::recursive_directory_iterator(kSource / "configs")) {
+    if (e.path().extension() != ".yaml") continue;
+    try {
+      const qnav::Config config = qnav::Config::load(e.path().string(), {});
+      qnav::Pipeline::check(config, reg);
+      ++checked;
+    } catch (const std::exception& ex) {
+      ADD_FAILURE() << e.path() << ": " << ex.what();
+    }
+  }
+  EXPECT_GE(checked, 25);
 }
 
 TEST(Docs, WritePluginWalkthroughQuotesTheExampleVerbatim) {

@@ -78,6 +78,7 @@ GroundTruth::~GroundTruth() = default;
 std::vector<Eigen::Vector3d> GroundTruth::explorable_space(const Eigen::Vector3d&) const { return {}; }
 InstanceImage GroundTruth::instance_image(const Pose&) const { return {}; }
 InstanceImage GroundTruth::goal_instance_image() const { return {}; }
+DepthImage GroundTruth::depth_image(const Pose&) const { return {}; }
 
 const ObjectInstance* GroundTruth::instance(int id) const {
   for (const auto& i : instances())

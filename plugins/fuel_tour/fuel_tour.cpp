@@ -5,7 +5,8 @@
 // Shortcut (object-inspection) nodes keep their priority, as greedy_score gives them; nodes
 // outside any cluster (the turn in place) are taken only when no cluster is left, or, with
 // tour_turn_in_place, are a stop of the tour priced by their turn; min_gain_ratio tours only
-// the clusters that see at least that share of the best cluster's IG (docs/exploration.md).
+// the clusters that see at least that share of the best cluster's IG; objective: latency orders
+// the tour by the clusters' IG-weighted arrival times instead of its length (docs/exploration.md).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

@@ -41,6 +41,10 @@ class GroundTruth {
   virtual InstanceImage instance_image(const Pose& pose) const;
   // The same for the current episode's goal image I_g. Empty by default.
   virtual InstanceImage goal_instance_image() const;
+  // The noise-free depth image the camera would take at `pose` (z-depth, as observations;
+  // +Inf where no surface is within the sensor's range): what an oracle of the information
+  // gain sees. Empty when the environment cannot render one (the default).
+  virtual DepthImage depth_image(const Pose& pose) const;
   // Distance from `p` to the nearest surface of the scene, metres.
   virtual double clearance(const Eigen::Vector3d& p) const = 0;
   // Distance from `p` to the goal instance's box, metres (the success distance's measure).

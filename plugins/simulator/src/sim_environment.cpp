@@ -122,6 +122,12 @@ InstanceImage SimGroundTruth::instance_image(const Pose& pose) const {
   return ids;
 }
 
+DepthImage SimGroundTruth::depth_image(const Pose& pose) const {
+  DepthImage depth;
+  env_.current().renderer->render(pose, env_.options_.camera, nullptr, &depth, nullptr);
+  return depth;
+}
+
 // The goal image was rendered with the same camera at the episode's goal camera pose.
 InstanceImage SimGroundTruth::goal_instance_image() const { return instance_image(env_.episode_.goal_camera_pose); }
 

@@ -70,6 +70,7 @@ class SimGroundTruth final : public GroundTruth {
   int visible_pixels(int id, const Pose& pose) const override;
   InstanceImage instance_image(const Pose& pose) const override;
   InstanceImage goal_instance_image() const override;
+  DepthImage depth_image(const Pose& pose) const override;
   double clearance(const Eigen::Vector3d& p) const override;
   std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d& from) const override;
   double success_yaw(const Eigen::Vector3d& p) const override;
