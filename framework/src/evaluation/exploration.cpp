@@ -170,9 +170,24 @@ double mean_of(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
-// The 2.5 and 97.5 percentiles of `samples` (sorted in place).
-std::pair<double, double> percentile_95(std::vector<double>& samples) {
-  if (samples.empty()) return {0.0, 0.0};
+// The 2.5 and 97.5 percentiles of the mean of `groups` (each a sum over its runs and their
+// count) when the groups are resampled with replacement, `resamples` times.
+std::pair<double, double> resampled_interval(const std::vector<std::pair<double, size_t>>& groups, int resamples,
+                                             std::uint64_t seed) {
+  if (groups.empty() || resamples <= 0) return {0.0, 0.0};
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, groups.size() - 1);
+  std::vector<double> samples;
+  for (int r = 0; r < resamples; ++r) {
+    double sum = 0.0;
+    size_t count = 0;
+    for (size_t k = 0; k < groups.size(); ++k) {
+      const auto& g = groups[pick(rng)];
+      sum += g.first;
+      count += g.second;
+    }
+    samples.push_back(sum / static_cast<double>(count));
+  }
   std::sort(samples.begin(), samples.end());
   auto at = [&](double q) {
     const double pos = q * static_cast<double>(samples.size() - 1);
@@ -187,27 +202,21 @@ std::pair<double, double> percentile_95(std::vector<double>& samples) {
 
 AreaInterval scene_bootstrap_area(const std::vector<ExplorationCurve>& runs, double max_distance, double step,
                                   int resamples, std::uint64_t seed) {
-  const auto scenes = areas_by_scene(runs, max_distance, step);
   AreaInterval out;
-  out.scenes = static_cast<int>(scenes.size());
-  if (scenes.empty()) return out;
-  std::vector<double> all;
-  for (const auto& [id, areas] : scenes) all.insert(all.end(), areas.begin(), areas.end());
-  out.value = mean_of(all);
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<size_t> pick(0, scenes.size() - 1);
-  std::vector<double> samples;
-  for (int r = 0; r < resamples; ++r) {
-    double sum = 0.0;
-    size_t count = 0;
-    for (size_t k = 0; k < scenes.size(); ++k) {
-      const auto& areas = scenes[pick(rng)].second;
-      for (double a : areas) sum += a;
-      count += areas.size();
-    }
-    samples.push_back(sum / static_cast<double>(count));
+  std::vector<std::pair<double, size_t>> groups;  // per scene: the sum of its runs' AUCs, their count
+  double sum = 0.0;
+  size_t count = 0;
+  for (const auto& [id, areas] : areas_by_scene(runs, max_distance, step)) {
+    double s = 0.0;
+    for (double a : areas) s += a;
+    groups.push_back({s, areas.size()});
+    sum += s;
+    count += areas.size();
   }
-  std::tie(out.low, out.high) = percentile_95(samples);
+  out.scenes = static_cast<int>(groups.size());
+  if (groups.empty()) return out;
+  out.value = sum / static_cast<double>(count);
+  std::tie(out.low, out.high) = resampled_interval(groups, resamples, seed);
   return out;
 }
 
@@ -216,28 +225,22 @@ PairedAreaInterval paired_scene_bootstrap_area(const std::vector<ExplorationCurv
                                                double step, int resamples, std::uint64_t seed) {
   std::map<std::string, double> mean_b;
   for (const auto& [id, areas] : areas_by_scene(b, max_distance, step)) mean_b[id] = mean_of(areas);
-  std::vector<double> diffs;
+  std::vector<std::pair<double, size_t>> diffs;  // per scene: the difference of the means, one sample
   PairedAreaInterval out;
+  double sum = 0.0;
   for (const auto& [id, areas] : areas_by_scene(a, max_distance, step)) {
     const auto it = mean_b.find(id);
     if (it == mean_b.end()) continue;
     const double d = mean_of(areas) - it->second;
-    diffs.push_back(d);
+    diffs.push_back({d, 1});
+    sum += d;
     out.better += d > 0;
     out.worse += d < 0;
   }
   out.scenes = static_cast<int>(diffs.size());
   if (diffs.empty()) return out;
-  out.value = mean_of(diffs);
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<size_t> pick(0, diffs.size() - 1);
-  std::vector<double> samples;
-  for (int r = 0; r < resamples; ++r) {
-    double sum = 0.0;
-    for (size_t k = 0; k < diffs.size(); ++k) sum += diffs[pick(rng)];
-    samples.push_back(sum / static_cast<double>(diffs.size()));
-  }
-  std::tie(out.low, out.high) = percentile_95(samples);
+  out.value = sum / static_cast<double>(diffs.size());
+  std::tie(out.low, out.high) = resampled_interval(diffs, resamples, seed);
   return out;
 }
 

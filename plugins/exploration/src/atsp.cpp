@@ -36,8 +36,11 @@ double tour_cost(const Legs& c, const std::vector<int>& t) {
 }
 
 // Held-Karp over the subsets of {1 .. n-1}: best[mask][j] is the cheapest path from 0 through
-// exactly `mask`, ending at j.
-AtspTour held_karp(const Legs& c) {
+// exactly `mask`, ending at j. With `weight` the objective is the latency (solve_open_latency_tour):
+// a leg flown after reaching exactly `mask` delays every node not in it, so it costs its time ×
+// the weight still unreached, which depends on the mask only, and the recursion stays exact.
+// Without, every leg costs its time (the tour's length).
+AtspTour held_karp(const Legs& c, const std::vector<double>* weight = nullptr) {
   const int m = c.size() - 1;
   AtspTour out;
   out.exact = true;
@@ -46,10 +49,19 @@ AtspTour held_karp(const Legs& c) {
     return out;
   }
   const size_t subsets = size_t{1} << m;
+  std::vector<double> reached;  // the weight of each subset
+  if (weight) {
+    reached.assign(subsets, 0.0);
+    for (size_t mask = 1; mask < subsets; ++mask)
+      reached[mask] = reached[mask & (mask - 1)] + (*weight)[__builtin_ctzll(mask) + 1];
+  }
+  const double total = weight ? reached[subsets - 1] : 1.0;
+  auto factor = [&](size_t mask) { return weight ? total - reached[mask] : 1.0; };
   std::vector<double> best(subsets * m, std::numeric_limits<double>::infinity());
   std::vector<std::int8_t> parent(subsets * m, -1);
-  for (int j = 0; j < m; ++j) best[(size_t{1} << j) * m + j] = c(0, j + 1);
-  for (size_t mask = 1; mask < subsets; ++mask)
+  for (int j = 0; j < m; ++j) best[(size_t{1} << j) * m + j] = c(0, j + 1) * total;
+  for (size_t mask = 1; mask < subsets; ++mask) {
+    const double f = factor(mask);
     for (int j = 0; j < m; ++j) {
       if (!(mask >> j & 1)) continue;
       const double here = best[mask * m + j];
@@ -57,13 +69,14 @@ AtspTour held_karp(const Legs& c) {
       for (int k = 0; k < m; ++k) {
         if (mask >> k & 1) continue;
         const size_t next = mask | (size_t{1} << k);
-        const double v = here + c(j + 1, k + 1);
+        const double v = here + c(j + 1, k + 1) * f;
         if (v < best[next * m + k] - kEps) {
           best[next * m + k] = v;
           parent[next * m + k] = static_cast<std::int8_t>(j);
         }
       }
     }
+  }
   const size_t full = subsets - 1;
   int end = 0;
   for (int j = 1; j < m; ++j)
@@ -176,60 +189,6 @@ double latency_of(const Legs& c, const std::vector<double>& w, const std::vector
     sum += w[t[k]] * clock;
   }
   return sum;
-}
-
-// Held-Karp on the latency: a leg flown after reaching exactly `mask` delays every node not in
-// it, so it adds its time × the weight still unreached, which depends on the mask only; the
-// recursion over (mask, last node) stays exact.
-AtspTour held_karp_latency(const Legs& c, const std::vector<double>& w) {
-  const int m = c.size() - 1;
-  AtspTour out;
-  out.exact = true;
-  if (m <= 0) {
-    out.order = {0};
-    return out;
-  }
-  const size_t subsets = size_t{1} << m;
-  std::vector<double> reached(subsets, 0.0);
-  for (size_t mask = 1; mask < subsets; ++mask)
-    reached[mask] = reached[mask & (mask - 1)] + w[__builtin_ctzll(mask) + 1];
-  const double total = reached[subsets - 1];
-  std::vector<double> best(subsets * m, std::numeric_limits<double>::infinity());
-  std::vector<std::int8_t> parent(subsets * m, -1);
-  for (int j = 0; j < m; ++j) best[(size_t{1} << j) * m + j] = c(0, j + 1) * total;
-  for (size_t mask = 1; mask < subsets; ++mask) {
-    const double unreached = total - reached[mask];
-    for (int j = 0; j < m; ++j) {
-      if (!(mask >> j & 1)) continue;
-      const double here = best[mask * m + j];
-      if (!std::isfinite(here)) continue;
-      for (int k = 0; k < m; ++k) {
-        if (mask >> k & 1) continue;
-        const size_t next = mask | (size_t{1} << k);
-        const double v = here + c(j + 1, k + 1) * unreached;
-        if (v < best[next * m + k] - kEps) {
-          best[next * m + k] = v;
-          parent[next * m + k] = static_cast<std::int8_t>(j);
-        }
-      }
-    }
-  }
-  const size_t full = subsets - 1;
-  int end = 0;
-  for (int j = 1; j < m; ++j)
-    if (best[full * m + j] < best[full * m + end] - kEps) end = j;
-  std::vector<int> rev;
-  size_t mask = full;
-  for (int j = end; j >= 0;) {
-    rev.push_back(j + 1);
-    const int p = parent[mask * m + j];
-    mask &= ~(size_t{1} << j);
-    j = p;
-  }
-  out.order.push_back(0);
-  out.order.insert(out.order.end(), rev.rbegin(), rev.rend());
-  out.cost = latency_of(c, w, out.order);
-  return out;
 }
 
 // The ratio rule: next, the node with the largest weight per second of its leg (Smith's rule
@@ -371,7 +330,11 @@ AtspTour solve_open_latency_tour(const Eigen::MatrixXd& cost, const Eigen::Vecto
   std::vector<double> w(weight.data(), weight.data() + weight.size());
   w[0] = 0.0;
   const int n = c.size();
-  if (n - 1 <= std::min(options.exact_max, 16)) return held_karp_latency(c, w);
+  if (n - 1 <= std::min(options.exact_max, 16)) {
+    AtspTour exact = held_karp(c, &w);
+    exact.cost = latency_of(c, w, exact.order);  // the sum in one pass, free of the recursion's rounding
+    return exact;
+  }
   std::vector<int> best = ratio_start(c, w);
   double best_value = latency_of(c, w, best);
   latency_local_search(c, w, best, best_value);
