@@ -180,6 +180,28 @@ std::vector<int> double_bridge(const std::vector<int>& t, std::mt19937_64& rng) 
   return out;
 }
 
+// Iterated local search: `improve` (which returns the objective of the tour it leaves) from
+// `start`, then `restarts` double-bridge kicks of the best tour, each improved and kept when
+// it is better. Deterministic for options.seed.
+template <class Improve>
+AtspTour iterated_local_search(std::vector<int> start, const AtspOptions& options, Improve improve) {
+  std::vector<int> best = std::move(start);
+  double best_value = improve(best);
+  std::mt19937_64 rng(options.seed);
+  for (int r = 0; r < options.restarts && best.size() >= 5; ++r) {
+    std::vector<int> t = double_bridge(best, rng);
+    const double v = improve(t);
+    if (v < best_value - kEps) {
+      best = std::move(t);
+      best_value = v;
+    }
+  }
+  AtspTour out;
+  out.order = std::move(best);
+  out.cost = best_value;
+  return out;
+}
+
 // ---- Weighted latency (solve_open_latency_tour) ----
 
 double latency_of(const Legs& c, const std::vector<double>& w, const std::vector<int>& t) {
@@ -335,23 +357,11 @@ AtspTour solve_open_latency_tour(const Eigen::MatrixXd& cost, const Eigen::Vecto
     exact.cost = latency_of(c, w, exact.order);  // the sum in one pass, free of the recursion's rounding
     return exact;
   }
-  std::vector<int> best = ratio_start(c, w);
-  double best_value = latency_of(c, w, best);
-  latency_local_search(c, w, best, best_value);
-  std::mt19937_64 rng(options.seed);
-  for (int r = 0; r < options.restarts && n >= 5; ++r) {
-    std::vector<int> t = double_bridge(best, rng);
+  return iterated_local_search(ratio_start(c, w), options, [&](std::vector<int>& t) {
     double v = latency_of(c, w, t);
     latency_local_search(c, w, t, v);
-    if (v < best_value - kEps) {
-      best = std::move(t);
-      best_value = v;
-    }
-  }
-  AtspTour out;
-  out.order = std::move(best);
-  out.cost = best_value;
-  return out;
+    return v;
+  });
 }
 
 double open_tour_cost(const Eigen::MatrixXd& cost, const std::vector<int>& order) {
@@ -365,23 +375,10 @@ AtspTour solve_open_atsp(const Eigen::MatrixXd& cost, const AtspOptions& options
   const Legs c(cost);
   const int n = c.size();
   if (n - 1 <= std::min(options.exact_max, 16)) return held_karp(c);
-  std::vector<int> best = nearest_neighbour(c);
-  local_search(c, best);
-  double best_cost = tour_cost(c, best);
-  std::mt19937_64 rng(options.seed);
-  for (int r = 0; r < options.restarts && n >= 5; ++r) {
-    std::vector<int> t = double_bridge(best, rng);
+  return iterated_local_search(nearest_neighbour(c), options, [&](std::vector<int>& t) {
     local_search(c, t);
-    const double v = tour_cost(c, t);
-    if (v < best_cost - kEps) {
-      best = std::move(t);
-      best_cost = v;
-    }
-  }
-  AtspTour out;
-  out.order = std::move(best);
-  out.cost = best_cost;
-  return out;
+    return tour_cost(c, t);
+  });
 }
 
 }  // namespace qnav::exploration
