@@ -11,15 +11,17 @@
 // unseen walls counts; the difference between this policy and greedy_score on the same nodes is
 // what a perfect IG estimate would buy (docs/exploration.md).
 #include <cmath>
-#include <unordered_set>
+#include <limits>
 
 #include "qnav/config/settings.hpp"
 #include "qnav/error.hpp"
 #include "qnav/exploration/cylinder_sampling.hpp"
+#include "qnav/exploration/frontier.hpp"
 #include "qnav/exploration/plugin_params.hpp"
 #include "qnav/exploration/viewpoint_scoring.hpp"
 #include "qnav/ground_truth.hpp"
 #include "qnav/mapping/depth_endpoints.hpp"
+#include "qnav/mapping/voxel_traversal.hpp"
 #include "qnav/plugin/register.hpp"
 #include "qnav/stages/occupancy_map.hpp"
 #include "qnav/stages/selection_policy.hpp"
@@ -88,20 +90,12 @@ class OracleGain final : public qnav::SelectionPolicy {
     qnav::depth_endpoints(depth, pose, camera_, max_range_, stride_, rays_);
     const double res = map.resolution();
     seen_.clear();
+    // The voxels each ray crosses (the integration's own traversal), its end voxel included.
     auto walk = [&](const Eigen::Vector3d& end) {
-      const Eigen::Vector3d d = end - rays_.origin;
-      const double len = d.norm();
-      const int steps = std::max(1, static_cast<int>(std::ceil(len / (0.5 * res))));
-      Eigen::Vector3i last(INT32_MIN, INT32_MIN, INT32_MIN);
-      for (int k = 1; k <= steps; ++k) {
-        const Eigen::Vector3i key = ((rays_.origin + d * (static_cast<double>(k) / steps)) / res).array().floor().cast<int>();
-        if (key == last) continue;
-        last = key;
-        if (map.voxel_state(key) != qnav::VoxelState::unknown) continue;
-        seen_.insert((static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.x()) & 0x1FFFFF) << 42) |
-                     (static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.y()) & 0x1FFFFF) << 21) |
-                     static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.z()) & 0x1FFFFF));
-      }
+      qnav::traverse_voxels(rays_.origin, end, res, /*include_end=*/true, [&](const Eigen::Vector3i& key) {
+        if (map.voxel_state(key) == qnav::VoxelState::unknown) seen_.insert(key);
+        return true;
+      });
     };
     for (const auto& e : rays_.hits) walk(e);
     for (const auto& e : rays_.clears) walk(e);
@@ -115,7 +109,7 @@ class OracleGain final : public qnav::SelectionPolicy {
   double max_range_;
   qnav::exploration::ViewpointWeights weights_;
   qnav::DepthEndpoints rays_;
-  std::unordered_set<std::uint64_t> seen_;
+  qnav::exploration::KeySet seen_;  // unknown voxels counted for the viewpoint being scored
 };
 
 }  // namespace

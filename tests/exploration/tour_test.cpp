@@ -29,16 +29,37 @@ Eigen::MatrixXd random_costs(int n, std::mt19937_64& rng) {
   return c;
 }
 
-double brute_force(const Eigen::MatrixXd& c) {
-  std::vector<int> rest(c.rows() - 1);
+// The least objective(order) over every open tour from node 0 through n nodes.
+template <class Objective>
+double brute_force_min(int n, Objective objective) {
+  std::vector<int> rest(n - 1);
   std::iota(rest.begin(), rest.end(), 1);
   double best = std::numeric_limits<double>::infinity();
   do {
     std::vector<int> t{0};
     t.insert(t.end(), rest.begin(), rest.end());
-    best = std::min(best, open_tour_cost(c, t));
+    best = std::min(best, objective(t));
   } while (std::next_permutation(rest.begin(), rest.end()));
   return best;
+}
+
+double brute_force(const Eigen::MatrixXd& c) {
+  return brute_force_min(static_cast<int>(c.rows()), [&](const std::vector<int>& t) { return open_tour_cost(c, t); });
+}
+
+// `ratio(trial)` is a local-search result over the optimum on one small instance: never below
+// 1, within 2% on average over the trials and 10% at worst.
+template <class Ratio>
+void expect_near_optimal(int trials, Ratio ratio) {
+  double worst = 0.0, sum = 0.0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const double r = ratio(trial);
+    EXPECT_GE(r, 1.0 - 1e-9) << "trial " << trial;
+    worst = std::max(worst, r);
+    sum += r;
+  }
+  EXPECT_LE(sum / trials, 1.02);
+  EXPECT_LE(worst, 1.10);
 }
 
 bool is_permutation_from_start(const std::vector<int>& order, int n) {
@@ -69,20 +90,13 @@ TEST(Atsp, LocalSearchIsNearOptimalOnSmallInstances) {
   std::mt19937_64 rng(11);
   AtspOptions local;
   local.exact_max = 0;  // force the local search
-  double worst = 0.0, sum = 0.0;
-  const int trials = 20;
-  for (int trial = 0; trial < trials; ++trial) {
+  expect_near_optimal(20, [&](int) {
     const Eigen::MatrixXd c = random_costs(9, rng);
     const AtspTour t = solve_open_atsp(c, local);
-    ASSERT_FALSE(t.exact);
-    ASSERT_TRUE(is_permutation_from_start(t.order, 9));
-    const double ratio = t.cost / brute_force(c);
-    EXPECT_GE(ratio, 1.0 - 1e-9);
-    worst = std::max(worst, ratio);
-    sum += ratio;
-  }
-  EXPECT_LE(sum / trials, 1.02);
-  EXPECT_LE(worst, 1.10);
+    EXPECT_FALSE(t.exact);
+    EXPECT_TRUE(is_permutation_from_start(t.order, 9));
+    return t.cost / brute_force(c);
+  });
 }
 
 TEST(Atsp, NeverWorseThanGreedyOrders) {
@@ -130,15 +144,8 @@ TEST(Atsp, AvoidsUnflyableLegsAndRejectsABadMatrix) {
 namespace {
 
 double brute_force_latency(const Eigen::MatrixXd& c, const Eigen::VectorXd& w) {
-  std::vector<int> rest(c.rows() - 1);
-  std::iota(rest.begin(), rest.end(), 1);
-  double best = std::numeric_limits<double>::infinity();
-  do {
-    std::vector<int> t{0};
-    t.insert(t.end(), rest.begin(), rest.end());
-    best = std::min(best, open_tour_latency(c, w, t));
-  } while (std::next_permutation(rest.begin(), rest.end()));
-  return best;
+  return brute_force_min(static_cast<int>(c.rows()),
+                         [&](const std::vector<int>& t) { return open_tour_latency(c, w, t); });
 }
 
 Eigen::VectorXd random_weights(int n, std::mt19937_64& rng) {
@@ -182,22 +189,15 @@ TEST(AtspLatency, LocalSearchIsNearOptimalOnSmallInstances) {
   std::mt19937_64 rng(13);
   AtspOptions local;
   local.exact_max = 0;  // force the local search
-  double worst = 0.0, sum = 0.0;
-  const int trials = 20;
-  for (int trial = 0; trial < trials; ++trial) {
+  expect_near_optimal(20, [&](int) {
     const Eigen::MatrixXd c = random_costs(9, rng);
     const Eigen::VectorXd w = random_weights(9, rng);
     const AtspTour t = solve_open_latency_tour(c, w, local);
-    ASSERT_FALSE(t.exact);
-    ASSERT_TRUE(is_permutation_from_start(t.order, 9));
+    EXPECT_FALSE(t.exact);
+    EXPECT_TRUE(is_permutation_from_start(t.order, 9));
     EXPECT_NEAR(t.cost, open_tour_latency(c, w, t.order), 1e-6);
-    const double ratio = t.cost / brute_force_latency(c, w);
-    EXPECT_GE(ratio, 1.0 - 1e-9);
-    worst = std::max(worst, ratio);
-    sum += ratio;
-  }
-  EXPECT_LE(sum / trials, 1.02);
-  EXPECT_LE(worst, 1.10);
+    return t.cost / brute_force_latency(c, w);
+  });
 }
 
 TEST(AtspLatency, NeverWorseThanTheShortestTourOrTheRatioOrder) {
