@@ -5,11 +5,11 @@
 #include <cstring>
 #include <map>
 #include <random>
-#include <tuple>
 #include <set>
 #include <opencv2/imgproc.hpp>
 
 #include "qnav/error.hpp"
+#include "qnav/evaluation/metrics.hpp"
 #include "qnav/evaluation/topdown_picture.hpp"
 #include "qnav/ground_truth.hpp"
 #include "qnav/navigation/navigator.hpp"
@@ -170,53 +170,28 @@ double mean_of(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
-// The 2.5 and 97.5 percentiles of the mean of `groups` (each a sum over its runs and their
-// count) when the groups are resampled with replacement, `resamples` times.
-std::pair<double, double> resampled_interval(const std::vector<std::pair<double, size_t>>& groups, int resamples,
-                                             std::uint64_t seed) {
-  if (groups.empty() || resamples <= 0) return {0.0, 0.0};
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<size_t> pick(0, groups.size() - 1);
-  std::vector<double> samples;
-  for (int r = 0; r < resamples; ++r) {
-    double sum = 0.0;
-    size_t count = 0;
-    for (size_t k = 0; k < groups.size(); ++k) {
-      const auto& g = groups[pick(rng)];
-      sum += g.first;
-      count += g.second;
-    }
-    samples.push_back(sum / static_cast<double>(count));
-  }
-  std::sort(samples.begin(), samples.end());
-  auto at = [&](double q) {
-    const double pos = q * static_cast<double>(samples.size() - 1);
-    const size_t i = static_cast<size_t>(pos);
-    const double f = pos - static_cast<double>(i);
-    return i + 1 < samples.size() ? samples[i] * (1 - f) + samples[i + 1] * f : samples[i];
-  };
-  return {at(0.025), at(0.975)};
-}
-
 }  // namespace
 
 AreaInterval scene_bootstrap_area(const std::vector<ExplorationCurve>& runs, double max_distance, double step,
                                   int resamples, std::uint64_t seed) {
   AreaInterval out;
-  std::vector<std::pair<double, size_t>> groups;  // per scene: the sum of its runs' AUCs, their count
+  std::vector<std::pair<double, double>> groups;  // per scene: the sum of its runs' AUCs, their count
   double sum = 0.0;
   size_t count = 0;
   for (const auto& [id, areas] : areas_by_scene(runs, max_distance, step)) {
     double s = 0.0;
     for (double a : areas) s += a;
-    groups.push_back({s, areas.size()});
+    groups.push_back({s, static_cast<double>(areas.size())});
     sum += s;
     count += areas.size();
   }
   out.scenes = static_cast<int>(groups.size());
   if (groups.empty()) return out;
   out.value = sum / static_cast<double>(count);
-  std::tie(out.low, out.high) = resampled_interval(groups, resamples, seed);
+  std::mt19937_64 rng(seed);
+  const Interval ci = bootstrap_mean_interval(groups, resamples, rng);
+  out.low = ci.lo;
+  out.high = ci.hi;
   return out;
 }
 
@@ -225,7 +200,7 @@ PairedAreaInterval paired_scene_bootstrap_area(const std::vector<ExplorationCurv
                                                double step, int resamples, std::uint64_t seed) {
   std::map<std::string, double> mean_b;
   for (const auto& [id, areas] : areas_by_scene(b, max_distance, step)) mean_b[id] = mean_of(areas);
-  std::vector<std::pair<double, size_t>> diffs;  // per scene: the difference of the means, one sample
+  std::vector<std::pair<double, double>> diffs;  // per scene: the difference of the means, one sample
   PairedAreaInterval out;
   double sum = 0.0;
   for (const auto& [id, areas] : areas_by_scene(a, max_distance, step)) {
@@ -240,7 +215,10 @@ PairedAreaInterval paired_scene_bootstrap_area(const std::vector<ExplorationCurv
   out.scenes = static_cast<int>(diffs.size());
   if (diffs.empty()) return out;
   out.value = sum / static_cast<double>(diffs.size());
-  std::tie(out.low, out.high) = resampled_interval(diffs, resamples, seed);
+  std::mt19937_64 rng(seed);
+  const Interval ci = bootstrap_mean_interval(diffs, resamples, rng);
+  out.low = ci.lo;
+  out.high = ci.hi;
   return out;
 }
 

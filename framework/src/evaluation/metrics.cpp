@@ -18,6 +18,27 @@ Interval wilson_interval(int k, int n, double z) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
+Interval bootstrap_mean_interval(const std::vector<std::pair<double, double>>& groups, int resamples,
+                                 std::mt19937_64& rng) {
+  if (groups.empty() || resamples <= 0) return {};
+  std::vector<double> means(static_cast<size_t>(resamples));
+  std::uniform_int_distribution<size_t> pick(0, groups.size() - 1);
+  for (double& m : means) {
+    double sum = 0.0, count = 0.0;
+    for (size_t i = 0; i < groups.size(); ++i) {
+      const auto& g = groups[pick(rng)];
+      sum += g.first;
+      count += g.second;
+    }
+    m = count > 0 ? sum / count : 0.0;
+  }
+  std::sort(means.begin(), means.end());
+  const auto at = [&](double q) {
+    return means[std::min(means.size() - 1, static_cast<size_t>(q * static_cast<double>(means.size())))];
+  };
+  return {at(0.025), at(0.975)};
+}
+
 Interval mean_interval(const std::vector<double>& v, double lo, double hi, double z) {
   if (v.empty()) return {};
   double mean = 0;

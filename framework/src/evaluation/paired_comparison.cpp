@@ -39,30 +39,19 @@ std::string end_of(const EpisodeRecord& r) {
 PairedSplit split_of(const std::vector<Pair>& pairs, std::mt19937_64& rng, int resamples) {
   PairedSplit s;
   s.n = static_cast<int>(pairs.size());
-  std::vector<double> diff;
+  std::vector<std::pair<double, double>> diff;  // each episode's SPL difference, one observation
   for (const Pair& p : pairs) {
     s.success_a += p.a->success, s.success_b += p.b->success;
     s.a_only += p.a->success && !p.b->success;
     s.b_only += p.b->success && !p.a->success;
     s.spl_a += p.a->spl, s.spl_b += p.b->spl;
-    diff.push_back(p.a->spl - p.b->spl);
+    diff.push_back({p.a->spl - p.b->spl, 1.0});
   }
   s.p_value = sign_test_p_value(s.a_only, s.b_only);
   if (s.n == 0) return s;
   s.spl_a /= s.n, s.spl_b /= s.n;
   // Paired bootstrap: resample whole episodes, keep each episode's difference.
-  std::vector<double> means(static_cast<size_t>(resamples));
-  std::uniform_int_distribution<size_t> pick(0, diff.size() - 1);
-  for (double& m : means) {
-    double sum = 0.0;
-    for (size_t i = 0; i < diff.size(); ++i) sum += diff[pick(rng)];
-    m = sum / static_cast<double>(diff.size());
-  }
-  std::sort(means.begin(), means.end());
-  const auto at = [&](double q) {
-    return means[std::min(means.size() - 1, static_cast<size_t>(q * static_cast<double>(means.size())))];
-  };
-  s.spl_difference = {at(0.025), at(0.975)};
+  s.spl_difference = bootstrap_mean_interval(diff, resamples, rng);
   return s;
 }
 

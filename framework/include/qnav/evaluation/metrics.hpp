@@ -1,6 +1,8 @@
 #pragma once
 // SR, SPL and CFR per difficulty and overall, with 95% confidence intervals.
+#include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "qnav/evaluation/episode_record.hpp"
@@ -55,6 +57,14 @@ struct Summary {
 
 // Wilson score interval for k successes out of n (z = 1.96); {0, 0} for n = 0.
 Interval wilson_interval(int k, int n, double z = 1.96);
+// Percentile-bootstrap 95% interval of a mean over groups of observations: `groups` holds each
+// group's (sum, count); every resample draws groups.size() of them with replacement from `rng`
+// and takes its total sum over its total count; the interval is the 2.5th and 97.5th of
+// `resamples` such means. Groups of count 1 are single observations (an episode's SPL
+// difference); larger ones keep correlated observations together (a scene's runs). {0, 0} for
+// no groups or no resamples.
+Interval bootstrap_mean_interval(const std::vector<std::pair<double, double>>& groups, int resamples,
+                                 std::mt19937_64& rng);
 // Normal-approximation interval of a mean, clamped to [lo, hi].
 Interval mean_interval(const std::vector<double>& values, double lo, double hi, double z = 1.96);
 
