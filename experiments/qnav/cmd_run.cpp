@@ -241,7 +241,7 @@ int run_explore(const Args& args) {
     auto at = [&](double d) { return mean.empty() ? 0.0 : mean[std::min(mean.size() - 1, static_cast<size_t>(std::lround(d / 0.1)))]; };
     const AreaInterval auc = scene_bootstrap_area(m.curves, max_distance, 0.1, resamples, seed);
     table << "| " << label << " | " << auc.scenes << " | " << m.curves.size() << " | "
-          << interval(area_under_curve(mean, 0.1), auc.low, auc.high, resamples) << " | " << std::fixed
+          << interval(area_under_curve(mean, 0.1), auc.ci.lo, auc.ci.hi, resamples) << " | " << std::fixed
           << std::setprecision(3) << at(max_distance / 4) << " | " << at(max_distance / 2) << " | " << at(max_distance)
           << " | " << collisions << " | " << errors << " |\n";
     methods.push_back(std::move(m));
@@ -256,7 +256,7 @@ int run_explore(const Args& args) {
     for (size_t k = 1; k < methods.size(); ++k) {
       const PairedAreaInterval d =
           paired_scene_bootstrap_area(methods[k].curves, methods.front().curves, max_distance, 0.1, resamples, seed);
-      paired << "| " << methods[k].label << " | " << interval(d.value, d.low, d.high, resamples, true) << " | "
+      paired << "| " << methods[k].label << " | " << interval(d.value, d.ci.lo, d.ci.hi, resamples, true) << " | "
              << d.better << " / " << d.worse << " |\n";
     }
   }

@@ -111,9 +111,9 @@ TEST(ExplorationCurves, TheIntervalsResampleScenesWithTheirRuns) {
   EXPECT_NEAR(one.value, 0.5, 1e-12);  // the mean over the three runs
   // The resampled means are 0.3 (s0 twice), 0.9 (s1 twice) or 0.5 (one of each): the interval
   // spans the extremes, and a scene's runs are never split (0.2 or 0.4 alone never appear).
-  EXPECT_NEAR(one.low, 0.3, 1e-12);
-  EXPECT_NEAR(one.high, 0.9, 1e-12);
-  EXPECT_EQ(scene_bootstrap_area(runs, 2.0, 0.5, 4000, 3).low, one.low);  // seeded
+  EXPECT_NEAR(one.ci.lo, 0.3, 1e-12);
+  EXPECT_NEAR(one.ci.hi, 0.9, 1e-12);
+  EXPECT_EQ(scene_bootstrap_area(runs, 2.0, 0.5, 4000, 3).ci.lo, one.ci.lo);  // seeded
   // Paired: a config 0.1 better on s0 and 0.3 worse on s1; a scene only b has is left out.
   const std::vector<ExplorationCurve> better{flat(0.4, "s0"), flat(0.6, "s1")};
   const std::vector<ExplorationCurve> base{flat(0.3, "s0"), flat(0.9, "s1"), flat(0.5, "s2")};
@@ -122,13 +122,13 @@ TEST(ExplorationCurves, TheIntervalsResampleScenesWithTheirRuns) {
   EXPECT_EQ(d.better, 1);
   EXPECT_EQ(d.worse, 1);
   EXPECT_NEAR(d.value, (0.1 - 0.3) / 2.0, 1e-12);
-  EXPECT_NEAR(d.low, -0.3, 1e-12);
-  EXPECT_NEAR(d.high, 0.1, 1e-12);
+  EXPECT_NEAR(d.ci.lo, -0.3, 1e-12);
+  EXPECT_NEAR(d.ci.hi, 0.1, 1e-12);
   // Identical configs differ by exactly nothing.
   const PairedAreaInterval same = paired_scene_bootstrap_area(base, base, 2.0, 0.5, 100, 1);
   EXPECT_EQ(same.value, 0.0);
-  EXPECT_EQ(same.low, 0.0);
-  EXPECT_EQ(same.high, 0.0);
+  EXPECT_EQ(same.ci.lo, 0.0);
+  EXPECT_EQ(same.ci.hi, 0.0);
   EXPECT_EQ(same.better + same.worse, 0);
   EXPECT_EQ(scene_bootstrap_area({}, 2.0, 0.5, 100, 1).scenes, 0);
 }

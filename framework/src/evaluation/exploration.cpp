@@ -9,7 +9,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "qnav/error.hpp"
-#include "qnav/evaluation/metrics.hpp"
 #include "qnav/evaluation/topdown_picture.hpp"
 #include "qnav/ground_truth.hpp"
 #include "qnav/navigation/navigator.hpp"
@@ -189,9 +188,7 @@ AreaInterval scene_bootstrap_area(const std::vector<ExplorationCurve>& runs, dou
   if (groups.empty()) return out;
   out.value = sum / static_cast<double>(count);
   std::mt19937_64 rng(seed);
-  const Interval ci = bootstrap_mean_interval(groups, resamples, rng);
-  out.low = ci.lo;
-  out.high = ci.hi;
+  out.ci = bootstrap_mean_interval(groups, resamples, rng);
   return out;
 }
 
@@ -216,9 +213,7 @@ PairedAreaInterval paired_scene_bootstrap_area(const std::vector<ExplorationCurv
   if (diffs.empty()) return out;
   out.value = sum / static_cast<double>(diffs.size());
   std::mt19937_64 rng(seed);
-  const Interval ci = bootstrap_mean_interval(diffs, resamples, rng);
-  out.low = ci.lo;
-  out.high = ci.hi;
+  out.ci = bootstrap_mean_interval(diffs, resamples, rng);
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "qnav/episode_io.hpp"
+#include "qnav/evaluation/metrics.hpp"
 #include "qnav/pipeline.hpp"
 #include "qnav/types/image.hpp"
 
@@ -55,7 +56,8 @@ double run_area(const ExplorationCurve& curve, double max_distance, double step)
 // kept together (starts in one scene share its layout and are not independent samples).
 // `value` is the AUC itself (the mean over every run).
 struct AreaInterval {
-  double value = 0.0, low = 0.0, high = 0.0;
+  double value = 0.0;
+  Interval ci;  // {0, 0} without resamples
   int scenes = 0;
 };
 AreaInterval scene_bootstrap_area(const std::vector<ExplorationCurve>& runs, double max_distance, double step,
