@@ -272,6 +272,7 @@ void tour_update(benchmark::State& state) {
     benchmark::DoNotOptimize(plan.chosen);
   }
   state.counters["median_ms"] = median(ms);
+  state.counters["max_ms"] = *std::max_element(ms.begin(), ms.end());  // the worst decision: a new cluster far from the rest
   state.counters["clusters"] = clusters;
 }
 BENCHMARK(tour_update)

@@ -156,5 +156,38 @@ TEST(SafePathField, TheFieldIsTheShortestPathOnTheLatticeUpToItsBorder) {
   EXPECT_FALSE(std::isfinite(whole.distance(V(5.05, 1.05, 1.05))));  // off the lattice
 }
 
+TEST(SafePathField, AGoalDirectedFieldGivesItsTargetsTheSameDistancesAndSettlesFewerCells) {
+  // The tour's fields: unknown space free (FUEL's lengths), a 20 x 20 m lattice around a 6 x 4 m
+  // room, so an even field floods the unknown space around the room. Grown towards the box of
+  // a few targets beyond the wall, the field must give them the even field's distances (up to
+  // float rounding) and settle far fewer cells.
+  TestGrid map;
+  room_with_wall(map);
+  map.set(V(1.5, 0.5, 0), V(1.7, 2.5, 1.6), VoxelState::occupied);  // a shelf
+  SafePathOptions o = options();
+  o.unknown_blocked = false;
+  o.unknown_cost = 1.0;
+  o.max_distance = 12.0;
+  SafePathOptions d = o;
+  d.goal_directed = true;
+  SafePathField even(o), directed(d);
+  const V start(1.05, 1.05, 1.05);
+  const std::vector<V> targets = {V(5.05, 1.05, 1.05), V(4.55, 0.55, 1.55), V(5.45, 2.05, 0.65), V(1.05, 3.45, 1.05)};
+  even.update(map, start, targets);
+  directed.update(map, start, targets);
+  for (const V& t : targets) {
+    ASSERT_TRUE(std::isfinite(even.distance(t))) << t.transpose();
+    EXPECT_NEAR(directed.distance(t), even.distance(t), 1e-4) << t.transpose();
+  }
+  EXPECT_GT(even.distance(targets[0]), 4.5);  // round the wall (4 m straight), not through it
+  EXPECT_LT(directed.settled_cells() * 2, even.settled_cells())
+      << directed.settled_cells() << " of " << even.settled_cells();
+  // With no targets the field is the whole even field either way.
+  directed.update(map, start, {});
+  even.update(map, start, {});
+  EXPECT_EQ(directed.settled_cells(), even.settled_cells());
+  EXPECT_EQ(directed.distance(V(4.05, 3.55, 1.05)), even.distance(V(4.05, 3.55, 1.05)));
+}
+
 }  // namespace
 }  // namespace qnav::exploration

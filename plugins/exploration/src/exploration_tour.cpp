@@ -58,7 +58,17 @@ LayeredPath cheapest_layered_path(const std::vector<int>& sizes, const std::func
   return out;
 }
 
-ExplorationTour::ExplorationTour(const ExplorationTourOptions& options) : options_(options), field_(options.path) {}
+namespace {
+// The tour reads its fields at the viewpoints only, and measures through unknown space (free,
+// as FUEL's tour does): an even field would flood the unknown space around the apartment.
+SafePathOptions directed(SafePathOptions o) {
+  o.goal_directed = true;
+  return o;
+}
+}  // namespace
+
+ExplorationTour::ExplorationTour(const ExplorationTourOptions& options)
+    : options_(options), field_(directed(options.path)) {}
 
 void ExplorationTour::reset() {
   field_.reset();

@@ -81,6 +81,10 @@ Eigen::Vector3d SafePathField::center(const Eigen::Vector3i& c) const {
 
 CellClass SafePathField::classify(const OccupancyMap& map, const Eigen::Vector3d& p) const {
   if (p.z() < options_.min_z || p.z() > options_.max_z) return CellClass::blocked;
+  // A body wholly outside everything observed touches unknown space only: no voxel to read
+  // (the tour's fields, which cross unknown space, classify many such cells).
+  const Eigen::Vector3d reach = Eigen::Vector3d::Constant(options_.radius + map.resolution());
+  if (!map.known_bounds().intersects(Eigen::AlignedBox3d(p - reach, p + reach))) return CellClass::unknown;
   switch (body_class(map, p, options_.radius)) {
     case BodyClass::blocked: return CellClass::blocked;
     case BodyClass::touches_unknown: return CellClass::unknown;
@@ -157,6 +161,24 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
     if (target_of_[index(c)] != run_) target_of_[index(c)] = run_, ++pending;
   }
   const bool all = targets.empty();
+  // The heuristic of goal_directed: the distance from a cell centre to the targets' box (0
+  // inside it; 1-Lipschitz and never above a path length to a target: consistent). 0 for an
+  // even field.
+  const bool directed = options_.goal_directed && !all;
+  Eigen::Vector3f box_lo = Eigen::Vector3f::Zero(), box_hi = Eigen::Vector3f::Zero();
+  if (directed) {
+    Eigen::AlignedBox3d box;
+    for (const auto& t : targets) box.extend(center(cell_of(t)));
+    box_lo = box.min().cast<float>();
+    box_hi = box.max().cast<float>();
+  }
+  const Eigen::Vector3f origin_f = origin_.cast<float>();
+  const float cell_f = static_cast<float>(options_.cell);
+  const auto heuristic = [&](int x, int y, int z) {
+    if (!directed) return 0.0f;
+    const Eigen::Vector3f p = origin_f + (Eigen::Vector3f(x, y, z).array() + 0.5f).matrix() * cell_f;
+    return (p - p.cwiseMax(box_lo).cwiseMin(box_hi)).norm();
+  };
   const size_t si = index(s);
   dist_[si] = 0.0f;
   run_of_[si] = run_;
@@ -168,9 +190,7 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
   }
   done_of_[si] = 0;
   // Neighbour index offsets and step lengths in steps26() order; a cell off the lattice's
-  // border has all 26 neighbours inside, so only border cells need the bounds test. The heap is
-  // a member (no allocation per field) and is ordered exactly as std::priority_queue orders it,
-  // so the fields are bit-identical to the plain loop's.
+  // border has all 26 neighbours inside, so only border cells need the bounds test.
   const std::vector<Step>& steps = steps26();
   const float cell = static_cast<float>(options_.cell);
   std::array<std::int64_t, 26> offset{};
@@ -179,16 +199,45 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
     offset[k] = (static_cast<std::int64_t>(steps[k].d.z()) * dims_.y() + steps[k].d.y()) * dims_.x() + steps[k].d.x();
     step_length[k] = steps[k].length * cell;
   }
-  heap_.clear();
-  const auto push = [&](Item it) {
-    heap_.push_back(it);
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<Item>());
-  };
-  push({0.0f, static_cast<std::uint32_t>(si)});
   const float max_d = static_cast<float>(options_.max_distance);
-  const int dx = dims_.x(), dy = dims_.y(), dz = dims_.z();
   const float unknown_factor =
       options_.unknown_blocked ? std::numeric_limits<float>::infinity() : static_cast<float>(options_.unknown_cost);
+  // The open set is a bucket queue (Dial's): bucket b holds the keys in [b·cell, (b+1)·cell).
+  // A step costs at least one cell (its factor is at least 1), so a cell settled from bucket b
+  // pushes into later buckets only: a bucket is complete when it is reached, and is sorted then
+  // by (key, index). Cells are therefore settled in exactly the order of a binary heap on
+  // (key, index): the fields, parents included, are the same as with std::priority_queue, at a
+  // fraction of its cost (no log-depth sift per push and pop). A key that lands in the bucket
+  // being read (rounding, or a factor below 1) is inserted in order behind the cursor: it is
+  // never below the key just settled. Keys never exceed max_distance by more than one step,
+  // since the search stops at the first settled key beyond it.
+  const float max_factor = std::max({1.0f, static_cast<float>(options_.escape_cost),
+                                     std::isfinite(unknown_factor) ? unknown_factor : 1.0f});
+  const float inv_cell = 1.0f / cell;
+  const size_t n_buckets = static_cast<size_t>((max_d + std::sqrt(3.0f) * cell * max_factor) * inv_cell) + 2;
+  if (buckets_.size() < n_buckets) buckets_.resize(n_buckets);
+  for (auto& b : buckets_) b.clear();
+  const auto bucket_of = [&](float key) { return std::min(static_cast<size_t>(key * inv_cell), n_buckets - 1); };
+  size_t current = 0, cursor = 0;  // the bucket being read and the next item in it
+  const auto push = [&](Item it) {
+    const size_t b = std::max(bucket_of(it.key), current);
+    auto& v = buckets_[b];
+    if (b == current) v.insert(std::upper_bound(v.begin() + static_cast<std::ptrdiff_t>(cursor), v.end(), it), it);
+    else v.push_back(it);
+  };
+  const auto pop = [&](Item& out) {
+    while (cursor >= buckets_[current].size()) {
+      buckets_[current].clear();
+      cursor = 0;
+      if (++current >= n_buckets) return false;
+      auto& v = buckets_[current];
+      if (v.size() > 1) std::sort(v.begin(), v.end());
+    }
+    out = buckets_[current][cursor++];
+    return true;
+  };
+  buckets_[bucket_of(heuristic(s.x(), s.y(), s.z()))].push_back({heuristic(s.x(), s.y(), s.z()), static_cast<std::uint32_t>(si)});
+  const int dx = dims_.x(), dy = dims_.y(), dz = dims_.z();
   const int reach = static_cast<int>(std::ceil(options_.free_start_radius / options_.cell)) + 1;
   const auto near_start = [&](const Eigen::Vector3i& c) { return ((c - s).array().abs() <= reach).all(); };
   const bool escaping = options_.escape_radius > 0 && cell_class(map, s) == CellClass::blocked;
@@ -197,11 +246,12 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
     return (p - start).norm() <= options_.escape_radius && p.z() >= options_.min_z && p.z() <= options_.max_z &&
            map.state(p) == VoxelState::free;
   };
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<Item>());
-    const Item top = heap_.back();
-    heap_.pop_back();
-    if (top.key > dist_[top.index] || done_of_[top.index] == run_) continue;
+  Item top{};
+  while (pop(top)) {
+    // A cell's entries differ by their distance only (the heuristic is the cell's): the first
+    // popped is its current distance, any later one is stale.
+    if (done_of_[top.index] == run_) continue;
+    const float g = dist_[top.index];
     done_of_[top.index] = run_;  // settled: distance() reports only these
     ++settled_;
     if (!all && target_of_[top.index] == run_) {
@@ -216,7 +266,7 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
       if (!interior && !inside(Eigen::Vector3i(x, y, z) + steps[k].d)) continue;
       const size_t ni = static_cast<size_t>(static_cast<std::int64_t>(top.index) + offset[k]);
       const bool fresh = run_of_[ni] != run_;
-      if (!fresh && dist_[ni] <= top.key) continue;
+      if (!fresh && dist_[ni] <= g) continue;
       CellClass known = class_[ni];
       if (known == CellClass::untested) known = cell_class(map, Eigen::Vector3i(x, y, z) + steps[k].d);
       float f = 1.0f;
@@ -230,12 +280,13 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
         f = near_start(nc) ? cost_factor(map, nc) : unknown_factor;
         if (!std::isfinite(f)) continue;
       }
-      const float nd = top.key + step_length[k] * f;
+      const float nd = g + step_length[k] * f;
       if (!fresh && nd >= dist_[ni]) continue;
       dist_[ni] = nd;
       run_of_[ni] = run_;
       parent_[ni] = static_cast<std::int32_t>(top.index);
-      push({nd, static_cast<std::uint32_t>(ni)});
+      push({directed ? nd + heuristic(x + steps[k].d.x(), y + steps[k].d.y(), z + steps[k].d.z()) : nd,
+            static_cast<std::uint32_t>(ni)});
     }
   }
 }

@@ -31,6 +31,12 @@ struct SafePathOptions {
   double escape_radius = 1.0;
   double escape_cost = 4.0;
   double max_distance = 40.0;   // the field stops growing here, m
+  // Grow a field with targets as A* towards their bounding box (the heuristic: the distance to
+  // that box, which no path can beat) instead of evenly in all directions. The targets'
+  // distances are the same up to float rounding, far fewer cells are settled, and a cell that
+  // is not a target may be left unsettled. For callers that read the targets only (the tour's
+  // lengths between viewpoints, where unknown space is free and an even field floods it).
+  bool goal_directed = false;
   Eigen::Vector2d extent{30.0, 30.0};  // x, y size of the cached lattice, centred on the first start
 };
 
@@ -76,6 +82,7 @@ class SafePathField {
     float key;
     std::uint32_t index;
     bool operator>(const HeapItem& o) const { return key > o.key || (key == o.key && index > o.index); }
+    bool operator<(const HeapItem& o) const { return key < o.key || (key == o.key && index < o.index); }
   };
 
  private:
@@ -99,7 +106,9 @@ class SafePathField {
   std::vector<float> dist_;
   std::vector<std::uint32_t> run_of_;   // dist_ is current where run_of_ == run_
   std::vector<std::uint32_t> done_of_;  // ... and final (settled) where done_of_ == run_
-  std::vector<HeapItem> heap_;            // update()'s open set, kept between fields
+  // update()'s open set, kept between fields: a bucket queue (buckets one cell wide, sorted
+  // when reached), popped in exactly the (key, index) order of a binary heap.
+  std::vector<std::vector<HeapItem>> buckets_;
   std::vector<std::uint32_t> target_of_;  // a target of the current field not settled yet where == run_
   std::vector<std::int32_t> parent_;    // index of the predecessor step (-1 at the start)
   std::uint32_t run_ = 0;
