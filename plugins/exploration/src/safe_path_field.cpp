@@ -172,13 +172,6 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
     box_lo = box.min().cast<float>();
     box_hi = box.max().cast<float>();
   }
-  const Eigen::Vector3f origin_f = origin_.cast<float>();
-  const float cell_f = static_cast<float>(options_.cell);
-  const auto heuristic = [&](int x, int y, int z) {
-    if (!directed) return 0.0f;
-    const Eigen::Vector3f p = origin_f + (Eigen::Vector3f(x, y, z).array() + 0.5f).matrix() * cell_f;
-    return (p - p.cwiseMax(box_lo).cwiseMin(box_hi)).norm();
-  };
   const size_t si = index(s);
   dist_[si] = 0.0f;
   run_of_[si] = run_;
@@ -193,6 +186,12 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
   // border has all 26 neighbours inside, so only border cells need the bounds test.
   const std::vector<Step>& steps = steps26();
   const float cell = static_cast<float>(options_.cell);
+  const Eigen::Vector3f origin_f = origin_.cast<float>();
+  const auto heuristic = [&](int x, int y, int z) {
+    if (!directed) return 0.0f;
+    const Eigen::Vector3f p = origin_f + (Eigen::Vector3f(x, y, z).array() + 0.5f).matrix() * cell;
+    return (p - p.cwiseMax(box_lo).cwiseMin(box_hi)).norm();
+  };
   std::array<std::int64_t, 26> offset{};
   std::array<float, 26> step_length{};
   for (size_t k = 0; k < steps.size(); ++k) {
@@ -208,9 +207,10 @@ void SafePathField::update(const OccupancyMap& map, const Eigen::Vector3d& start
   // by (key, index). Cells are therefore settled in exactly the order of a binary heap on
   // (key, index): the fields, parents included, are the same as with std::priority_queue, at a
   // fraction of its cost (no log-depth sift per push and pop). A key that lands in the bucket
-  // being read (rounding, or a factor below 1) is inserted in order behind the cursor: it is
-  // never below the key just settled. Keys never exceed max_distance by more than one step,
-  // since the search stops at the first settled key beyond it.
+  // being read (rounding, a factor below 1, or goal_directed, whose steps towards the box add
+  // less than their length to the key) is inserted in order behind the cursor: it is never
+  // below the key just settled. Keys never exceed max_distance by more than one step, since the
+  // search stops at the first settled key beyond it.
   const float max_factor = std::max({1.0f, static_cast<float>(options_.escape_cost),
                                      std::isfinite(unknown_factor) ? unknown_factor : 1.0f});
   const float inv_cell = 1.0f / cell;
