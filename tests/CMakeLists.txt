@@ -44,6 +44,7 @@ target_link_libraries(qnav_tests PRIVATE qnav qnav_warnings GTest::gtest_main nl
   opencv_core opencv_imgproc opencv_features2d)
 # hamming_knn_test.cpp checks the keypoint matchers' binary-descriptor search against OpenCV's.
 target_include_directories(qnav_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugins/orb_matcher)
+target_include_directories(qnav_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # the shared test doubles (stub_ground_truth.hpp)
 target_compile_definitions(qnav_tests PRIVATE
   QNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   QNAV_TEST_PLUGIN_ROOT="${QNAV_TEST_PLUGIN_ROOT}"

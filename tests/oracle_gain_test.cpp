@@ -11,6 +11,7 @@
 #include "qnav/error.hpp"
 #include "qnav/ground_truth.hpp"
 #include "qnav/pipeline.hpp"
+#include "stub_ground_truth.hpp"
 
 using namespace qnav;
 
@@ -22,16 +23,8 @@ PluginRegistry& registry() {
 }
 
 // Facing +x (|yaw| < 45°) the camera sees a wall 1 m away; any other way, nothing in range.
-class WallTruth final : public GroundTruth {
+class WallTruth final : public test::StubGroundTruth {
  public:
-  const std::vector<ObjectInstance>& instances() const override { return none_; }
-  int goal_instance() const override { return -1; }
-  int visible_pixels(int, const Pose&) const override { return 0; }
-  double clearance(const Eigen::Vector3d&) const override { return 1.0; }
-  std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d&) const override { return {}; }
-  double success_yaw(const Eigen::Vector3d&) const override { return 0.0; }
-  TopDownMap top_down_map() const override { return {}; }
-  int min_visible_pixels() const override { return 150; }
   DepthImage depth_image(const Pose& pose) const override {
     if (!renders) return {};
     ++renders_asked;
@@ -40,9 +33,6 @@ class WallTruth final : public GroundTruth {
   }
   bool renders = true;
   mutable int renders_asked = 0;
-
- private:
-  std::vector<ObjectInstance> none_;
 };
 
 // A map that knows nothing, or everything (every voxel free).

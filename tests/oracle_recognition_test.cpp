@@ -7,6 +7,7 @@
 #include "qnav/error.hpp"
 #include "qnav/ground_truth.hpp"
 #include "qnav/pipeline.hpp"
+#include "stub_ground_truth.hpp"
 
 using namespace qnav;
 
@@ -19,24 +20,16 @@ PluginRegistry& registry() {
 
 // The goal shows `pixels` pixels from every pose; its success pose is at (3, 0, 1) unless
 // `reachable` is false.
-class SettableTruth final : public GroundTruth {
+class SettableTruth final : public test::StubGroundTruth {
  public:
-  const std::vector<ObjectInstance>& instances() const override { return none_; }
-  int goal_instance() const override { return 4; }
-  int visible_pixels(int id, const Pose&) const override { return id == 4 ? pixels : 0; }
-  double clearance(const Eigen::Vector3d&) const override { return 1.0; }
+  SettableTruth() { goal = 4; }
+  int visible_pixels(int id, const Pose&) const override { return id == goal ? pixels : 0; }
   std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d& from) const override {
     if (!reachable) return {};
     return {from, Eigen::Vector3d(3, 0, 1)};
   }
   double success_yaw(const Eigen::Vector3d&) const override { return 1.25; }
-  TopDownMap top_down_map() const override { return {}; }
-  int min_visible_pixels() const override { return 150; }
-  int pixels = 0;
   bool reachable = true;
-
- private:
-  std::vector<ObjectInstance> none_;
 };
 
 struct Made {

@@ -8,26 +8,16 @@
 #include "qnav/error.hpp"
 #include "qnav/evaluation/perception_matching.hpp"
 #include "qnav/ground_truth.hpp"
+#include "stub_ground_truth.hpp"
 
 using namespace qnav;
 
 namespace {
 
 // Ground truth that knows its instances' categories and nothing else.
-class ListedInstances final : public GroundTruth {
+class ListedInstances final : public test::StubGroundTruth {
  public:
-  explicit ListedInstances(std::vector<ObjectInstance> instances) : instances_(std::move(instances)) {}
-  const std::vector<ObjectInstance>& instances() const override { return instances_; }
-  int goal_instance() const override { return -1; }
-  int visible_pixels(int, const Pose&) const override { return 0; }
-  double clearance(const Eigen::Vector3d&) const override { return 1.0; }
-  std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d&) const override { return {}; }
-  double success_yaw(const Eigen::Vector3d&) const override { return 0.0; }
-  TopDownMap top_down_map() const override { return {}; }
-  int min_visible_pixels() const override { return 150; }
-
- private:
-  std::vector<ObjectInstance> instances_;
+  explicit ListedInstances(std::vector<ObjectInstance> instances) { objects = std::move(instances); }
 };
 
 ObjectInstance instance(int id, const std::string& category) {

@@ -12,6 +12,7 @@
 #include "qnav/stages/feature_matcher.hpp"
 #include "qnav/stages/stop_criterion.hpp"
 #include "test_util.hpp"
+#include "stub_ground_truth.hpp"
 
 using namespace qnav;
 namespace fs = std::filesystem;
@@ -167,17 +168,7 @@ TEST(Registry, OraclesMustBeDeclared) {
 TEST(Registry, GroundTruthReachesOnlyRegisteredOracles) {
   PluginRegistry reg({kGood});
   // A type not registered as an oracle gets no ground truth even if its config claims it.
-  struct NoTruth final : GroundTruth {
-    const std::vector<ObjectInstance>& instances() const override { return none; }
-    int goal_instance() const override { return -1; }
-    int visible_pixels(int, const Pose&) const override { return 0; }
-    double clearance(const Eigen::Vector3d&) const override { return 0; }
-    std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d&) const override { return {}; }
-    double success_yaw(const Eigen::Vector3d&) const override { return 0; }
-    TopDownMap top_down_map() const override { return {}; }
-    int min_visible_pixels() const override { return 1; }
-    std::vector<ObjectInstance> none;
-  } truth;
+  const test::StubGroundTruth truth;
   Inline claimed("pipeline:\n  stop: {type: truth_probe, oracle: true}\n");
   auto not_oracle = reg.create<StopCriterion>(claimed.stage(), claimed.settings, &truth);
   EXPECT_FALSE(not_oracle->decide(Observation{}).stop);

@@ -8,6 +8,7 @@
 #include "qnav/evaluation/evaluator.hpp"
 #include "qnav/evaluation/success.hpp"
 #include "qnav/ground_truth.hpp"
+#include "stub_ground_truth.hpp"
 
 using namespace qnav;
 
@@ -17,28 +18,16 @@ constexpr int kGoal = 7;
 constexpr double kSuccessDistance = 1.5;
 
 // One goal instance, a 1 m cube at the origin; the test sets how many of its pixels a pose sees.
-class OneInstanceTruth final : public GroundTruth {
+class OneInstanceTruth final : public test::StubGroundTruth {
  public:
   OneInstanceTruth() {
     ObjectInstance cube;
     cube.id = kGoal;
     cube.category = "chair";
     cube.box = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1));
-    instances_.push_back(cube);
+    objects.push_back(cube);
+    goal = kGoal;
   }
-  const std::vector<ObjectInstance>& instances() const override { return instances_; }
-  int goal_instance() const override { return kGoal; }
-  int visible_pixels(int, const Pose&) const override { return pixels; }
-  double clearance(const Eigen::Vector3d&) const override { return 1.0; }
-  std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d&) const override { return {}; }
-  double success_yaw(const Eigen::Vector3d&) const override { return 0.0; }
-  TopDownMap top_down_map() const override { return {}; }
-  int min_visible_pixels() const override { return 150; }
-
-  int pixels = 0;
-
- private:
-  std::vector<ObjectInstance> instances_;
 };
 
 // A pose `d` metres in front of the cube's +x face, looking at it.

@@ -10,6 +10,7 @@
 #include "qnav/ground_truth.hpp"
 #include "qnav/memory/perception.hpp"
 #include "qnav/pipeline.hpp"
+#include "stub_ground_truth.hpp"
 
 using namespace qnav;
 
@@ -28,21 +29,15 @@ struct Inline {
 };
 
 // Two chairs and a lamp seen from the origin looking along +x; the goal image shows chair 1.
-class PaintedTruth final : public GroundTruth {
+class PaintedTruth final : public test::StubGroundTruth {
  public:
   PaintedTruth() {
     objects = {{1, "chair", "a", Eigen::AlignedBox3d(Eigen::Vector3d(2, -0.5, 0.5), Eigen::Vector3d(2.5, 0.0, 1.2))},
                {2, "chair", "b", Eigen::AlignedBox3d(Eigen::Vector3d(2, 0.3, 0.5), Eigen::Vector3d(2.5, 0.8, 1.2))},
                {3, "lamp", "c", Eigen::AlignedBox3d(Eigen::Vector3d(6, 2, 1), Eigen::Vector3d(6.1, 2.1, 1.1))}};
+    goal = 1;
+    min_pixels = 1;
   }
-  const std::vector<ObjectInstance>& instances() const override { return objects; }
-  int goal_instance() const override { return 1; }
-  int visible_pixels(int, const Pose&) const override { return 0; }
-  double clearance(const Eigen::Vector3d&) const override { return 1; }
-  std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d&) const override { return {}; }
-  double success_yaw(const Eigen::Vector3d&) const override { return 0; }
-  TopDownMap top_down_map() const override { return {}; }
-  int min_visible_pixels() const override { return 1; }
   InstanceImage instance_image(const Pose& pose) const override {
     InstanceImage ids(256, 256, -1);
     const int shift = static_cast<int>(pose.position.y() * 10);
@@ -60,7 +55,6 @@ class PaintedTruth final : public GroundTruth {
     for (int v = v0; v < v1; ++v)
       for (int u = std::max(0, u0); u < std::min(256, u1); ++u) *ids.at(u, v) = id;
   }
-  std::vector<ObjectInstance> objects;
 };
 
 std::unique_ptr<Detector> simulated(const PaintedTruth& truth, const std::string& extra = "") {

@@ -21,6 +21,7 @@
 #include "qnav/stages/stop_criterion.hpp"
 #include "memory/loop_doubles.hpp"
 #include "test_util.hpp"
+#include "stub_ground_truth.hpp"
 
 using namespace qnav;
 using namespace qnav::siamese;
@@ -339,27 +340,18 @@ TEST(SiameseTraining, ScalarsOnlyNetLearnsAndRoundTripsAndListsItsPairs) {
 
 // The goal, a 1 m box whose near face is at x = 4; every pose sees 400 of its pixels and every
 // pixel of a view is on it: only the distance decides the success test.
-class BoxAheadTruth final : public GroundTruth {
+class BoxAheadTruth final : public test::StubGroundTruth {
  public:
   BoxAheadTruth() {
     ObjectInstance box;
     box.id = 7;
     box.category = "chair";
     box.box = Eigen::AlignedBox3d(Eigen::Vector3d(4, -0.5, 0.5), Eigen::Vector3d(5, 0.5, 1.5));
-    instances_.push_back(box);
+    objects.push_back(box);
+    goal = 7;
+    pixels = 400;
   }
-  const std::vector<ObjectInstance>& instances() const override { return instances_; }
-  int goal_instance() const override { return 7; }
-  int visible_pixels(int, const Pose&) const override { return 400; }
   InstanceImage instance_image(const Pose&) const override { return InstanceImage(8, 8, 7); }
-  double clearance(const Eigen::Vector3d&) const override { return 1.0; }
-  std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d&) const override { return {}; }
-  double success_yaw(const Eigen::Vector3d&) const override { return 0.0; }
-  TopDownMap top_down_map() const override { return {}; }
-  int min_visible_pixels() const override { return 150; }
-
- private:
-  std::vector<ObjectInstance> instances_;
 };
 
 // A recorded flight: one "flight" view per decision (the three of the step limit and the

@@ -28,6 +28,7 @@
 #include "qnav/plugin/registry.hpp"
 #include "qnav/stages/selection_policy.hpp"
 #include "test_util.hpp"
+#include "stub_ground_truth.hpp"
 
 using namespace qnav;
 using namespace qnav::gnn;
@@ -550,27 +551,19 @@ TEST(Rollout, GaeOfAKnownEpisode) {
 
 // A goal at `goal`, reached in a straight line from anywhere; the test sets how much of it a
 // pose sees.
-class PointGoalTruth final : public GroundTruth {
+class PointGoalTruth final : public test::StubGroundTruth {
  public:
-  explicit PointGoalTruth(const Eigen::Vector3d& goal) : goal_(goal) {
+  explicit PointGoalTruth(const Eigen::Vector3d& at) : at_(at) {
     ObjectInstance i;
     i.id = 3;
-    i.box = Eigen::AlignedBox3d(goal - Eigen::Vector3d::Constant(0.1), goal + Eigen::Vector3d::Constant(0.1));
-    instances_.push_back(i);
+    i.box = Eigen::AlignedBox3d(at - Eigen::Vector3d::Constant(0.1), at + Eigen::Vector3d::Constant(0.1));
+    objects.push_back(i);
+    goal = 3;
   }
-  const std::vector<ObjectInstance>& instances() const override { return instances_; }
-  int goal_instance() const override { return 3; }
-  int visible_pixels(int, const Pose&) const override { return visible; }
-  double clearance(const Eigen::Vector3d&) const override { return 1.0; }
-  std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d& from) const override { return {from, goal_}; }
-  double success_yaw(const Eigen::Vector3d&) const override { return 0.0; }
-  TopDownMap top_down_map() const override { return {}; }
-  int min_visible_pixels() const override { return 150; }
-  int visible = 0;
+  std::vector<Eigen::Vector3d> optimal_path(const Eigen::Vector3d& from) const override { return {from, at_}; }
 
  private:
-  Eigen::Vector3d goal_;
-  std::vector<ObjectInstance> instances_;
+  Eigen::Vector3d at_;
 };
 
 // Always the same node; counts what it was asked.
@@ -608,12 +601,12 @@ TEST(Rollout, TheObservableExpertLabelsTheExplorersChoiceUntilTheGoalIsInView) {
   EXPECT_EQ(label_argmax(), 4);
   EXPECT_EQ(policy.samples().back().expert[4], 1.0f);  // one-hot
   in.step = 8;
-  truth.visible = 400;
+  truth.pixels = 400;
   policy.select(in);
   EXPECT_EQ(label_argmax(), 2);
   EXPECT_LT(policy.samples().back().expert[2], 1.0f);  // the true-path expert's soft label
   in.step = 9;
-  truth.visible = 0;
+  truth.pixels = 0;
   policy.select(in);
   EXPECT_EQ(label_argmax(), 2);
   EXPECT_EQ(explorer.calls, 3);
@@ -653,7 +646,7 @@ TEST(Rollout, ARawExplorerLabelsWhileTheCommittedExplorerFliesTheExpertsDecision
   EXPECT_EQ(policy.samples().back().expert[4], 0.0f);
   EXPECT_EQ(policy.samples().back().action, 4);
   in.step = 8;
-  truth.visible = 400;
+  truth.pixels = 400;
   EXPECT_EQ(policy.select(in), 2);  // goal seen: the true-path expert flies and labels
   const std::vector<float>& e = policy.samples().back().expert;
   EXPECT_EQ(std::max_element(e.begin(), e.end()) - e.begin(), 2);
