@@ -166,7 +166,8 @@ void help_explore() {
                "reachable free space that its occupancy map knows is recorded after every frame.\n"
                "Writes DIR/curves.csv (config, scene, start, metres, fraction), DIR/exploration.png\n"
                "(mean curves) and DIR/summary.md (normalised area under each mean curve with a 95%\n"
-               "interval from resampling scenes, fractions at a quarter, half and all of the distance,\n"
+               "interval from resampling scenes, fractions at a quarter, half and all of the distance, the\n"
+               "mean flight time (turns in place cost time, not distance),\n"
                "each config's paired AUC difference from the first, how the runs ended). Overrides\n"
                "apply to every config.\n"
                "Default folder: explore.out, else results/explore_<config names>.\n";
@@ -223,19 +224,22 @@ int run_explore(const Args& args) {
     LabelledCurves m{label, run_exploration(pipeline, dataset, eo)};
     const auto mean = mean_curve(m.curves, max_distance, 0.1);
     int collisions = 0, errors = 0;
+    double flight_time = 0.0;
     for (const auto& c : m.curves) {
+      flight_time += c.flight_time / static_cast<double>(m.curves.size());
       collisions += c.termination.rfind("collision", 0) == 0;
       errors += c.termination.rfind("error", 0) == 0;
       for (const auto& [d, f] : c.points)
         csv << label << "," << c.scene_id << "," << c.episode_id << "," << d << "," << f << "\n";
       endings << "- " << label << " / " << c.scene_id << " from " << c.episode_id << ": " << c.termination << " ("
               << c.explorable_voxels
-              << " free voxels, " << std::fixed << std::setprecision(1) << c.wall_seconds << " s)\n";
+              << " free voxels, " << std::fixed << std::setprecision(1) << c.flight_time << " s of flight, "
+              << c.wall_seconds << " s wall)\n";
     }
     if (!header) {
       table << "| config | scenes | runs | AUC [95% CI, scenes resampled] | explored at " << max_distance / 4
             << " m | at " << max_distance / 2 << " m | at " << max_distance
-            << " m | collisions | errors |\n|---|---|---|---|---|---|---|---|---|\n";
+            << " m | mean flight time (s) | collisions | errors |\n|---|---|---|---|---|---|---|---|---|---|\n";
       header = true;
     }
     auto at = [&](double d) { return mean.empty() ? 0.0 : mean[std::min(mean.size() - 1, static_cast<size_t>(std::lround(d / 0.1)))]; };
@@ -243,7 +247,7 @@ int run_explore(const Args& args) {
     table << "| " << label << " | " << auc.scenes << " | " << m.curves.size() << " | "
           << interval(area_under_curve(mean, 0.1), auc.ci.lo, auc.ci.hi, resamples) << " | " << std::fixed
           << std::setprecision(3) << at(max_distance / 4) << " | " << at(max_distance / 2) << " | " << at(max_distance)
-          << " | " << collisions << " | " << errors << " |\n";
+          << " | " << std::setprecision(1) << flight_time << " | " << collisions << " | " << errors << " |\n";
     methods.push_back(std::move(m));
   }
   // Every config against the first, over the same starts: the differences between configs are

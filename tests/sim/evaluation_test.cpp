@@ -297,6 +297,10 @@ TEST(Exploration, CurvesGrowWithDistanceAndRepeat) {
   // Deterministic: the same config gives the same curve (a picture or not).
   ASSERT_EQ(runs[1][0].points.size(), c.points.size());
   for (size_t i = 0; i < c.points.size(); ++i) EXPECT_EQ(runs[1][0].points[i], c.points[i]);
+  // The time in the air: the base's 360-degree scan at 90 degrees/s, then the metres at no more
+  // than v_max (2 m/s).
+  EXPECT_GE(c.flight_time, 4.0 + c.points.back().first / 2.0 - 1e-6);
+  EXPECT_EQ(runs[1][0].flight_time, c.flight_time);
   // The picture: the flown path (blue), and the free space never observed (orange), which a
   // run of 6 m leaves in an apartment.
   EXPECT_TRUE(runs[1][0].picture.empty());

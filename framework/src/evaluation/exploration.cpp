@@ -94,6 +94,7 @@ std::vector<ExplorationCurve> run_exploration(Pipeline& p, const Dataset& datase
       const NavigationOutcome o = navigate(p, *e, no_goal, nav, &recorder);
       curve.termination = to_string(o.termination) + (o.reason.empty() ? "" : ": " + o.reason);
       final_pose = o.final_observation.pose;
+      curve.flight_time = o.flight.flight_time;
     } catch (const ConfigError&) {
       throw;
     } catch (const std::exception& ex) {

@@ -25,6 +25,7 @@ struct ExplorationCurve {
   std::string termination;                        // why the run ended
   size_t explorable_voxels = 0;
   double wall_seconds = 0.0;
+  double flight_time = 0.0;  // seconds in the air when the run ended (turns in place included)
   // With ExplorationOptions::pictures: the plan with the flown path and the free space the map
   // never observed (draw_exploration_picture); empty otherwise.
   ImageRGB picture;
