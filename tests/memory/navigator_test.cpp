@@ -145,6 +145,72 @@ TEST(Navigator, TheInitialScanTurnsInPlaceBeforeTheFirstDecisionWithoutSpendingO
   EXPECT_NEAR(q.final_observation.pose.yaw(), M_PI / 2, 1e-9);
 }
 
+// One exploration node a metre further along x at every decision.
+class OneMetreAhead final : public NodeGenerator {
+ public:
+  std::vector<ActionNode> generate(const NodeGenerationInput& in) override {
+    ActionNode n;
+    n.viewpoint.position = {in.step + 1.0, 0, 1};
+    n.viewpoint.score = 1.0;
+    return {n};
+  }
+};
+
+TEST(Navigator, ScanSpacingTurnsAroundWhereverTheDroneIsFarFromEveryEarlierTurn) {
+  auto loop = [](double initial_scan_deg, double spacing) {
+    auto l = std::make_unique<Loop>();
+    l->p.node_generators.clear();
+    l->p.node_generators.emplace_back("ahead", std::make_unique<OneMetreAhead>());
+    l->options.step_limit = 4;
+    l->p.settings.agent.yaw_rate_max_deg = 90;
+    l->p.settings.task.initial_scan_deg = initial_scan_deg;
+    l->p.settings.task.scan_spacing = spacing;
+    return l;
+  };
+  // Positions of the executed references that turned in place (the same target twice in a row).
+  auto turns_at = [](const Loop& l) {
+    std::vector<double> xs;
+    for (size_t k = 1; k < l.env->targets.size(); ++k)
+      if ((l.env->targets[k] - l.env->targets[k - 1]).norm() < 1e-12) xs.push_back(l.env->targets[k].x());
+    return xs;
+  };
+  auto plain = loop(0, 0);
+  const NavigationOutcome without = plain->run();
+  ASSERT_EQ(plain->env->executions, 4);
+
+  // Flights end at x = 1, 2, 3, 4. With 1.5 m: a full turn at 1 (no turn before it), none at 2
+  // (1 m from it), one at 3, none at 4: two turns of three 120-degree parts each.
+  auto spaced = loop(0, 1.5);
+  const NavigationOutcome o = spaced->run();
+  ASSERT_EQ(spaced->env->executions, 4 + 6);
+  const std::vector<double> xs = turns_at(*spaced);
+  ASSERT_EQ(xs.size(), 6u);  // each part of a turn repeats the target of the reference before it
+  EXPECT_DOUBLE_EQ(xs[0], 1.0);
+  EXPECT_DOUBLE_EQ(xs[3], 3.0);
+  EXPECT_EQ(o.steps, 4) << "no decision spent";
+  EXPECT_NEAR(o.path_length, without.path_length, 1e-12) << "a turn flies no distance";
+  EXPECT_NEAR(o.flight.flight_time - without.flight.flight_time, 8.0, 1e-9) << "two turns of 4 s";
+  EXPECT_NEAR(std::remainder(spaced->env->final_yaws[3] - spaced->env->final_yaws[0], 2.0 * M_PI), 0.0, 1e-9)
+      << "a full turn ends looking where it began";
+
+  // The initial scan counts as a turn at the start: then the turns are at 2 and 4.
+  auto both = loop(360, 1.5);
+  both->run();
+  ASSERT_EQ(both->env->executions, 3 + 4 + 6);
+  const std::vector<double> bx = turns_at(*both);
+  ASSERT_EQ(bx.size(), 2u + 6u);  // the initial scan's first part has no reference before it
+  EXPECT_DOUBLE_EQ(bx[2], 2.0);
+  EXPECT_DOUBLE_EQ(bx[5], 4.0);
+
+  // A flight-time budget that a turn spends ends the episode inside the turn.
+  auto budget = loop(0, 1.5);
+  budget->options.max_flight_time = without.flight.flight_time / 4.0 + 2.0;
+  const NavigationOutcome b = budget->run();
+  EXPECT_EQ(b.termination, Termination::step_limit);
+  EXPECT_EQ(b.reason, "flight-time budget reached");
+  EXPECT_LT(budget->env->executions, 4);
+}
+
 TEST(Navigator, NoActionNodesEndsTheEpisode) {
   Loop l;
   const NavigationOutcome o = l.run();
