@@ -4,7 +4,7 @@
 // Every plugin compiles this number into its registration; libqnav refuses registrations
 // whose number differs from its own, so a stale .so is refused with a clear message instead
 // of crashing. The signature of qnav::detail::submit_registration() never changes.
-#define QNAV_ABI_VERSION 9
+#define QNAV_ABI_VERSION 8
 
 namespace qnav {
 // The ABI version this libqnav was built with.

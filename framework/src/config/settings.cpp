@@ -30,12 +30,7 @@ const std::vector<std::pair<std::string, ParamList>>& settings_schema() {
         param<double>("initial_scan_deg", 0.0,
                       "before the first decision the drone turns in place by this many degrees (in turns of at "
                       "most 120), looking around its start; no decision is spent, only flight time. 0 = off")
-            .range(0, 1080),
-        param<double>("scan_spacing", 0.0,
-                      "after a decision's flight, once the drone is at least this many metres from every position "
-                      "it has turned around at (the start included when initial_scan_deg is set), it turns 360 "
-                      "degrees in place; no decision is spent, only flight time. 0 = off")
-            .range(0, 100)}},
+            .range(0, 1080)}},
       {"agent",
        {param<double>("body_radius", 0.2, "collision radius of the quadrotor, metres").range(0.01, 2),
         param<double>("v_max", 2.0, "velocity limit, m/s (paper: 2)").range(0.05, 20),
@@ -254,7 +249,6 @@ Settings Settings::from_config(const Config& config) {
   s.task.success_distance = task.get_double("success_distance");
   s.task.max_flight_time = task.get_double("max_flight_time");
   s.task.initial_scan_deg = task.get_double("initial_scan_deg");
-  s.task.scan_spacing = task.get_double("scan_spacing");
   const Params agent = section("agent");
   s.agent.body_radius = agent.get_double("body_radius");
   s.agent.v_max = agent.get_double("v_max");

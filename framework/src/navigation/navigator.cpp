@@ -147,46 +147,22 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
     return nullptr;
   };
 
-  // A turn in place by `total` radians (at most 120 degrees a turn, so each interpolated yaw
-  // turns the intended way): no node is chosen and no decision is spent; it costs flight time
-  // only. Returns false when the turn ended the episode (collision or budget; `out` finished).
-  std::vector<Eigen::Vector3d> scanned_at;  // where the drone has turned around
-  bool ended = false;
-  NavigationOutcome ending;
-  auto turn_around = [&](double total, int step) {
-    scanned_at.push_back(obs.pose.position);
+  // task.initial_scan_deg: before the first decision the drone turns in place, looking around the
+  // start room (at most 120 degrees a turn, so each interpolated yaw turns the intended way).
+  // No node is chosen and no decision is spent; the turn costs flight time only.
+  if (p.settings.task.initial_scan_deg > 0) {
     TimeParametrizationOptions turn;
     turn.yaw_rate_max = p.settings.agent.yaw_rate_max_deg * M_PI / 180.0;
+    const double total = p.settings.task.initial_scan_deg * M_PI / 180.0;
     const int parts = static_cast<int>(std::ceil(total / (2.0 * M_PI / 3.0) - 1e-9));
     for (int k = 0; k < parts; ++k) {
       const Trajectory traj = time_parametrize({obs.pose.position}, obs.pose.yaw(), obs.pose.yaw() + total / parts, turn);
       if (traj.samples.size() < 2) break;
-      const ExecutionResult res = fly(traj, step, false);
-      if (res.collided) {
-        ending = finish(Termination::collision, "collision", step);
-        return ended = true;
-      }
-      if (const char* spent = budget_spent()) {
-        ending = finish(Termination::step_limit, spent, step);
-        return ended = true;
-      }
+      const ExecutionResult res = fly(traj, 0, false);
+      if (res.collided) return finish(Termination::collision, "collision", 0);
+      if (const char* spent = budget_spent()) return finish(Termination::step_limit, spent, 0);
     }
-    return false;
-  };
-  // task.initial_scan_deg: before the first decision the drone turns in place, looking around the
-  // start room.
-  if (p.settings.task.initial_scan_deg > 0 && turn_around(p.settings.task.initial_scan_deg * M_PI / 180.0, 0))
-    return ending;
-  // task.scan_spacing: a full turn wherever the drone is that far from every earlier turn. The
-  // forward camera sees 90 degrees of the 360 around each position it flies through; a turn sees
-  // the rest (side rooms past a door, the corridor behind) for time but no distance flown.
-  auto scan_here = [&](int step) {
-    const double spacing = p.settings.task.scan_spacing;
-    if (spacing <= 0) return false;
-    for (const auto& q : scanned_at)
-      if ((q - obs.pose.position).norm() < spacing) return false;
-    return turn_around(2.0 * M_PI, step);
-  };
+  }
 
   // The last resort (StopCriterion::last_resort): once no action node is left, the object
   // node the stop would choose (the loop then offers only its inspection nodes and stops when a
@@ -325,7 +301,6 @@ NavigationOutcome navigate(Pipeline& p, const Episode& episode, const ImageRGB& 
                                            flown_node.observation_node == last_resort.observation_node)
       last_resort_reached = true;
     if (const char* spent = budget_spent()) return finish(Termination::step_limit, spent, step + 1);
-    if (scan_here(step + 1)) return ending;
   }
   // The last decision's flight may have ended with the goal in view.
   frame = perception.observe(obs, options.step_limit);

@@ -30,7 +30,6 @@ struct TaskSettings {
   double success_distance = 1.5;  // epsilon of the success condition, metres
   double max_flight_time = 0.0;   // seconds of flight per episode, 0 = no limit
   double initial_scan_deg = 0.0;  // turn in place by this much before the first decision, 0 = off
-  double scan_spacing = 0.0;      // turn around once this far from every earlier turn, metres, 0 = off
 };
 
 struct AgentSettings {
