@@ -167,7 +167,8 @@ void help_explore() {
                "Writes DIR/curves.csv (config, scene, start, metres, fraction), DIR/exploration.png\n"
                "(mean curves) and DIR/summary.md (normalised area under each mean curve with a 95%\n"
                "interval from resampling scenes, fractions at a quarter, half and all of the distance, the\n"
-               "mean flight time (turns in place cost time, not distance),\n"
+               "mean flight time of the runs that ended without an error (turns in place cost time,\n"
+               "not distance),\n"
                "each config's paired AUC difference from the first, how the runs ended). Overrides\n"
                "apply to every config.\n"
                "Default folder: explore.out, else results/explore_<config names>.\n";
@@ -224,17 +225,19 @@ int run_explore(const Args& args) {
     LabelledCurves m{label, run_exploration(pipeline, dataset, eo)};
     const auto mean = mean_curve(m.curves, max_distance, 0.1);
     int collisions = 0, errors = 0;
-    double flight_time = 0.0;
+    double flight_time = 0.0;  // summed over the runs that ended without an error (an error loses its outcome)
     for (const auto& c : m.curves) {
-      flight_time += c.flight_time / static_cast<double>(m.curves.size());
       collisions += c.termination.rfind("collision", 0) == 0;
-      errors += c.termination.rfind("error", 0) == 0;
+      const bool error = c.termination.rfind("error", 0) == 0;
+      errors += error;
+      if (!error) flight_time += c.flight_time;
       for (const auto& [d, f] : c.points)
         csv << label << "," << c.scene_id << "," << c.episode_id << "," << d << "," << f << "\n";
       endings << "- " << label << " / " << c.scene_id << " from " << c.episode_id << ": " << c.termination << " ("
               << c.explorable_voxels
-              << " free voxels, " << std::fixed << std::setprecision(1) << c.flight_time << " s of flight, "
-              << c.wall_seconds << " s wall)\n";
+              << " free voxels, " << std::fixed << std::setprecision(1);
+      if (!error) endings << c.flight_time << " s of flight, ";
+      endings << c.wall_seconds << " s wall)\n";
     }
     if (!header) {
       table << "| config | scenes | runs | AUC [95% CI, scenes resampled] | explored at " << max_distance / 4
@@ -247,7 +250,12 @@ int run_explore(const Args& args) {
     table << "| " << label << " | " << auc.scenes << " | " << m.curves.size() << " | "
           << interval(area_under_curve(mean, 0.1), auc.ci.lo, auc.ci.hi, resamples) << " | " << std::fixed
           << std::setprecision(3) << at(max_distance / 4) << " | " << at(max_distance / 2) << " | " << at(max_distance)
-          << " | " << std::setprecision(1) << flight_time << " | " << collisions << " | " << errors << " |\n";
+          << " | " << std::setprecision(1);
+    if (errors < static_cast<int>(m.curves.size()))
+      table << flight_time / static_cast<double>(m.curves.size() - errors);
+    else
+      table << "-";
+    table << " | " << collisions << " | " << errors << " |\n";
     methods.push_back(std::move(m));
   }
   // Every config against the first, over the same starts: the differences between configs are
